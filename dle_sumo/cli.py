@@ -1,0 +1,58 @@
+"""``dle-sumo``: the command line. Each subcommand lives in the module that does its work.
+
+A subcommand module exposes ``add_arguments(parser)`` and ``main(args)``; modules are
+imported only when their subcommand runs, so ``dle-sumo regions`` does not load torch.
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import sys
+
+from dle_sumo.errors import DLEError
+
+SUBCOMMANDS = {
+    "regions": ("dle_sumo.regions_cli", "list the regions found, with their manifest fields"),
+    "build-net": ("dle_sumo.regions_cli_build", "rebuild a region's .net.xml with netconvert"),
+    "check-regions": (
+        "dle_sumo.experiments.region_check",
+        "scripted ego policies per region: the ranking flip between regions of a pair",
+    ),
+    "collect": ("dle_sumo.local.collect", "build a region's local-data container"),
+    "train": ("dle_sumo.experiments.train", "train a DLE, LM or GM policy"),
+    "evaluate": ("dle_sumo.experiments.evaluate", "evaluate a trained policy"),
+    "reproduce": ("dle_sumo.experiments.reproduce", "the paper's study: Table III and figures"),
+    "bench": ("dle_sumo.experiments.bench", "speed benchmarks (env, collect, train)"),
+}
+
+
+def build_parser(argv: list[str]) -> tuple[argparse.ArgumentParser, object | None]:
+    parser = argparse.ArgumentParser(prog="dle-sumo", description=__doc__.splitlines()[0])
+    sub = parser.add_subparsers(dest="command", required=True)
+    chosen = next((a for a in argv if not a.startswith("-")), None)
+    module = None
+    for name, (module_name, help_text) in SUBCOMMANDS.items():
+        p = sub.add_parser(name, help=help_text, description=help_text)
+        if name == chosen:
+            module = importlib.import_module(module_name)
+            module.add_arguments(p)
+    return parser, module
+
+
+def main(argv: list[str] | None = None) -> int:
+    argv = sys.argv[1:] if argv is None else argv
+    parser, module = build_parser(argv)
+    args = parser.parse_args(argv)
+    try:
+        return int(module.main(args) or 0)
+    except DLEError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print("interrupted", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":
+    sys.exit(main())

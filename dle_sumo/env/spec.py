@@ -1,0 +1,73 @@
+"""The observation layout shared by the env (which fills it) and the models (which read it).
+
+All arrays have fixed shapes; absent vehicles, nodes and links are zero and masked.
+
+- ``vehicles`` (N_VEHICLES, VEHICLE_FEATURES): row 0 is the ego, then the nearest
+  vehicles by distance. Features in the lane coordinate system (LCS) of the ego's
+  reference lane node n^r_0: s / S_SCALE, l / L_SCALE, v_long / V_SCALE, v_lat / VLAT_SCALE,
+  heading relative to the lane / pi, is_ego.
+- ``vehicle_mask`` (N_VEHICLES,): 1 where a vehicle is present.
+- ``nodes`` (N_NODES, NODE_FEATURES): lane nodes nearest the ego. Channels
+  0..NODE_GEOMETRY-1 are relative to n^r_0: ds, dl (LCS), dx, dy (in n^r_0's frame),
+  sin and cos of the heading difference, speed limit, lane width; then N_STATS local
+  statistics (zero without local data); the last channel is 1 where the node carries
+  local statistics.
+- ``node_mask`` (N_NODES,).
+- ``edges`` (N_EDGES, 2) int64: predecessor -> successor links between window nodes;
+  ``edge_mask`` (N_EDGES,).
+- ``vehicle_nodes`` (N_VEHICLES, LINKS_PER_VEHICLE) int64: window indices of the lane
+  nodes each vehicle is on or heading to; ``vehicle_node_mask`` the same shape.
+- ``local_mask`` (1,): 1 when local data is given in this episode.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from gymnasium import spaces
+
+from dle_sumo.local.schema import N_STATS
+
+N_VEHICLES = 8  # the ego and its 7 nearest vehicles
+VEHICLE_FEATURES = 6
+N_NODES = 64
+NODE_GEOMETRY = 8
+NODE_FEATURES = NODE_GEOMETRY + N_STATS + 1
+N_EDGES = 128
+LINKS_PER_VEHICLE = 2
+
+S_SCALE = 100.0  # m
+L_SCALE = 10.0  # m
+V_SCALE = 20.0  # m/s
+VLAT_SCALE = 2.0  # m/s
+POS_SCALE = 100.0  # m, node dx/dy and ds/dl
+LIMIT_SCALE = 30.0  # m/s
+WIDTH_SCALE = 5.0  # m
+BOUND = 5.0  # every float feature is clipped to [-BOUND, BOUND]
+
+ACTIONS = ("lane_left", "idle", "lane_right", "faster", "slower")
+LANE_LEFT, IDLE, LANE_RIGHT, FASTER, SLOWER = range(5)
+
+
+def observation_space() -> spaces.Dict:
+    def box(shape, low=-BOUND, high=BOUND):
+        return spaces.Box(low, high, shape=shape, dtype=np.float32)
+
+    def index(shape, high):
+        return spaces.Box(0, high, shape=shape, dtype=np.int64)
+
+    def mask(shape):
+        return spaces.Box(0.0, 1.0, shape=shape, dtype=np.float32)
+
+    return spaces.Dict(
+        {
+            "vehicles": box((N_VEHICLES, VEHICLE_FEATURES)),
+            "vehicle_mask": mask((N_VEHICLES,)),
+            "nodes": box((N_NODES, NODE_FEATURES)),
+            "node_mask": mask((N_NODES,)),
+            "edges": index((N_EDGES, 2), N_NODES - 1),
+            "edge_mask": mask((N_EDGES,)),
+            "vehicle_nodes": index((N_VEHICLES, LINKS_PER_VEHICLE), N_NODES - 1),
+            "vehicle_node_mask": mask((N_VEHICLES, LINKS_PER_VEHICLE)),
+            "local_mask": mask((1,)),
+        }
+    )

@@ -1,0 +1,29 @@
+"""``dle-sumo regions``: the regions found, one line each with their manifest fields."""
+
+from __future__ import annotations
+
+import argparse
+import json
+from dataclasses import asdict
+
+from dle_sumo.regions import load_region, shipped_region_folders
+
+
+def add_arguments(p: argparse.ArgumentParser) -> None:
+    p.add_argument("folders", nargs="*", help="region folders (default: the shipped ones)")
+    p.add_argument("--json", action="store_true", help="one JSON object per region")
+
+
+def main(args: argparse.Namespace) -> int:
+    folders = args.folders or shipped_region_folders()
+    for folder in folders:
+        r = load_region(folder)
+        if args.json:
+            print(json.dumps(asdict(r), default=str))
+            continue
+        print(
+            f"{r.id:<14} pair={r.pair:<10} g={r.global_position} horizon={r.horizon} "
+            f"period={r.decision_period}s limit={r.speed_limit}m/s "
+            f"ego_route={'>'.join(r.ego.route)}  {r.name}"
+        )
+    return 0
