@@ -1,0 +1,289 @@
+"""The Gymnasium environment: an ego vehicle driven by meta-actions through a SUMO region.
+
+Surrounding traffic is SUMO's (IDM, LC2013, junction models from the region's route
+file); the ego obeys only its acceleration limits, so it can collide. One env may hold
+several regions (one libsumo simulation per process): a region is sampled per episode
+unless ``reset(options={"region": ...})`` names one.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import gymnasium as gym
+import numpy as np
+import sumolib
+
+from dle_sumo.env import spec
+from dle_sumo.env.observation import ObservationBuilder, VehicleState
+from dle_sumo.env.reward import RewardConfig, held_up_loss, speed_term, weighted
+from dle_sumo.errors import DLEError
+from dle_sumo.regions import Region, load_region
+from dle_sumo.road.lane_graph import LaneGraph, build_lane_graph
+from dle_sumo.sim.session import EGO, SimConfig, SumoSession, heading_from_sumo_angle
+
+LEFT_BLINKER, RIGHT_BLINKER = 2, 1  # SUMO signal bits
+
+
+@dataclass(frozen=True)
+class EnvConfig:
+    reward: RewardConfig = field(default_factory=RewardConfig)
+    sim: SimConfig = field(default_factory=SimConfig)
+    speed_levels: int = 7  # target speeds 0 .. speed limit, evenly spaced
+    window_ahead: float = 40.0  # m: the lane-node window is centred this far ahead of the ego
+    junction_foe_range: float = 60.0  # m: junction foes this close may be held up by the ego
+
+
+@dataclass
+class _RegionData:
+    region: Region
+    graph: LaneGraph
+    allowed_lanes: dict[str, tuple[int, ...]]  # route edge -> lanes that lead on along the route
+    route_length: float
+    local: tuple[np.ndarray, np.ndarray] | None = None
+
+
+class DLESumoEnv(gym.Env):
+    metadata = {"render_modes": ["rgb_array"], "render_fps": 10}
+
+    def __init__(
+        self,
+        region: str | Path | list[str | Path] = "merge_1",
+        local_data: bool = False,
+        render_mode: str | None = None,
+        config: EnvConfig | None = None,
+    ):
+        self.config = config or EnvConfig()
+        names = region if isinstance(region, list | tuple) else [region]
+        if not names:
+            raise DLEError("no region given")
+        self._regions = [self._load(name) for name in names]
+        self._by_id = {d.region.id: d for d in self._regions}
+        self.local_data = bool(local_data)
+        if render_mode not in (None, "rgb_array"):
+            raise DLEError(f"render_mode must be None or 'rgb_array', got {render_mode!r}")
+        self.render_mode = render_mode
+        self.observation_space = spec.observation_space()
+        self.action_space = gym.spaces.Discrete(len(spec.ACTIONS))
+        self._session = SumoSession(self.config.sim)
+        self._current: _RegionData | None = None
+        self._builders: dict[str, ObservationBuilder] = {}
+
+    # -- set-up ----------------------------------------------------------------------
+    def _load(self, name) -> _RegionData:
+        region = load_region(name)
+        graph = build_lane_graph(region.net_file)
+        net = sumolib.net.readNet(str(region.net_file))
+        manifest = region.folder / "region.toml"
+        route = region.ego.route
+        allowed: dict[str, tuple[int, ...]] = {}
+        length = 0.0
+        for i, edge_id in enumerate(route):
+            if not net.hasEdge(edge_id):
+                raise DLEError(
+                    f"{manifest}: ego route edge '{edge_id}' is not in {region.net_file}"
+                )
+            edge = net.getEdge(edge_id)
+            length += edge.getLength()
+            if i + 1 == len(route):
+                allowed[edge_id] = tuple(lane.getIndex() for lane in edge.getLanes())
+                continue
+            if not net.hasEdge(route[i + 1]):
+                raise DLEError(
+                    f"{manifest}: ego route edge '{route[i + 1]}' is not in {region.net_file}"
+                )
+            nxt = net.getEdge(route[i + 1])
+            lanes = tuple(
+                lane.getIndex()
+                for lane in edge.getLanes()
+                if any(c.getTo() == nxt for c in lane.getOutgoing())
+            )
+            if not lanes:
+                raise DLEError(
+                    f"{manifest}: ego route is not connected: no lane of '{edge_id}' "
+                    f"leads to '{route[i + 1]}'"
+                )
+            allowed[edge_id] = lanes
+        for lane in region.ego.depart_lanes:
+            if lane >= net.getEdge(route[0]).getLaneNumber():
+                raise DLEError(f"{manifest}: ego depart lane {lane} does not exist on {route[0]}")
+        return _RegionData(region, graph, allowed, length)
+
+    def _local(self, data: _RegionData) -> tuple[np.ndarray, np.ndarray]:
+        if data.local is None:
+            from dle_sumo.local.features import load_node_features
+
+            data.local = load_node_features(data.region, data.graph)
+        return data.local
+
+    @property
+    def regions(self) -> list[Region]:
+        return [d.region for d in self._regions]
+
+    # -- gymnasium API ---------------------------------------------------------------
+    def reset(self, *, seed: int | None = None, options: dict | None = None):
+        super().reset(seed=seed)
+        options = options or {}
+        if "region" in options and options["region"] is not None:
+            key = str(options["region"])
+            data = self._by_id.get(key) or self._by_id.get(load_region(key).id)
+            if data is None:
+                raise DLEError(f"region '{key}' is not one of this env's {list(self._by_id)}")
+        else:
+            data = self._regions[int(self.np_random.integers(len(self._regions)))]
+        self._current = data
+        self._episode_local = bool(options.get("local_data", self.local_data))
+        local = self._local(data) if self._episode_local else None
+        self._episode_local_data = local
+        self._session.reset(data.region, self.np_random)
+        region = data.region
+        self._levels = np.linspace(0.0, region.speed_limit, self.config.speed_levels)
+        speed = self._session.sumo.vehicle.getSpeed(EGO)
+        self._level = int(np.argmin(np.abs(self._levels - speed)))
+        self._session.sumo.vehicle.setSpeed(EGO, float(self._levels[self._level]))
+        self._steps = 0
+        self._builder = self._builders.setdefault(
+            region.id, ObservationBuilder(data.graph, self.config.window_ahead)
+        )
+        self._obs = self._observe()
+        info = self._info(
+            {"collision": 0.0, "speed": 0.0, "lane_change": 0.0, "politeness": 0.0},
+            crashed=False,
+            passed=False,
+            lane_changed=False,
+        )
+        return self._obs, info
+
+    def step(self, action):
+        if self._current is None:
+            raise DLEError("step() called before reset()")
+        action = int(action)
+        if not 0 <= action < len(spec.ACTIONS):
+            raise DLEError(f"action must be in 0..{len(spec.ACTIONS) - 1}, got {action}")
+        region = self._current.region
+        vehicle = self._session.sumo.vehicle
+        lane_changed = self._apply(action, vehicle)
+        crashed, passed = self._session.advance(region.decision_period)
+        self._steps += 1
+        if not passed:
+            self._obs = self._observe()
+        speed = self._ego.speed if not passed else self._last_speed
+        terms = {
+            "collision": float(crashed),
+            "speed": speed_term(speed, region.speed_limit, self.config.reward),
+            "lane_change": float(lane_changed),
+            "politeness": 0.0 if passed else self._politeness(),
+        }
+        reward = weighted(terms, self.config.reward)
+        terminated = crashed or passed
+        truncated = not terminated and self._steps >= region.horizon
+        info = self._info(terms, crashed=crashed, passed=passed, lane_changed=lane_changed)
+        return self._obs, float(reward), terminated, truncated, info
+
+    def _apply(self, action: int, vehicle) -> bool:
+        """Sends the meta-action to SUMO; a lane change off the route is a no-op."""
+        if action in (spec.LANE_LEFT, spec.LANE_RIGHT):
+            lane_id = self._ego.lane_id
+            edge_id, _, index = lane_id.rpartition("_")
+            target = int(index) + (1 if action == spec.LANE_LEFT else -1)
+            if target in self._current.allowed_lanes.get(edge_id, ()):
+                vehicle.changeLane(EGO, target, self._current.region.decision_period)
+                return True
+            return False
+        if action == spec.FASTER:
+            self._level = min(self._level + 1, len(self._levels) - 1)
+        elif action == spec.SLOWER:
+            self._level = max(self._level - 1, 0)
+        vehicle.setSpeed(EGO, float(self._levels[self._level]))
+        return False
+
+    # -- reading SUMO ----------------------------------------------------------------
+    def _read(self, vehicle, vid: str, position=None) -> VehicleState:
+        return VehicleState(
+            lane_id=vehicle.getLaneID(vid),
+            lane_pos=vehicle.getLanePosition(vid),
+            lateral_pos=vehicle.getLateralLanePosition(vid),
+            position=position or vehicle.getPosition(vid),
+            speed=vehicle.getSpeed(vid),
+            lateral_speed=vehicle.getLateralSpeed(vid),
+            heading=heading_from_sumo_angle(vehicle.getAngle(vid)),
+        )
+
+    def _observe(self) -> dict[str, np.ndarray]:
+        vehicle = self._session.sumo.vehicle
+        self._ego = ego = self._read(vehicle, EGO)
+        self._last_speed = ego.speed
+        ids = [v for v in vehicle.getIDList() if v != EGO]
+        others: list[VehicleState] = []
+        if ids:
+            xy = np.array([vehicle.getPosition(v) for v in ids])
+            dist = np.sum((xy - np.array(ego.position)) ** 2, axis=1)
+            nearest = np.argsort(dist, kind="stable")[: spec.N_VEHICLES - 1]
+            others = [self._read(vehicle, ids[i], tuple(xy[i])) for i in nearest]
+        self._others = others
+        obs, self._ref = self._builder.build(ego, others, self._episode_local_data)
+        return obs
+
+    def _politeness(self) -> float:
+        """r_p over the vehicles the ego holds up: its follower, side followers signalling
+        into its lane, and junction foes that must yield to it."""
+        vehicle = self._session.sumo.vehicle
+        gap = self.config.reward.politeness_gap
+        held = set()
+        follower, dist = vehicle.getFollower(EGO, gap)
+        if follower and 0 <= dist <= gap:
+            held.add(follower)
+        for mode, blinker in ((0, RIGHT_BLINKER), (1, LEFT_BLINKER)):
+            for vid, dist in vehicle.getNeighbors(EGO, mode):
+                if dist <= gap and vehicle.getSignals(vid) & blinker:
+                    held.add(vid)
+        for foe in vehicle.getJunctionFoes(EGO, self.config.junction_foe_range):
+            if foe[8]:  # foeResponse: the foe has to yield to the ego
+                held.add(foe[0])
+        return held_up_loss([(vehicle.getSpeed(v), vehicle.getAllowedSpeed(v)) for v in held])
+
+    def _info(self, terms, crashed: bool, passed: bool, lane_changed: bool) -> dict:
+        region = self._current.region
+        vehicle = self._session.sumo.vehicle
+        ego = self._ego
+        if not passed:
+            self._route_pos = vehicle.getDistance(EGO) + self._depart_pos()
+        route_pos = self._route_pos
+        edge_id, _, index = ego.lane_id.rpartition("_")
+        return {
+            "region": region.id,
+            "global_position": region.global_position,
+            "rewards": dict(terms),
+            "crashed": bool(crashed),
+            "passed": bool(passed),
+            "lane_changed": bool(lane_changed),
+            "speed": float(ego.speed),
+            "target_speed": float(self._levels[self._level]),
+            "ego_lane": int(index) if not edge_id.startswith(":") else -1,
+            "ego_lane_id": ego.lane_id,
+            "ego_route_pos": float(route_pos),
+            "ego_position": tuple(float(x) for x in ego.position),
+            "ego_heading": float(ego.heading),
+            "local_data": self._episode_local,
+            "step": self._steps,
+        }
+
+    def _depart_pos(self) -> float:
+        if self._steps == 0:
+            self._depart = self._session.sumo.vehicle.getLanePosition(EGO) - (
+                self._session.sumo.vehicle.getDistance(EGO)
+            )
+        return self._depart
+
+    # -- rendering, closing ----------------------------------------------------------
+    def render(self):
+        if self.render_mode != "rgb_array":
+            return None
+        from dle_sumo.env.render import draw_scene
+
+        return draw_scene(self._current.graph, self._ego, self._others)
+
+    def close(self):
+        self._session.close()
+        super().close()

@@ -1,0 +1,60 @@
+"""MINE (Belghazi et al. 2018): a Donsker-Varadhan lower bound on I(A; B).
+
+I >= E_P(A,B)[T(a, b)] - log E_P(A)P(B)[exp T(a, b)], marginal samples made by shuffling
+the B side of the batch. The gradient of the log term is biased on minibatches; MINE's
+correction replaces its denominator by a moving average of E[exp T] (rate ``ema_rate``).
+"""
+
+from __future__ import annotations
+
+import math
+
+import torch
+from torch import nn
+
+from dle_sumo.models.encoders import mlp
+
+
+class StatisticsNetwork(nn.Module):
+    """T_w(a, b): a scalar score of a pair, an MLP over their concatenation."""
+
+    def __init__(self, dim_a: int, dim_b: int, hidden: int = 64):
+        super().__init__()
+        self.net = mlp([dim_a + dim_b, hidden, hidden, 1], last_relu=False)
+
+    def forward(self, a: torch.Tensor, b: torch.Tensor) -> torch.Tensor:
+        return self.net(torch.cat([a, b], dim=-1)).squeeze(-1)
+
+
+class MINE(nn.Module):
+    """A statistics network plus the moving average of E[exp T] on the marginal."""
+
+    def __init__(self, dim_a: int, dim_b: int, hidden: int = 64, ema_rate: float = 0.01):
+        super().__init__()
+        self.t = StatisticsNetwork(dim_a, dim_b, hidden)
+        self.ema_rate = ema_rate
+        self.register_buffer("ema", torch.tensor(float("nan")))
+
+    def forward(self, a: torch.Tensor, b: torch.Tensor, generator=None):
+        """(loss, estimate): minimising ``loss`` maximises the bound with the corrected
+        gradient; ``estimate`` is the DV bound on this batch, in nats."""
+        n = a.shape[0]
+        perm = torch.randperm(n, generator=generator, device="cpu").to(b.device)
+        t_joint = self.t(a, b).mean()
+        t_marg = self.t(a, b[perm])
+        log_mean_exp = torch.logsumexp(t_marg, 0) - math.log(n)
+        estimate = t_joint - log_mean_exp
+        mean_exp = log_mean_exp.exp()
+        with torch.no_grad():
+            if torch.isnan(self.ema):
+                self.ema.copy_(mean_exp)
+            else:
+                self.ema.mul_(1 - self.ema_rate).add_(self.ema_rate * mean_exp)
+        # d/dw log E[e^T] ~ d/dw E[e^T] / ema: the bias-corrected gradient of the log term
+        loss = -(t_joint - mean_exp / self.ema.clamp(min=1e-8))
+        return loss, estimate.detach()
+
+
+def gaussian_mi(rho: float, dim: int) -> float:
+    """I(X; Y) of ``dim`` independent pairs of unit Gaussians with correlation ``rho``."""
+    return -0.5 * dim * math.log(1 - rho * rho)

@@ -1,0 +1,38 @@
+"""The Q-network: decision-state encoder + an MLP head over the flat decision state.
+
+One network serves the basic policy (x_c) and the enhanced one (x_l); ``use_local``
+fixes whether the observation's ``local_mask`` is honoured (DLE) or ignored (LM, GM).
+"""
+
+from __future__ import annotations
+
+import torch
+from torch import nn
+
+from dle_sumo.env import spec
+from dle_sumo.models.encoders import DecisionEncoder, NetSize, mlp
+
+
+class QNetwork(nn.Module):
+    def __init__(self, size: NetSize, use_local: bool, n_actions: int = len(spec.ACTIONS)):
+        super().__init__()
+        self.use_local = use_local
+        self.encoder = DecisionEncoder(size)
+        self.head = mlp([self.encoder.state_dim, size.head, size.head, n_actions], False)
+
+    def local_flags(self, obs: dict[str, torch.Tensor]) -> torch.Tensor:
+        flags = obs["local_mask"][:, 0]
+        return flags if self.use_local else torch.zeros_like(flags)
+
+    def encode(self, obs: dict[str, torch.Tensor]):
+        """(x, x_c, x_l): x is the state the policy acts on (x_l where local data is on)."""
+        local = self.local_flags(obs)
+        x_c, x_l = self.encoder(obs, local)
+        return x_l, x_c, x_l  # x_l equals x_c on rows without local data
+
+    def forward(self, obs: dict[str, torch.Tensor]) -> torch.Tensor:
+        return self.head(self.encode(obs)[0])
+
+
+def count_parameters(module: nn.Module) -> int:
+    return sum(p.numel() for p in module.parameters())

@@ -1,0 +1,186 @@
+"""The libsumo simulation behind an environment: start, seeded reset, the ego's controls.
+
+libsumo holds one simulation per process, so a process has one ``SumoSession``; it
+switches regions by reloading. Resets are cheap and seeded: each region keeps a pool of
+warmed-up traffic states (SUMO saved states, made once per process), and a reset loads
+one of them with the episode's seed, so the traffic after the reset follows that seed.
+"""
+
+from __future__ import annotations
+
+import math
+import shutil
+import tempfile
+from dataclasses import dataclass
+from pathlib import Path
+
+import libsumo
+import numpy as np
+
+from dle_sumo.errors import DLEError
+from dle_sumo.regions import Region
+
+EGO = "ego"
+EGO_ROUTE = "ego_route"
+# The ego ignores safe speeds and right of way (so it can collide) but keeps its
+# acceleration limits; it never changes lanes on its own.
+EGO_SPEED_MODE = 0b00110
+EGO_LANE_CHANGE_MODE = 0
+
+
+@dataclass(frozen=True)
+class SimConfig:
+    """How SUMO runs under the env. The defaults are the ones the findings validated."""
+
+    warm_states: int = 16  # warmed-up traffic states per region to start episodes from
+    extra_warmup: float = 5.0  # s: each episode runs 0..extra_warmup s of its own traffic first
+    insert_attempts: int = 50  # steps to wait for the ego's insertion before re-sampling
+    gui: bool = False  # show sumo-gui through TraCI instead of libsumo
+
+
+def sumo_args(region: Region, seed: int) -> list[str]:
+    return [
+        "-n", str(region.net_file),
+        "-r", str(region.route_file),
+        "--step-length", str(region.step_length),
+        "--seed", str(int(seed)),
+        "--no-step-log", "true",
+        "--no-warnings", "true",
+        "--collision.action", "warn",
+        "--collision.check-junctions", "true",
+        "--collision.mingap-factor", "0",
+        *region.sumo_options,
+    ]  # fmt: skip
+
+
+class SumoSession:
+    """One running SUMO: owns the libsumo connection and the warm-state files."""
+
+    def __init__(self, config: SimConfig | None = None):
+        self.config = config or SimConfig()
+        self.sumo = libsumo
+        self._started = False
+        self._state_dir = Path(tempfile.mkdtemp(prefix="dle_sumo_states_"))
+        self._states: dict[Path, list[Path]] = {}
+        self.region: Region | None = None
+
+    # -- lifecycle -------------------------------------------------------------------
+    def _load(self, args: list[str], region: Region) -> None:
+        log = self._state_dir / "sumo_errors.log"
+        args = [*args, "--error-log", str(log)]
+        try:
+            if self._started:
+                self.sumo.load(args)
+            else:
+                if self.config.gui:
+                    import traci
+
+                    from dle_sumo.sim.binaries import sumo_binary
+
+                    traci.start([sumo_binary("sumo-gui"), *args])
+                    self.sumo = traci
+                else:
+                    self.sumo.start(["sumo", *args])
+                self._started = True
+        except Exception as exc:  # libsumo raises TraCIException / FatalTraCIError
+            self._started = False
+            message = _last_error(log) or str(exc).strip() or type(exc).__name__
+            raise DLEError(f"SUMO failed to start for {region.folder}: {message}") from None
+        self.region = region
+
+    def close(self) -> None:
+        if self._started:
+            try:
+                self.sumo.close()
+            except Exception:  # already closed by SUMO itself
+                pass
+            self._started = False
+        shutil.rmtree(self._state_dir, ignore_errors=True)
+
+    def _warm_states(self, region: Region) -> list[Path]:
+        """The region's pool of warmed-up traffic states, made on first use."""
+        if region.folder in self._states:
+            return self._states[region.folder]
+        folder = self._state_dir / region.id
+        folder.mkdir(exist_ok=True)
+        states = []
+        for k in range(self.config.warm_states):
+            self._load(sumo_args(region, seed=10_000 + k), region)
+            self.sumo.simulationStep(region.warmup)
+            path = folder / f"warm_{k}.xml"
+            self.sumo.simulation.saveState(str(path))
+            states.append(path)
+        self._states[region.folder] = states
+        return states
+
+    # -- episodes --------------------------------------------------------------------
+    def reset(self, region: Region, rng: np.random.Generator) -> None:
+        """Starts an episode: a warm traffic state, the episode's seed, then the ego."""
+        states = self._warm_states(region)
+        state = states[int(rng.integers(len(states)))]
+        seed = int(rng.integers(2**31 - 1))
+        self._load([*sumo_args(region, seed), "--load-state", str(state)], region)
+        extra = float(rng.uniform(0.0, self.config.extra_warmup))
+        steps = int(round(extra / region.step_length))
+        if steps:
+            self.sumo.simulationStep(self.sumo.simulation.getTime() + steps * region.step_length)
+        self._insert_ego(region, rng)
+
+    def _insert_ego(self, region: Region, rng: np.random.Generator) -> None:
+        spec = region.ego
+        try:
+            self.sumo.route.add(EGO_ROUTE, list(spec.route))
+        except self.sumo.TraCIException as exc:
+            raise DLEError(
+                f"{region.folder / 'region.toml'}: ego route {list(spec.route)} is not valid "
+                f"in {region.net_file.name} ({exc})"
+            ) from None
+        vehicle = self.sumo.vehicle
+        for _attempt in range(20):
+            lane = int(rng.choice(spec.depart_lanes))
+            pos = float(rng.uniform(*spec.depart_pos))
+            speed = float(rng.uniform(*spec.depart_speed))
+            vehicle.add(
+                EGO, EGO_ROUTE, typeID=spec.vtype, depart="now",
+                departLane=str(lane), departPos=f"{pos:.2f}", departSpeed=f"{speed:.2f}",
+            )  # fmt: skip
+            for _ in range(self.config.insert_attempts):
+                self.sumo.simulationStep()
+                if self.sumo.simulation.getDepartedNumber() and EGO in (
+                    self.sumo.simulation.getDepartedIDList()
+                ):
+                    vehicle.setSpeedMode(EGO, EGO_SPEED_MODE)
+                    vehicle.setLaneChangeMode(EGO, EGO_LANE_CHANGE_MODE)
+                    vehicle.setSpeed(EGO, speed)
+                    return
+            vehicle.remove(EGO)
+        raise DLEError(f"{region.folder}: the ego could not be inserted on {spec.route[0]}")
+
+    def advance(self, seconds: float) -> tuple[bool, bool]:
+        """Runs one decision period; stops early on the ego's collision or arrival.
+
+        Returns (collided, arrived). Collisions are checked every SUMO step because
+        SUMO reports only the last step's.
+        """
+        sim = self.sumo.simulation
+        steps = int(round(seconds / self.region.step_length))
+        for _ in range(steps):
+            self.sumo.simulationStep()
+            if sim.getCollidingVehiclesNumber() and EGO in sim.getCollidingVehiclesIDList():
+                return True, False
+            if sim.getArrivedNumber() and EGO in sim.getArrivedIDList():
+                return False, True
+        return False, False
+
+
+def _last_error(log: Path) -> str:
+    if not log.is_file():
+        return ""
+    lines = [line.strip() for line in log.read_text(errors="replace").splitlines()]
+    errors = [line for line in lines if line]
+    return errors[-1] if errors else ""
+
+
+def heading_from_sumo_angle(angle_deg: float) -> float:
+    """SUMO's angle (degrees, clockwise from north) as a mathematical heading (rad)."""
+    return math.pi / 2 - math.radians(angle_deg)
