@@ -143,9 +143,9 @@ class DLESumoEnv(gym.Env):
         self._level = int(np.argmin(np.abs(self._levels - speed)))
         self._session.sumo.vehicle.setSpeed(EGO, float(self._levels[self._level]))
         self._steps = 0
-        self._builder = self._builders.setdefault(
-            region.id, ObservationBuilder(data.graph, self.config.window_ahead)
-        )
+        if region.id not in self._builders:
+            self._builders[region.id] = ObservationBuilder(data.graph, self.config.window_ahead)
+        self._builder = self._builders[region.id]
         self._obs = self._observe()
         info = self._info(
             {"collision": 0.0, "speed": 0.0, "lane_change": 0.0, "politeness": 0.0},

@@ -1,7 +1,8 @@
 """Builds the fixed-shape observation (``spec.py``) from the lane graph and SUMO's vehicles.
 
-Everything here is numpy over precomputed graph tables; the only per-vehicle work is the
-handful of libsumo getters for the ego's nearest neighbours.
+The lane-node part of an observation depends only on the ego's reference node n^r_0
+(and on whether local data is given), so it is computed once per reference node and
+reused; per step only the vehicles are new.
 """
 
 from __future__ import annotations
@@ -28,25 +29,86 @@ class VehicleState:
     heading: float  # rad, mathematical
 
 
+@dataclass(frozen=True)
+class _Window:
+    """The lane-node part of the observation for one reference node."""
+
+    nodes: np.ndarray  # global node indices, nearest first
+    features: np.ndarray  # (N_NODES, NODE_FEATURES), local channels zero
+    node_mask: np.ndarray
+    edges: np.ndarray
+    edge_mask: np.ndarray
+
+
 class ObservationBuilder:
     def __init__(self, graph: LaneGraph, window_ahead: float = 40.0):
         self.graph = graph
         self.window_ahead = window_ahead
-        self.window_index = np.full(graph.n_nodes, -1, dtype=np.int64)
+        self._windows: dict[int, _Window] = {}
+        self._scratch = np.full(graph.n_nodes, -1, dtype=np.int64)
         self.space = spec.observation_space()
 
-    def lcs(self, ref: int, nodes: np.ndarray, xy: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """s, l of lane nodes relative to node ``ref``: along the graph where it links them,
-        else the straight-line offset in ref's frame (opposite lanes, far nodes)."""
+    def straight_lcs(self, ref: int, xy: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Offsets along and across the reference node's heading (where the graph has none)."""
         g = self.graph
         d = xy - g.position[ref]
-        c, s_ = math.cos(g.heading[ref]), math.sin(g.heading[ref])
-        along = d[:, 0] * c + d[:, 1] * s_
-        across = -d[:, 0] * s_ + d[:, 1] * c
+        c, s = math.cos(g.heading[ref]), math.sin(g.heading[ref])
+        return d[:, 0] * c + d[:, 1] * s, -d[:, 0] * s + d[:, 1] * c
+
+    def lcs(self, ref: int, nodes: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """s, l of lane nodes relative to ``ref``: along the graph where it links them, else
+        straight-line (opposite lanes, nodes beyond the LCS radius)."""
+        g = self.graph
+        along, across = self.straight_lcs(ref, g.position[nodes])
         s_graph = g.s_between[ref, nodes]
-        l_graph = g.l_between[ref, nodes]
         linked = ~np.isnan(s_graph)
-        return np.where(linked, s_graph, along), np.where(linked, l_graph, across)
+        return np.where(linked, s_graph, along), np.where(linked, g.l_between[ref, nodes], across)
+
+    def window(self, ref: int) -> _Window:
+        cached = self._windows.get(ref)
+        if cached is not None:
+            return cached
+        g = self.graph
+        heading = g.heading[ref]
+        centre = g.position[ref] + self.window_ahead * np.array(
+            [math.cos(heading), math.sin(heading)]
+        )
+        dist = np.sum((g.position - centre) ** 2, axis=1)
+        k = min(spec.N_NODES, g.n_nodes)
+        nodes = np.argpartition(dist, k - 1)[:k] if k < g.n_nodes else np.arange(k)
+        nodes = nodes[np.argsort(dist[nodes], kind="stable")]
+        ds, dl = self.lcs(ref, nodes)
+        dx, dy = self.straight_lcs(ref, g.position[nodes])
+        dh = g.heading[nodes] - heading
+        features = np.zeros((spec.N_NODES, spec.NODE_FEATURES), dtype=np.float32)
+        features[:k, :8] = np.stack(
+            [
+                ds / spec.POS_SCALE,
+                dl / spec.POS_SCALE,
+                dx / spec.POS_SCALE,
+                dy / spec.POS_SCALE,
+                np.sin(dh),
+                np.cos(dh),
+                g.speed_limit[nodes] / spec.LIMIT_SCALE,
+                g.width[nodes] / spec.WIDTH_SCALE,
+            ],
+            axis=1,
+        )
+        np.clip(features, -spec.BOUND, spec.BOUND, out=features)
+        node_mask = np.zeros(spec.N_NODES, dtype=np.float32)
+        node_mask[:k] = 1.0
+        index = self._scratch
+        index[nodes] = np.arange(k)
+        e = index[g.edges]
+        index[nodes] = -1
+        e = e[(e >= 0).all(axis=1)][: spec.N_EDGES]
+        edges = np.zeros((spec.N_EDGES, 2), dtype=np.int64)
+        edges[: len(e)] = e
+        edge_mask = np.zeros(spec.N_EDGES, dtype=np.float32)
+        edge_mask[: len(e)] = 1.0
+        cached = _Window(nodes, features, node_mask, edges, edge_mask)
+        self._windows[ref] = cached
+        return cached
 
     def build(
         self,
@@ -57,99 +119,62 @@ class ObservationBuilder:
         """The observation, and the ego's reference node n^r_0."""
         g = self.graph
         ref = g.node_at(ego.lane_id, ego.lane_pos)
+        win = self.window(ref)
         vehicles = [ego, *others[: spec.N_VEHICLES - 1]]
         n_v = len(vehicles)
         v_nodes = np.array([g.node_at(v.lane_id, v.lane_pos) for v in vehicles])
-        v_xy = np.array([v.position for v in vehicles], dtype=np.float64)
-        lane_pos = np.array([v.lane_pos for v in vehicles])
-        lat_pos = np.array([v.lateral_pos for v in vehicles])
-        node_s, node_l = self.lcs(ref, v_nodes, g.position[v_nodes])
-        graph_linked = ~np.isnan(g.s_between[ref, v_nodes])
-        straight_s, straight_l = self.lcs_point(ref, v_xy)
-        s = np.where(graph_linked, node_s + lane_pos - g.offset[v_nodes], straight_s)
-        lat = np.where(graph_linked, node_l + lat_pos, straight_l)
-        rel_heading = _wrap(np.array([v.heading for v in vehicles]) - g.heading[v_nodes])
-
+        values = np.array(
+            [(v.lane_pos, v.lateral_pos, *v.position, v.speed, v.lateral_speed, v.heading)
+             for v in vehicles]
+        )  # fmt: skip
+        straight_s, straight_l = self.straight_lcs(ref, values[:, 2:4])
+        s_graph = g.s_between[ref, v_nodes]
+        linked = ~np.isnan(s_graph)
         veh = np.zeros((spec.N_VEHICLES, spec.VEHICLE_FEATURES), dtype=np.float32)
-        veh[:n_v, 0] = s / spec.S_SCALE
-        veh[:n_v, 1] = lat / spec.L_SCALE
-        veh[:n_v, 2] = np.array([v.speed for v in vehicles]) / spec.V_SCALE
-        veh[:n_v, 3] = np.array([v.lateral_speed for v in vehicles]) / spec.VLAT_SCALE
-        veh[:n_v, 4] = rel_heading / math.pi
+        veh[:n_v, 0] = np.where(linked, s_graph + values[:, 0] - g.offset[v_nodes], straight_s)
+        veh[:n_v, 1] = np.where(linked, g.l_between[ref, v_nodes] + values[:, 1], straight_l)
+        veh[:n_v, 2] = values[:, 4]
+        veh[:n_v, 3] = values[:, 5]
+        veh[:n_v, 4] = (values[:, 6] - g.heading[v_nodes] + np.pi) % (2 * np.pi) - np.pi
+        veh[:n_v, :5] /= _VEHICLE_SCALES
         veh[0, 5] = 1.0
+        np.clip(veh, -spec.BOUND, spec.BOUND, out=veh)
         v_mask = np.zeros(spec.N_VEHICLES, dtype=np.float32)
         v_mask[:n_v] = 1.0
 
-        # lane-node window: the nodes nearest a point ahead of the ego
-        centre = g.position[ref] + self.window_ahead * np.array(
-            [math.cos(g.heading[ref]), math.sin(g.heading[ref])]
-        )
-        dist = np.sum((g.position - centre) ** 2, axis=1)
-        k = min(spec.N_NODES, g.n_nodes)
-        window = np.argpartition(dist, k - 1)[:k] if k < g.n_nodes else np.arange(k)
-        window = window[np.argsort(dist[window], kind="stable")]
-        ds, dl = self.lcs(ref, window, g.position[window])
-        d = g.position[window] - g.position[ref]
-        c, sn = math.cos(g.heading[ref]), math.sin(g.heading[ref])
-        dh = g.heading[window] - g.heading[ref]
-        nodes = np.zeros((spec.N_NODES, spec.NODE_FEATURES), dtype=np.float32)
-        nodes[:k, 0] = ds / spec.POS_SCALE
-        nodes[:k, 1] = dl / spec.POS_SCALE
-        nodes[:k, 2] = (d[:, 0] * c + d[:, 1] * sn) / spec.POS_SCALE
-        nodes[:k, 3] = (-d[:, 0] * sn + d[:, 1] * c) / spec.POS_SCALE
-        nodes[:k, 4] = np.sin(dh)
-        nodes[:k, 5] = np.cos(dh)
-        nodes[:k, 6] = g.speed_limit[window] / spec.LIMIT_SCALE
-        nodes[:k, 7] = g.width[window] / spec.WIDTH_SCALE
+        index = self._scratch
+        index[win.nodes] = np.arange(len(win.nodes))
+        links = np.stack([v_nodes, g.successor[v_nodes]], axis=1)
+        in_window = np.where(links >= 0, index[links], -1)
+        index[win.nodes] = -1
+        vehicle_nodes = np.zeros((spec.N_VEHICLES, spec.LINKS_PER_VEHICLE), dtype=np.int64)
+        vehicle_nodes[:n_v] = np.maximum(in_window, 0)
+        link_mask = np.zeros((spec.N_VEHICLES, spec.LINKS_PER_VEHICLE), dtype=np.float32)
+        link_mask[:n_v] = in_window >= 0
+
+        nodes = win.features.copy()
         if local is not None:
             stats, valid = local
-            nodes[:k, spec.NODE_GEOMETRY : spec.NODE_FEATURES - 1] = stats[window]
-            nodes[:k, -1] = valid[window]
-        node_mask = np.zeros(spec.N_NODES, dtype=np.float32)
-        node_mask[:k] = 1.0
-
-        index = self.window_index
-        index[window] = np.arange(k)
-        e = index[g.edges]
-        e = e[(e >= 0).all(axis=1)][: spec.N_EDGES]
-        edges = np.zeros((spec.N_EDGES, 2), dtype=np.int64)
-        edges[: len(e)] = e
-        edge_mask = np.zeros(spec.N_EDGES, dtype=np.float32)
-        edge_mask[: len(e)] = 1.0
-
-        links = np.stack([v_nodes, g.successor[v_nodes]], axis=1)
-        linked = np.where(links >= 0, index[np.maximum(links, 0)], -1)
-        linked[links < 0] = -1
-        vehicle_nodes = np.zeros((spec.N_VEHICLES, spec.LINKS_PER_VEHICLE), dtype=np.int64)
-        vehicle_nodes[:n_v] = np.maximum(linked, 0)
-        link_mask = np.zeros((spec.N_VEHICLES, spec.LINKS_PER_VEHICLE), dtype=np.float32)
-        link_mask[:n_v] = linked >= 0
-        index[window] = -1  # leave the scratch table clean for the next call
-
-        np.clip(veh, -spec.BOUND, spec.BOUND, out=veh)
-        np.clip(nodes, -spec.BOUND, spec.BOUND, out=nodes)
+            k = len(win.nodes)
+            nodes[:k, spec.NODE_GEOMETRY : spec.NODE_FEATURES - 1] = stats[win.nodes]
+            nodes[:k, -1] = valid[win.nodes]
         obs = {
             "vehicles": veh,
             "vehicle_mask": v_mask,
             "nodes": nodes,
-            "node_mask": node_mask,
-            "edges": edges,
-            "edge_mask": edge_mask,
+            "node_mask": win.node_mask.copy(),
+            "edges": win.edges.copy(),
+            "edge_mask": win.edge_mask.copy(),
             "vehicle_nodes": vehicle_nodes,
             "vehicle_node_mask": link_mask,
             "local_mask": np.array([1.0 if local is not None else 0.0], dtype=np.float32),
         }
         return obs, ref
 
-    def lcs_point(self, ref: int, xy: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        g = self.graph
-        d = xy - g.position[ref]
-        c, s_ = math.cos(g.heading[ref]), math.sin(g.heading[ref])
-        return d[:, 0] * c + d[:, 1] * s_, -d[:, 0] * s_ + d[:, 1] * c
-
     def empty(self) -> dict[str, np.ndarray]:
         return {key: np.zeros(box.shape, dtype=box.dtype) for key, box in self.space.items()}
 
 
-def _wrap(angle: np.ndarray) -> np.ndarray:
-    return (angle + np.pi) % (2 * np.pi) - np.pi
+_VEHICLE_SCALES = np.array(
+    [spec.S_SCALE, spec.L_SCALE, spec.V_SCALE, spec.VLAT_SCALE, math.pi], dtype=np.float32
+)

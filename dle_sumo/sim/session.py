@@ -8,8 +8,11 @@ one of them with the episode's seed, so the traffic after the reset follows that
 
 from __future__ import annotations
 
+import contextlib
 import math
+import os
 import shutil
+import sys
 import tempfile
 from dataclasses import dataclass
 from pathlib import Path
@@ -66,27 +69,29 @@ class SumoSession:
 
     # -- lifecycle -------------------------------------------------------------------
     def _load(self, args: list[str], region: Region) -> None:
-        log = self._state_dir / "sumo_errors.log"
-        args = [*args, "--error-log", str(log)]
         try:
-            if self._started:
-                self.sumo.load(args)
-            else:
-                if self.config.gui:
-                    import traci
-
-                    from dle_sumo.sim.binaries import sumo_binary
-
-                    traci.start([sumo_binary("sumo-gui"), *args])
-                    self.sumo = traci
+            with _captured_stderr() as captured:
+                if self._started:
+                    self.sumo.load(args)
                 else:
-                    self.sumo.start(["sumo", *args])
-                self._started = True
+                    self._start(args)
         except Exception as exc:  # libsumo raises TraCIException / FatalTraCIError
             self._started = False
-            message = _last_error(log) or str(exc).strip() or type(exc).__name__
+            message = _sumo_error(captured.text) or str(exc).strip() or type(exc).__name__
             raise DLEError(f"SUMO failed to start for {region.folder}: {message}") from None
         self.region = region
+
+    def _start(self, args: list[str]) -> None:
+        if self.config.gui:
+            import traci
+
+            from dle_sumo.sim.binaries import sumo_binary
+
+            traci.start([sumo_binary("sumo-gui"), *args])
+            self.sumo = traci
+        else:
+            self.sumo.start(["sumo", *args])
+        self._started = True
 
     def close(self) -> None:
         if self._started:
@@ -173,12 +178,37 @@ class SumoSession:
         return False, False
 
 
-def _last_error(log: Path) -> str:
-    if not log.is_file():
+class _Captured:
+    text = ""
+
+
+@contextlib.contextmanager
+def _captured_stderr():
+    """SUMO writes its errors to the C-level stderr: catch them so they reach the message."""
+    sys.stderr.flush()
+    saved = os.dup(2)
+    captured = _Captured()
+    with tempfile.TemporaryFile() as file:
+        os.dup2(file.fileno(), 2)
+        try:
+            yield captured
+        finally:
+            os.dup2(saved, 2)
+            os.close(saved)
+            file.seek(0)
+            captured.text = file.read().decode(errors="replace")
+            if captured.text.strip() and not _sumo_error(captured.text):
+                sys.stderr.write(captured.text)  # warnings of a start that worked
+
+
+def _sumo_error(text: str) -> str:
+    """SUMO's error lines joined into one: "Error: ..." and their continuation lines."""
+    lines = [line.strip() for line in text.splitlines() if line.strip()]
+    start = next((i for i, line in enumerate(lines) if line.startswith("Error:")), None)
+    if start is None:
         return ""
-    lines = [line.strip() for line in log.read_text(errors="replace").splitlines()]
-    errors = [line for line in lines if line]
-    return errors[-1] if errors else ""
+    rest = [line for line in lines[start:] if not line.startswith("Quitting")]
+    return " ".join(rest)
 
 
 def heading_from_sumo_angle(angle_deg: float) -> float:

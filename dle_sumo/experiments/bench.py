@@ -1,0 +1,117 @@
+"""``dle-sumo bench env|train``: speed figures as ratios against a baseline run alongside.
+
+``env``: env decision steps per second under random actions (resets included) against
+the bare SUMO loop the env drives (the same resets through the same session, the same
+simulated seconds, no observation and no reward), and, when highway-env is installed
+(the ``bench`` extra), against highway-env's ``merge-v0`` under the same random policy.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import time
+
+import numpy as np
+
+from dle_sumo.errors import DLEError
+from dle_sumo.regions import load_region, shipped_regions
+
+
+def add_arguments(p: argparse.ArgumentParser) -> None:
+    p.add_argument("what", choices=["env", "train"], help="what to time")
+    p.add_argument("--region", help="one region (default: every shipped region)")
+    p.add_argument("--steps", type=int, default=3000, help="decision steps per measurement")
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--agent", default="lm", choices=["lm", "dle", "gm"], help="for 'train'")
+
+
+def bare_loop(env, steps: int, rng: np.random.Generator) -> float:
+    """Seconds for ``steps`` decisions of the SUMO loop alone, through the env's session."""
+    inner = env.unwrapped
+    session = inner._session
+    region = inner.regions[0]
+    done = 0
+    start = time.perf_counter()
+    while done < steps:
+        session.reset(region, rng)
+        vehicle = session.sumo.vehicle
+        for _ in range(region.horizon):
+            vehicle.setSpeed("ego", float(rng.uniform(0, region.speed_limit)))
+            crashed, passed = session.advance(region.decision_period)
+            done += 1
+            if crashed or passed or done >= steps:
+                break
+    return time.perf_counter() - start
+
+
+def env_loop(env, steps: int, seed: int) -> float:
+    """Seconds for ``steps`` random-action decisions of an env, resets included."""
+    env.action_space.seed(seed)
+    env.reset(seed=seed)
+    start = time.perf_counter()
+    episode = 0
+    for _ in range(steps):
+        _, _, terminated, truncated, _ = env.step(env.action_space.sample())
+        if terminated or truncated:
+            episode += 1
+            env.reset(seed=seed + episode)
+    return time.perf_counter() - start
+
+
+def highway_merge(steps: int, seed: int) -> float | None:
+    try:
+        import highway_env  # noqa: F401
+    except ImportError:
+        return None
+    import gymnasium as gym
+
+    env = gym.make("merge-v0")
+    return steps / env_loop(env, steps, seed)
+
+
+def bench_env(region_name: str, steps: int, seed: int, highway: float | None) -> dict:
+    import gymnasium as gym
+
+    from dle_sumo.env import ENV_ID
+
+    env = gym.make(ENV_ID, region=region_name)
+    env.reset(seed=seed)  # builds the warm-state pool outside the timing
+    # alternate short rounds of both loops so that load from other processes hits both alike
+    rounds = 10
+    per_round = max(steps // rounds, 1)
+    rng = np.random.default_rng(seed)
+    env_time = bare_time = 0.0
+    for k in range(rounds):
+        env_time += env_loop(env, per_round, seed + 1000 * k)
+        bare_time += bare_loop(env, per_round, rng)
+    env.close()
+    env_rate = per_round * rounds / env_time
+    bare_rate = per_round * rounds / bare_time
+    result = {
+        "region": load_region(region_name).id,
+        "steps": per_round * rounds,
+        "env_steps_per_s": round(env_rate, 1),
+        "bare_steps_per_s": round(bare_rate, 1),
+        "ratio": round(env_rate / bare_rate, 3),
+    }
+    if highway is not None:
+        result["highway_merge_v0_steps_per_s"] = round(highway, 1)
+        result["ratio_to_highway_merge_v0"] = round(env_rate / highway, 1)
+    return result
+
+
+def main(args: argparse.Namespace) -> int:
+    if args.steps <= 0:
+        raise DLEError(f"--steps must be positive, got {args.steps}")
+    names = [args.region] if args.region else [r.id for r in shipped_regions()]
+    if args.what == "train":
+        from dle_sumo.experiments.bench_train import benchmark
+
+        for name in names:
+            print(json.dumps({"region": name, **benchmark(args.agent, name, args.steps)}))
+        return 0
+    highway = highway_merge(min(args.steps, 1000), args.seed)
+    for name in names:
+        print(json.dumps(bench_env(name, args.steps, args.seed, highway)), flush=True)
+    return 0

@@ -1,0 +1,112 @@
+"""Every bad input gives one clear DLEError line naming the file and what is wrong."""
+
+import subprocess
+import sys
+
+import gymnasium as gym
+import pytest
+
+import dle_sumo
+from dle_sumo.errors import DLEError
+from dle_sumo.regions import load_region
+
+
+def edit_manifest(folder, old, new):
+    path = folder / "region.toml"
+    text = path.read_text()
+    assert old in text
+    path.write_text(text.replace(old, new))
+
+
+def make_env(folder):
+    env = gym.make(dle_sumo.ENV_ID, region=str(folder))
+    try:
+        env.reset(seed=0)
+    finally:
+        env.close()
+
+
+def assert_one_line(excinfo, *parts):
+    message = str(excinfo.value)
+    assert "\n" not in message
+    for part in parts:
+        assert part in message, message
+
+
+def test_unknown_region():
+    with pytest.raises(DLEError) as e:
+        load_region("no_such_region")
+    assert_one_line(e, "unknown region 'no_such_region'")
+
+
+def test_missing_manifest(tmp_path):
+    with pytest.raises(DLEError) as e:
+        load_region(tmp_path)
+    assert_one_line(e, "region.toml", "manifest not found")
+
+
+def test_malformed_manifest(region_copy):
+    (region_copy / "region.toml").write_text("id = 'x\nname = ")
+    with pytest.raises(DLEError) as e:
+        load_region(region_copy)
+    assert_one_line(e, "region.toml", "malformed manifest")
+
+
+def test_manifest_field_of_the_wrong_type(region_copy):
+    edit_manifest(region_copy, "horizon = 40", 'horizon = "long"')
+    with pytest.raises(DLEError) as e:
+        load_region(region_copy)
+    assert_one_line(e, "region.toml", "'horizon' must be int", "'long'")
+
+
+def test_missing_net_file(region_copy):
+    (region_copy / "net.net.xml").unlink()
+    with pytest.raises(DLEError) as e:
+        load_region(region_copy)
+    assert_one_line(e, "net file", "net.net.xml", "does not exist")
+
+
+def test_missing_route_file(region_copy):
+    (region_copy / "routes.rou.xml").unlink()
+    with pytest.raises(DLEError) as e:
+        load_region(region_copy)
+    assert_one_line(e, "routes file", "routes.rou.xml", "does not exist")
+
+
+def test_malformed_net_file(region_copy):
+    (region_copy / "net.net.xml").write_text("<net><edge id='x'")
+    with pytest.raises(DLEError) as e:
+        make_env(region_copy)
+    assert_one_line(e, "net.net.xml", "cannot read SUMO net")
+
+
+def test_malformed_route_file_passes_sumos_message_on(region_copy):
+    (region_copy / "routes.rou.xml").write_text("<routes><vType id='car' accel='fast'/></routes>")
+    with pytest.raises(DLEError) as e:
+        make_env(region_copy)
+    assert_one_line(e, "SUMO failed to start", str(region_copy), "accel")
+
+
+def test_ego_route_not_in_the_net(region_copy):
+    edit_manifest(region_copy, 'route = ["AB", "BC"]', 'route = ["AB", "ZZ"]')
+    with pytest.raises(DLEError) as e:
+        make_env(region_copy)
+    assert_one_line(e, "region.toml", "ego route edge 'ZZ'")
+
+
+def test_sumo_that_fails_to_start(region_copy):
+    edit_manifest(region_copy, "warmup = 20.0", 'warmup = 20.0\nsumo_options = ["--no-such-opt"]')
+    with pytest.raises(DLEError) as e:
+        make_env(region_copy)
+    assert_one_line(e, "SUMO failed to start", "no-such-opt")
+
+
+def test_cli_prints_one_line_and_exits_2(region_copy):
+    edit_manifest(region_copy, "horizon = 40", "horizon = 4.5")
+    done = subprocess.run(
+        [sys.executable, "-m", "dle_sumo.cli", "regions", str(region_copy)],
+        capture_output=True, text=True,
+    )  # fmt: skip
+    assert done.returncode == 2
+    lines = done.stderr.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("error: ") and "'horizon'" in lines[0]

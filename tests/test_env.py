@@ -1,0 +1,124 @@
+"""The Gymnasium env over libsumo: API, spaces, determinism, reward terms, collisions."""
+
+import gymnasium as gym
+import numpy as np
+import pytest
+from gymnasium.utils.env_checker import check_env
+
+import dle_sumo
+from dle_sumo.env import spec
+
+
+@pytest.fixture(scope="module")
+def env(road_region):
+    env = gym.make(dle_sumo.ENV_ID, region=str(road_region), render_mode="rgb_array")
+    yield env
+    env.close()
+
+
+def rollout(env, seed, actions):
+    obs, info = env.reset(seed=seed)
+    frames, rewards = [obs], []
+    for a in actions:
+        obs, r, terminated, truncated, info = env.step(a)
+        frames.append(obs)
+        rewards.append(r)
+        if terminated or truncated:
+            break
+    return frames, rewards, info
+
+
+def test_check_env(env):
+    check_env(env.unwrapped, skip_render_check=False)
+
+
+def test_made_by_name_and_registered():
+    assert dle_sumo.ENV_ID in gym.registry
+
+
+def test_same_seed_same_trajectory_to_the_bit(env):
+    actions = np.random.default_rng(0).integers(0, 5, size=40).tolist()
+    a = rollout(env, 7, actions)
+    b = rollout(env, 7, actions)
+    c = rollout(env, 8, actions)
+    assert a[1] == b[1]
+    for x, y in zip(a[0], b[0], strict=True):
+        for key in x:
+            assert np.array_equal(x[key], y[key]), key
+    assert a[1] != c[1] or not all(
+        np.array_equal(x["vehicles"], y["vehicles"]) for x, y in zip(a[0], c[0], strict=False)
+    )
+
+
+def test_observations_stay_in_space_and_info_names_reward_terms(env):
+    obs, info = env.reset(seed=1)
+    assert info["region"] == "test_road" and info["global_position"] == (0.0, 0.0)
+    cfg = env.unwrapped.config.reward
+    for _ in range(40):
+        obs, reward, terminated, truncated, info = env.step(env.action_space.sample())
+        assert env.observation_space.contains(obs)
+        terms = info["rewards"]
+        assert set(terms) == {"collision", "speed", "lane_change", "politeness"}
+        expected = (
+            cfg.collision * terms["collision"] + cfg.speed * terms["speed"]
+            + cfg.lane_change * terms["lane_change"] + cfg.politeness * terms["politeness"]
+        )  # fmt: skip
+        assert reward == pytest.approx(expected)
+        assert 0.0 <= terms["speed"] <= 1.0
+        if terminated or truncated:
+            break
+
+
+def test_actions_change_speed_and_lane(env):
+    env.reset(seed=2)
+    speeds = []
+    for _ in range(4):
+        _, _, _, _, info = env.step(spec.FASTER)
+        speeds.append(info["target_speed"])
+    assert speeds == sorted(speeds) and speeds[-1] > speeds[0]
+    start_lane = info["ego_lane"]
+    action = spec.LANE_LEFT if start_lane == 0 else spec.LANE_RIGHT
+    _, _, _, _, info = env.step(action)
+    assert info["lane_changed"] and info["rewards"]["lane_change"] == 1.0
+    assert info["ego_lane"] == 1 - start_lane
+    _, _, _, _, info = env.step(action)  # no lane beyond: a no-op, no lane-change term
+    assert not info["lane_changed"] and info["ego_lane"] == 1 - start_lane
+
+
+def test_episode_truncates_at_the_horizon(env):
+    env.reset(seed=3)
+    horizon = env.unwrapped.regions[0].horizon
+    for step in range(1, horizon + 1):
+        _, _, terminated, truncated, info = env.step(spec.SLOWER)  # slow: never reaches the end
+        assert not terminated
+        if truncated:
+            break
+    assert step == horizon and truncated
+
+
+def test_render_draws_a_frame(env):
+    env.reset(seed=4)
+    frame = env.render()
+    assert frame.ndim == 3 and frame.shape[2] == 3 and frame.dtype == np.uint8
+    assert frame.std() > 0  # not a blank image
+
+
+def test_driving_into_a_stopped_leader_collides_and_terminates(blocked_region):
+    env = gym.make(dle_sumo.ENV_ID, region=str(blocked_region))
+    for seed in range(3):
+        env.reset(seed=seed)
+        for _ in range(60):
+            _, reward, terminated, truncated, info = env.step(spec.FASTER)
+            if terminated or truncated:
+                break
+        assert terminated and info["crashed"] and not truncated
+        assert info["rewards"]["collision"] == 1.0 and reward < 0
+    env.close()
+
+
+def test_several_regions_in_one_env(road_region, blocked_region):
+    env = gym.make(dle_sumo.ENV_ID, region=[str(road_region), str(blocked_region)])
+    seen = {env.reset(seed=s)[1]["region"] for s in range(8)}
+    assert seen == {"test_road", "blocked"}
+    assert env.reset(seed=0, options={"region": "blocked"})[1]["region"] == "blocked"
+    env.close()
