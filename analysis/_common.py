@@ -1,0 +1,52 @@
+"""Shared bits of the figure scripts: reading a study's written results, saving figures."""
+
+from __future__ import annotations
+
+import json
+import sys
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+POLICY_COLOURS = {
+    "LM_1": "tab:orange",
+    "LM_2": "tab:green",
+    "LM_12": "tab:purple",
+    "GM": "tab:blue",
+    "DLE": "tab:red",
+}
+
+
+def results_dir(argv: list[str]) -> Path:
+    if len(argv) < 2:
+        sys.exit(f"usage: python {argv[0]} RESULTS_DIR")
+    path = Path(argv[1])
+    if not (path / "results.json").is_file():
+        sys.exit(f"error: {path / 'results.json'} not found (run 'dle-sumo reproduce' first)")
+    return path
+
+
+def load_results(path: Path) -> dict:
+    return json.loads((path / "results.json").read_text())
+
+
+def run_dirs(path: Path, pair: str, policy: str) -> list[Path]:
+    return sorted((path / pair / policy).glob("seed_*"))
+
+
+def save(fig: plt.Figure, path: Path, name: str) -> list[Path]:
+    """Writes NAME.png and NAME.pdf under RESULTS_DIR/figures."""
+    folder = path / "figures"
+    folder.mkdir(exist_ok=True)
+    written = []
+    for ext in ("png", "pdf"):
+        target = folder / f"{name}.{ext}"
+        fig.savefig(target, dpi=150, bbox_inches="tight")
+        written.append(target)
+    plt.close(fig)
+    for target in written:
+        print(target)
+    return written

@@ -1,0 +1,371 @@
+"""``dle-sumo reproduce``: the paper's study (Tables II-III, Figs. "Training Process" and
+"Test results in a specific region") on the shipped region pairs.
+
+Every policy of Table II (LM_1, LM_2, LM_12, GM, DLE) is trained on a pair's regions with
+several seeds, in parallel processes (libsumo holds one simulation per process), then
+tested on each region of the pair on fixed test seeds shared by all policies. DLE is
+tested with local data and, to show what the data adds, without. Each finished run
+writes ``test.json``; an interrupted study reuses finished runs and resumes the others
+from their checkpoints.
+
+Output folder: ``<pair>/<policy>/seed_<k>/`` run directories, ``results.json``,
+``results.md`` (the table), ``params.json`` (parameter count against n_s).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import shutil
+import time
+from concurrent.futures import ProcessPoolExecutor, as_completed
+from dataclasses import asdict, dataclass, replace
+from multiprocessing import get_context
+from pathlib import Path
+
+import numpy as np
+
+from dle_sumo.errors import DLEError
+from dle_sumo.experiments.metrics import apr
+
+# Table II: policy -> (agent, indices of the pair's regions it trains on)
+POLICIES = {
+    "LM_1": ("lm", (0,)),
+    "LM_2": ("lm", (1,)),
+    "LM_12": ("lm", (0, 1)),
+    "GM": ("gm", (0, 1)),
+    "DLE": ("dle", (0, 1)),
+}
+CASE_POLICIES = ("LM_12", "DLE")  # the case study compares these two
+CASE_SEED = 3_000_000  # its one fixed episode seed
+CI_LEVEL = 0.9
+
+
+@dataclass(frozen=True)
+class StudyConfig:
+    """The full study's defaults; ``QUICK`` is the few-minutes preset."""
+
+    pairs: tuple[str, ...] = ("merge", "tjunction")
+    seeds: int = 3
+    steps: int = 30_000  # env steps of training per run
+    test_episodes: int = 100  # per policy, region and seed
+    eval_every: int = 2_500  # training-curve evaluations (10 episodes per region)
+    eval_episodes: int = 10
+    jobs: int = 0  # parallel processes; 0: one per CPU core
+    out: str = "results/study"
+    quick: bool = False
+
+
+QUICK = {"seeds": 1, "steps": 3_000, "test_episodes": 10, "eval_every": 1_000, "eval_episodes": 3}
+
+
+def pair_regions(pair: str) -> list[str]:
+    from dle_sumo.regions import regions_of_pair
+
+    regions = [r.id for r in regions_of_pair(pair)]
+    if len(regions) != 2:
+        raise DLEError(f"pair '{pair}' has {len(regions)} shipped regions; the study needs two")
+    return regions
+
+
+def jobs_of(cfg: StudyConfig) -> list[dict]:
+    jobs = []
+    for pair in cfg.pairs:
+        regions = pair_regions(pair)
+        for policy, (agent, used) in POLICIES.items():
+            for seed in range(cfg.seeds):
+                jobs.append(
+                    {
+                        "pair": pair,
+                        "regions": regions,
+                        "policy": policy,
+                        "agent": agent,
+                        "train_regions": [regions[i] for i in used],
+                        "seed": seed,
+                        "dir": str(Path(cfg.out) / pair / policy / f"seed_{seed}"),
+                        "steps": cfg.steps,
+                        "test_episodes": cfg.test_episodes,
+                        "eval_every": cfg.eval_every,
+                        "eval_episodes": cfg.eval_episodes,
+                    }
+                )
+    # the slowest runs (several regions, bigger models) first: better packing on few cores
+    return sorted(jobs, key=lambda j: (-len(j["train_regions"]), j["agent"] == "lm"))
+
+
+def run_job(job: dict) -> dict:
+    """Trains (or resumes) one run, tests it, records the case-study episode."""
+    from dle_sumo.experiments.evaluate import evaluate
+    from dle_sumo.experiments.train import TrainConfig, make_env, train
+
+    run_dir = Path(job["dir"])
+    done_file = run_dir / "test.json"
+    if done_file.is_file():
+        return json.loads(done_file.read_text())
+    cfg = TrainConfig(
+        agent=job["agent"],
+        regions=tuple(job["train_regions"]),
+        steps=job["steps"],
+        out=str(run_dir),
+        seed=job["seed"],
+        eval_every=job["eval_every"],
+        eval_episodes=job["eval_episodes"],
+        checkpoint_every=job["eval_every"],
+        progress=False,
+    )
+    resume = (run_dir / "checkpoint.pt").is_file()
+    if run_dir.exists() and not resume:
+        shutil.rmtree(run_dir)  # killed before its first checkpoint: nothing to keep
+    start = time.perf_counter()
+    env = make_env(job["regions"])
+    try:
+        train(cfg, env=env, resume=resume)
+        tests = {"default": evaluate(run_dir, job["regions"], job["test_episodes"], env=env)}
+        if job["agent"] == "dle":
+            tests["nolocal"] = evaluate(
+                run_dir, job["regions"], job["test_episodes"], local=False, env=env
+            )
+        if job["policy"] in CASE_POLICIES:
+            case = case_study(run_dir, job["regions"][-1], env)
+            (run_dir / "case_study.json").write_text(json.dumps(case))
+    finally:
+        env.close()
+    result = {
+        **{k: job[k] for k in ("pair", "policy", "agent", "train_regions", "seed", "steps")},
+        "params": tests["default"]["params"],
+        "wall_s": time.perf_counter() - start,
+        "tests": {
+            name: {r: _summary(v) for r, v in t["regions"].items()} for name, t in tests.items()
+        },
+        "decision_latency_ms_median": tests["default"]["decision_latency_ms_median"],
+    }
+    tmp = done_file.with_suffix(".tmp")
+    tmp.write_text(json.dumps(result, indent=2))
+    os.replace(tmp, done_file)
+    return result
+
+
+def _summary(region_result: dict) -> dict:
+    keys = ("mean_reward", "collision_rate", "mean_speed", "lane_changes_per_episode")
+    return {k: region_result[k] for k in keys}
+
+
+def case_study(run_dir: Path, region: str, env) -> dict:
+    """One greedy episode on a fixed seed, step by step: the ego's path and decisions."""
+    from dle_sumo.experiments.evaluate import load_policy
+    from dle_sumo.experiments.runner import run_episode
+
+    agent, _ = load_policy(run_dir)
+    steps = []
+
+    def policy(obs, info):
+        return agent.act(obs, info, 0.0, None)
+
+    def record(info, action):
+        steps.append(
+            {
+                "t": info["step"],
+                "x": info["ego_position"][0],
+                "y": info["ego_position"][1],
+                "speed": info["speed"],
+                "heading": info["ego_heading"],
+                "lane": info["ego_lane"],
+                "action": action,
+                "crashed": info["crashed"],
+            }
+        )
+
+    def on_reset(obs, info):
+        record(info, None)
+
+    def on_step(obs, action, reward, next_obs, terminated, truncated, info):
+        record(info, int(action))
+
+    stats = run_episode(
+        env,
+        policy,
+        seed=CASE_SEED,
+        options={"region": region, "local_data": agent.use_local},
+        on_reset=on_reset,
+        on_step=on_step,
+    )
+    return {"region": region, "seed": CASE_SEED, "episode": stats.to_dict(), "steps": steps}
+
+
+# -- the table ---------------------------------------------------------------------------
+def summarise(cfg: StudyConfig, results: list[dict]) -> dict:
+    """APR (two normalisations) and R_c per policy and test set, with CIs over seeds."""
+    from dle_sumo.experiments.evaluate import mean_ci
+
+    rows = []
+    for pair in cfg.pairs:
+        regions = pair_regions(pair)
+        runs = [r for r in results if r["pair"] == pair]
+
+        def means(policy, test="default", runs=runs):
+            """Per seed: region -> mean test reward; and collision rates."""
+            chosen = sorted((r for r in runs if r["policy"] == policy), key=lambda r: r["seed"])
+            return [r["tests"][test] for r in chosen]
+
+        own = {r: np.mean([t[r]["mean_reward"] for t in means(POLICIES_OWN[i])])
+               for i, r in enumerate(regions)}  # fmt: skip
+        gm = {r: np.mean([t[r]["mean_reward"] for t in means("GM")]) for r in regions}
+        entries = [(p, "default") for p in POLICIES] + [("DLE", "nolocal")]
+        for policy, test in entries:
+            per_seed = means(policy, test)
+            trained = next(r["train_regions"] for r in runs if r["policy"] == policy)
+            for tested in (regions, *([r] for r in regions)):
+                aprs_own = [apr({r: t[r]["mean_reward"] for r in tested}, own) for t in per_seed]
+                aprs_gm = [apr({r: t[r]["mean_reward"] for r in tested}, gm) for t in per_seed]
+                crash = [np.mean([t[r]["collision_rate"] for r in tested]) for t in per_seed]
+                reward = [np.mean([t[r]["mean_reward"] for r in tested]) for t in per_seed]
+                rows.append(
+                    {
+                        "pair": pair,
+                        "policy": policy if test == "default" else "DLE (no local data)",
+                        "trained_on": "&".join(_short(r, regions) for r in trained),
+                        "tested_on": "&".join(_short(r, regions) for r in tested),
+                        "seeds": len(per_seed),
+                        "mean_reward": mean_ci(reward, CI_LEVEL),
+                        "apr_own": mean_ci(aprs_own, CI_LEVEL),
+                        "apr_gm": mean_ci(aprs_gm, CI_LEVEL),
+                        "collision_rate": mean_ci(crash, CI_LEVEL),
+                        "params": next(r["params"] for r in runs if r["policy"] == policy),
+                    }
+                )
+    return {"config": asdict(cfg), "ci_level": CI_LEVEL, "rows": rows}
+
+
+POLICIES_OWN = ("LM_1", "LM_2")  # the regions' own optimal policies, by region index
+
+
+def _short(region: str, regions: list[str]) -> str:
+    return str(regions.index(region) + 1)
+
+
+def _fmt(value: tuple[float, float], percent: bool = False) -> str:
+    mean, half = value
+    if percent:
+        return f"{100 * mean:.0f}%" + ("" if np.isnan(half) else f" ± {100 * half:.0f}")
+    return f"{mean:.2f}" + ("" if np.isnan(half) else f" ± {half:.2f}")
+
+
+def markdown(summary: dict) -> str:
+    cfg = summary["config"]
+    head = (
+        f"Study: {cfg['seeds']} seed(s) x {cfg['steps']} training steps per run, "
+        f"{cfg['test_episodes']} test episodes per policy, region and seed; "
+        f"± is the {int(100 * summary['ci_level'])}% confidence half-width over seeds "
+        "(none with one seed).\n"
+    )
+    if cfg["quick"]:
+        head += "QUICK PRESET: tiny budget, one seed - the numbers are noise, not findings.\n"
+    lines = [
+        head,
+        "| pair | policy | trained on | tested on | APR (own-optimal) | APR (GM) | R_c "
+        "| mean reward | params |",
+        "|---|---|---|---|---|---|---|---|---|",
+    ]
+    for row in summary["rows"]:
+        lines.append(
+            f"| {row['pair']} | {row['policy']} | {row['trained_on']} | {row['tested_on']} "
+            f"| {_fmt(row['apr_own'])} | {_fmt(row['apr_gm'])} "
+            f"| {_fmt(row['collision_rate'], percent=True)} | {_fmt(row['mean_reward'])} "
+            f"| {row['params']:,} |"
+        )
+    return "\n".join(lines) + "\n"
+
+
+def params_against_regions(max_regions: int = 8) -> dict:
+    """Parameter counts of GM and DLE for n_s = 1..max_regions (GM grows, DLE does not)."""
+    from dle_sumo.agents.config import AgentConfig
+    from dle_sumo.agents.factory import make_agent
+
+    counts = {"n_s": [], "GM": [], "DLE": [], "LM": []}
+    for n in range(1, max_regions + 1):
+        regions = [f"region_{i}" for i in range(n)]
+        counts["n_s"].append(n)
+        for name, kind in (("GM", "gm"), ("DLE", "dle"), ("LM", "lm")):
+            counts[name].append(make_agent(kind, AgentConfig(), regions).n_params())
+    return counts
+
+
+def _write(path: Path, text: str) -> None:
+    tmp = path.with_suffix(path.suffix + ".tmp")
+    tmp.write_text(text)
+    os.replace(tmp, path)
+
+
+def reproduce(cfg: StudyConfig) -> dict:
+    out = Path(cfg.out)
+    out.mkdir(parents=True, exist_ok=True)
+    _check_settings(out, cfg)
+    jobs = jobs_of(cfg)
+    workers = cfg.jobs or os.cpu_count() or 1
+    start = time.perf_counter()
+    results = []
+    from tqdm import tqdm
+
+    bar = tqdm(total=len(jobs), desc="study runs", unit="run")
+    with ProcessPoolExecutor(max_workers=workers, mp_context=get_context("spawn")) as pool:
+        futures = {pool.submit(run_job, job): job for job in jobs}
+        for future in as_completed(futures):
+            result = future.result()
+            results.append(result)
+            bar.set_postfix_str(f"{result['pair']} {result['policy']} seed {result['seed']}")
+            bar.update()
+    bar.close()
+    summary = summarise(cfg, results)
+    summary["wall_s"] = time.perf_counter() - start
+    summary["workers"] = workers
+    _write(out / "results.json", json.dumps(summary, indent=2))
+    _write(out / "results.md", markdown(summary))
+    _write(out / "params.json", json.dumps(params_against_regions(), indent=2))
+    return summary
+
+
+def _check_settings(out: Path, cfg: StudyConfig) -> None:
+    """An interrupted study resumes only with the settings it was started with."""
+    settings = out / "study.json"
+    mine = {k: v for k, v in asdict(cfg).items() if k not in ("jobs", "pairs", "out")}
+    if settings.is_file():
+        theirs = json.loads(settings.read_text())
+        if theirs != mine:
+            diff = ", ".join(f"{k}={theirs.get(k)}" for k in mine if theirs.get(k) != mine[k])
+            raise DLEError(
+                f"{out}: holds a study made with other settings ({diff}); "
+                "use another --out or delete it"
+            )
+    else:
+        _write(settings, json.dumps(mine, indent=2))
+
+
+def add_arguments(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--pair", default="all", help="merge, tjunction or all (default)")
+    p.add_argument("--seeds", type=int, help=f"training seeds (default {StudyConfig.seeds})")
+    p.add_argument("--steps", type=int, help=f"env steps per run (default {StudyConfig.steps})")
+    p.add_argument("--episodes", type=int, help="test episodes per policy, region and seed")
+    p.add_argument("--jobs", type=int, default=0, help="parallel processes (default: cores)")
+    p.add_argument("--out", type=Path, help="results folder (default results/study[_quick])")
+    p.add_argument("--quick", action="store_true", help="a few-minutes preset (noisy)")
+
+
+def main(args: argparse.Namespace) -> int:
+    cfg = StudyConfig(**(QUICK if args.quick else {}), quick=args.quick, jobs=args.jobs)
+    if args.pair != "all":
+        cfg = replace(cfg, pairs=(args.pair,))
+    for name, field_name in (("seeds", "seeds"), ("steps", "steps"), ("episodes", "test_episodes")):
+        value = getattr(args, name)
+        if value is not None:
+            if value <= 0:
+                raise DLEError(f"--{name} must be positive, got {value}")
+            cfg = replace(cfg, **{field_name: value})
+    cfg = replace(cfg, out=str(args.out or ("results/quick" if args.quick else cfg.out)))
+    for pair in cfg.pairs:
+        pair_regions(pair)  # unknown pairs fail before any work starts
+    summary = reproduce(cfg)
+    print(markdown(summary))
+    print(f"wall time {summary['wall_s']:.0f} s on {summary['workers']} processes; "
+          f"results in {cfg.out}")  # fmt: skip
+    return 0
