@@ -16,6 +16,7 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from plot_local_data import colour_range, draw, region_values  # noqa: E402
@@ -40,12 +41,15 @@ def main(argv: list[str] | None = None) -> int:
         if len(regions) != 2:
             raise DLEError(f"pair '{args.pair}' has {len(regions)} regions, expected 2")
         files = args.containers or [None, None]
-        panels = [region_values(str(r.folder), args.stat, f) for r, f in zip(regions, files)]
+        pairs = zip(regions, files, strict=True)
+        panels = [region_values(str(r.folder), args.stat, f) for r, f in pairs]
     except DLEError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
     vmin, vmax = colour_range([p[2] for p in panels], [p[3] for p in panels])
-    fig, axes = plt.subplots(2, 1, figsize=(12, 7), sharex=True, sharey=True)
+    span = np.ptp(np.concatenate([p[1].position for p in panels]), axis=0)
+    height = min(max(12 * span[1] / max(span[0], 1.0), 0.6), 5.0)  # inches per panel
+    fig, axes = plt.subplots(2, 1, figsize=(12, 2 * height + 1.5), sharex=True, sharey=True)
     for ax, (region, graph, values, valid) in zip(axes, panels, strict=True):
         sc = draw(ax, region, graph, values, valid, args.stat, vmin, vmax)
     fig.colorbar(sc, ax=list(axes), label=STATS[args.stat][0], shrink=0.8)

@@ -1,0 +1,213 @@
+"""``dle-sumo collect``: build a region's local-data container (method.md §6).
+
+Either runs the region's own traffic headlessly through libsumo (no ego, ``--runs``
+seeded runs of ``--seconds`` simulated seconds after the region's warm-up, with the SUMO
+options the env uses) or reads SUMO FCD files (``--from-fcd``). Both feed one aggregator,
+and the container is written atomically beside the region's net.
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+from pathlib import Path
+
+import libsumo
+import numpy as np
+from tqdm import tqdm
+
+from dle_sumo.errors import DLEError
+from dle_sumo.local.aggregate import Aggregator, Snapshot
+from dle_sumo.local.container import FORMAT, VERSION, Container, node_keys, save_container
+from dle_sumo.local.fcd import aggregate_fcd
+from dle_sumo.regions import Region, load_region
+from dle_sumo.road.lane_graph import LaneGraph, build_lane_graph
+from dle_sumo.sim.session import sumo_args
+
+DEFAULT_RUNS = 8
+DEFAULT_SECONDS = 900.0
+DEFAULT_SEED = 1
+
+
+def _container(region: Region, graph: LaneGraph, agg: Aggregator, source: dict) -> Container:
+    meta = {
+        "format": FORMAT,
+        "version": VERSION,
+        "region": region.id,
+        "net_file": region.net_file.name,
+        "net_sha256": region.net_checksum(),
+        "n_nodes": graph.n_nodes,
+        "sumo_version": libsumo.getVersion()[1],
+        "vehicle_seconds": round(agg.vehicle_seconds, 3),
+        "snapshots": agg.snapshots,
+        **source,
+    }
+    return Container(meta=meta, node_keys=node_keys(graph), sums=agg.sums)
+
+
+def _portable_args(region: Region) -> list[str]:
+    """The env's SUMO options without file paths and seed, so meta is machine-independent."""
+    args = [str(a) for a in sumo_args(region, 0)]
+    out = []
+    skip = False
+    for a in args:
+        if skip:
+            skip = False
+            continue
+        if a in ("-n", "-r", "--seed"):
+            skip = True
+            continue
+        out.append(a)
+    return out
+
+
+def collect_sumo(
+    region: Region,
+    graph: LaneGraph | None = None,
+    runs: int = DEFAULT_RUNS,
+    seconds: float = DEFAULT_SECONDS,
+    seed: int = DEFAULT_SEED,
+    every: int = 1,
+    warmup: float | None = None,
+    extra_sumo: tuple[str, ...] = (),
+    progress: bool = True,
+) -> tuple[Container, dict]:
+    """Runs ``runs`` seeded simulations (seeds seed, seed+1, ...) and aggregates them.
+
+    Returns the container and timing figures (vehicle-seconds per wall second).
+    """
+    if runs < 1 or seconds <= 0 or every < 1:
+        raise DLEError(f"--runs ({runs}) and --every ({every}) must be >= 1, --seconds > 0")
+    if libsumo.simulation.isLoaded():
+        raise DLEError(
+            "a libsumo simulation is already running in this process (an env?); libsumo holds "
+            "one per process, so collect in a process of its own"
+        )
+    graph = graph or build_lane_graph(region.net_file)
+    agg = Aggregator(region.net_file, graph)
+    warmup = region.warmup if warmup is None else float(warmup)
+    steps = int(round(seconds / region.step_length))
+    dt = region.step_length * every
+    seeds = [seed + r for r in range(runs)]
+    veh = libsumo.vehicle
+    wall = 0.0
+    bar = tqdm(total=runs * steps, unit="step", desc=f"collect {region.id}", disable=not progress)
+    try:
+        for s in seeds:
+            try:
+                libsumo.start(["sumo", *sumo_args(region, s), *extra_sumo])
+            except Exception as exc:  # libsumo raises TraCIException / FatalTraCIError
+                raise DLEError(f"SUMO failed to start for {region.folder}: {exc}") from None
+            try:
+                if warmup > 0:
+                    libsumo.simulationStep(warmup)
+                agg.new_run()
+                start = time.perf_counter()
+                for step in range(steps):
+                    libsumo.simulationStep()
+                    if step % every == 0:
+                        ids = veh.getIDList()
+                        agg.add(
+                            Snapshot(
+                                dt=dt,
+                                ids=list(ids),
+                                lanes=[veh.getLaneID(v) for v in ids],
+                                pos=np.array([veh.getLanePosition(v) for v in ids]),
+                                speed=np.array([veh.getSpeed(v) for v in ids]),
+                                angle=np.array([veh.getAngle(v) for v in ids]),
+                            )
+                        )
+                    if step % 100 == 99:
+                        bar.update(100)
+                wall += time.perf_counter() - start
+                bar.update(steps % 100)
+            finally:
+                libsumo.close()
+    finally:
+        bar.close()
+    source = {
+        "source": "sumo",
+        "seeds": seeds,
+        "settings": {
+            "runs": runs,
+            "seconds": seconds,
+            "seed": seed,
+            "every": every,
+            "warmup": warmup,
+            "step_length": region.step_length,
+            "sumo_args": _portable_args(region),
+            "extra_sumo": list(extra_sumo),
+        },
+    }
+    timing = {
+        "wall_s": wall,
+        "vehicle_seconds": agg.vehicle_seconds,
+        "vehicle_seconds_per_wall_s": agg.vehicle_seconds / wall if wall else 0.0,
+        "sim_seconds_per_wall_s": runs * seconds / wall if wall else 0.0,
+    }
+    return _container(region, graph, agg, source), timing
+
+
+def collect_fcd(
+    region: Region, paths: list[Path], graph: LaneGraph | None = None, begin: float = 0.0
+) -> Container:
+    """The same container from FCD files logged on this region's net."""
+    graph = graph or build_lane_graph(region.net_file)
+    agg = Aggregator(region.net_file, graph)
+    source = {"source": "fcd", "seeds": [], "settings": aggregate_fcd(agg, paths, begin)}
+    if agg.vehicle_seconds == 0:
+        raise DLEError(
+            f"{paths[0]}: no vehicle in the FCD files is on a lane of {region.net_file} "
+            f"(FCD from another net?)"
+        )
+    return _container(region, graph, agg, source)
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("region", help="region name under networks/ or a region folder")
+    parser.add_argument("--runs", type=int, default=DEFAULT_RUNS, help="seeded runs")
+    parser.add_argument(
+        "--seconds", type=float, default=DEFAULT_SECONDS, help="simulated s logged per run"
+    )
+    parser.add_argument("--seed", type=int, default=DEFAULT_SEED, help="seed of the first run")
+    parser.add_argument("--every", type=int, default=1, help="log every k-th SUMO step")
+    parser.add_argument(
+        "--from-fcd", nargs="+", type=Path, metavar="FILE", help="build from SUMO FCD files"
+    )
+    parser.add_argument(
+        "--begin", type=float, default=0.0, help="with --from-fcd: skip timesteps before this"
+    )
+    parser.add_argument(
+        "--out", type=Path, help="container file (default: the region's local_data.npz)"
+    )
+    parser.add_argument("--quiet", action="store_true", help="no progress bar")
+
+
+def main(args: argparse.Namespace) -> int:
+    region = load_region(args.region)
+    out = args.out or region.local_data_file
+    if args.from_fcd:
+        container = collect_fcd(region, args.from_fcd, begin=args.begin)
+        timing = None
+    else:
+        container, timing = collect_sumo(
+            region,
+            runs=args.runs,
+            seconds=args.seconds,
+            seed=args.seed,
+            every=args.every,
+            progress=not args.quiet,
+        )
+    save_container(container, out)
+    valid = int(container.valid.sum())
+    line = (
+        f"{out}: {container.n_nodes} lane nodes ({valid} with data), "
+        f"{container.meta['vehicle_seconds']:.0f} vehicle-s, {out.stat().st_size} bytes"
+    )
+    if timing:
+        line += (
+            f"; {timing['vehicle_seconds_per_wall_s']:.0f} vehicle-s per wall s "
+            f"({timing['sim_seconds_per_wall_s']:.0f} sim s per wall s)"
+        )
+    print(line)
+    return 0

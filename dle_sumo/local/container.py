@@ -1,0 +1,217 @@
+"""The regional data container: one ``local_data.npz`` per region, beside its net.
+
+Format (docs/local_data.md): a zip of ``.npy`` arrays that ``numpy.load`` reads,
+written with fixed member timestamps so the same settings and seeds give the same bytes.
+
+- ``meta``: 0-d unicode array, JSON: format version, region id, net file name and
+  sha256, n_nodes, settings and seeds (or FCD files and their sha256).
+- ``node_keys`` (n,): ``"<lane id>:<k>"``, the k-th node of that lane.
+- one float64 array (n,) per raw sum in ``aggregate.SUMS``; the statistics derive from them,
+  so containers can be merged and the derivation changed without re-collecting.
+- ``stats`` (n, N_STATS) float32: the statistics of ``schema.STAT_NAMES`` in their units.
+- ``valid`` (n,) float32: 1 where the node has at least ``MIN_TIME`` of observation.
+
+Loading checks the net checksum and node count and refuses a stale or foreign container.
+"""
+
+from __future__ import annotations
+
+import io
+import json
+import os
+import tempfile
+import zipfile
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from dle_sumo.errors import DLEError
+from dle_sumo.local.aggregate import GAP_CAP, SUMS
+from dle_sumo.local.schema import N_STATS, STAT_NAMES, STATS
+from dle_sumo.regions import Region
+from dle_sumo.road.lane_graph import LaneGraph
+
+FORMAT = "dle-sumo-local-data"
+VERSION = 1
+MIN_TIME = 1.0  # vehicle-seconds a node needs before its statistics count as valid
+_ZIP_TIME = (1980, 1, 1, 0, 0, 0)
+
+
+@dataclass
+class Container:
+    meta: dict
+    node_keys: np.ndarray
+    sums: dict[str, np.ndarray]
+    stats: np.ndarray = field(default=None)  # type: ignore[assignment]
+    valid: np.ndarray = field(default=None)  # type: ignore[assignment]
+
+    def __post_init__(self) -> None:
+        if self.stats is None or self.valid is None:
+            self.stats, self.valid = derive_stats(self.sums)
+
+    @property
+    def n_nodes(self) -> int:
+        return len(self.node_keys)
+
+    def stat(self, name: str) -> np.ndarray:
+        return self.stats[:, STAT_NAMES.index(name)]
+
+
+def node_keys(graph: LaneGraph) -> np.ndarray:
+    keys = [f"{lane}:{k}" for lane, n in zip(graph.lane_ids, graph.lane_count, strict=True)
+            for k in range(int(n))]  # fmt: skip
+    return np.array(keys)
+
+
+def derive_stats(sums: dict[str, np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
+    """The statistics (schema order, physical units) and validity from the raw sums."""
+    t = sums["time"]
+    n = len(t)
+    valid = t >= MIN_TIME
+    with np.errstate(divide="ignore", invalid="ignore"):
+        per_t = np.where(t > 0, 1.0 / t, 0.0)
+        per_100m = np.where(sums["distance"] > 0, 100.0 / sums["distance"], 0.0)
+        mean = sums["speed_sum"] * per_t
+        var = np.maximum(sums["speed_sq_sum"] * per_t - mean * mean, 0.0)
+        gaps = sums["gap_count"]
+        gap_mean = np.where(gaps > 0, sums["gap_sum"] / np.maximum(gaps, 1), GAP_CAP)
+        share = np.where(sums["entries"] > 0, sums["non_yield"] / np.maximum(sums["entries"], 1), 0)
+    values = {
+        "samples": t,
+        "speed_mean": mean,
+        "speed_std": np.sqrt(var),
+        "lat_speed_mean": sums["lat_sum"] * per_t,
+        "lc_out_left_rate": sums["lc_out_left"] * per_100m,
+        "lc_out_right_rate": sums["lc_out_right"] * per_100m,
+        "lc_in_rate": sums["lc_in"] * per_100m,
+        "accepted_gap_mean": gap_mean,
+        "accepted_gap_min": sums["gap_min"],
+        "non_yield_share": share,
+        "headway_mean": np.where(t > 0, sums["headway_sum"] * per_t, GAP_CAP),
+    }
+    stats = np.zeros((n, N_STATS), dtype=np.float32)
+    for j, name in enumerate(STAT_NAMES):
+        stats[:, j] = np.where(valid, values[name], 0.0)
+    return stats, valid.astype(np.float32)
+
+
+def normalised(container: Container) -> tuple[np.ndarray, np.ndarray]:
+    """(stats (n, N_STATS) float32 in [-1, 1], valid (n,) float32): the env's node channels."""
+    out = container.stats.astype(np.float64).copy()
+    out[:, 0] = np.log1p(np.maximum(out[:, 0], 0.0))
+    scales = np.array([STATS[name][1] for name in STAT_NAMES])
+    out = np.clip(out / scales, -1.0, 1.0) * container.valid[:, None]
+    return out.astype(np.float32), container.valid.astype(np.float32)
+
+
+def lane_totals(container: Container, lane_ids) -> dict[str, float]:
+    """Raw sums over every node of the given lanes (for region-level comparisons)."""
+    prefixes = tuple(f"{lane}:" for lane in lane_ids)
+    mask = np.array([str(k).startswith(prefixes) for k in container.node_keys])
+    return {name: float(values[mask].sum()) for name, values in container.sums.items()}
+
+
+def lane_rate(container: Container, lane_ids, event: str) -> float:
+    """Events of one kind on these lanes per vehicle per 100 m driven on them."""
+    totals = lane_totals(container, lane_ids)
+    return 100.0 * totals[event] / totals["distance"] if totals["distance"] > 0 else 0.0
+
+
+def non_yield_share(container: Container) -> tuple[float, int]:
+    """Region-wide share of minor-link entries made without stopping, and the entry count."""
+    entries = float(container.sums["entries"].sum())
+    share = float(container.sums["non_yield"].sum()) / entries if entries else 0.0
+    return share, int(entries)
+
+
+# -- storing ------------------------------------------------------------------------------
+def save_container(container: Container, path: str | Path) -> Path:
+    """Writes atomically: a temp file in the same folder, then os.replace."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    arrays: dict[str, np.ndarray] = {
+        "meta": np.array(json.dumps(container.meta, sort_keys=True)),
+        "node_keys": np.asarray(container.node_keys).astype(str),
+        "stats": container.stats.astype(np.float32),
+        "valid": container.valid.astype(np.float32),
+    }
+    arrays.update({name: np.asarray(v, dtype=np.float64) for name, v in container.sums.items()})
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
+    try:
+        with os.fdopen(fd, "wb") as raw, zipfile.ZipFile(raw, "w", zipfile.ZIP_DEFLATED) as zf:
+            for name in sorted(arrays):
+                buf = io.BytesIO()
+                np.lib.format.write_array(buf, arrays[name], allow_pickle=False)
+                info = zipfile.ZipInfo(f"{name}.npy", date_time=_ZIP_TIME)
+                info.compress_type = zipfile.ZIP_DEFLATED
+                info.external_attr = 0o644 << 16
+                zf.writestr(info, buf.getvalue(), compresslevel=9)
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+    return path
+
+
+def read_container(path: str | Path) -> Container:
+    """Reads a container without checking it against a net (analysis, tests)."""
+    path = Path(path)
+    rebuild = "rebuild it with 'dle-sumo collect <region>'"
+    if not path.is_file():
+        raise DLEError(f"{path}: local-data container not found; {rebuild}")
+    try:
+        with np.load(path, allow_pickle=False) as data:
+            arrays = {name: data[name] for name in data.files}
+    except Exception as exc:  # zipfile.BadZipFile, ValueError, EOFError, OSError ...
+        raise DLEError(f"{path}: malformed or truncated container ({exc}); {rebuild}") from None
+    missing = [n for n in ("meta", "node_keys", "stats", "valid", *SUMS) if n not in arrays]
+    if missing:
+        raise DLEError(f"{path}: container lacks {', '.join(missing)}; {rebuild}")
+    try:
+        meta = json.loads(str(arrays["meta"]))
+    except json.JSONDecodeError as exc:
+        raise DLEError(f"{path}: field 'meta' is not JSON ({exc}); {rebuild}") from None
+    if not isinstance(meta, dict) or meta.get("format") != FORMAT:
+        raise DLEError(f"{path}: field 'meta' is not a {FORMAT} header; {rebuild}")
+    if meta.get("version") != VERSION:
+        raise DLEError(
+            f"{path}: container format version {meta.get('version')!r}, expected {VERSION}; "
+            f"{rebuild}"
+        )
+    n = len(arrays["node_keys"])
+    bad = [k for k in SUMS if arrays[k].shape != (n,)]
+    if arrays["stats"].shape != (n, N_STATS):
+        bad.append("stats")
+    if arrays["valid"].shape != (n,):
+        bad.append("valid")
+    if bad:
+        raise DLEError(f"{path}: arrays {', '.join(bad)} do not match {n} nodes; {rebuild}")
+    return Container(
+        meta=meta,
+        node_keys=arrays["node_keys"],
+        sums={k: arrays[k] for k in SUMS},
+        stats=arrays["stats"],
+        valid=arrays["valid"],
+    )
+
+
+def load_container(path: str | Path, region: Region, graph: LaneGraph) -> Container:
+    """Reads a container and refuses one that was not built from this region's net."""
+    container = read_container(path)
+    meta = container.meta
+    rebuild = f"rebuild it with 'dle-sumo collect {region.id}'"
+    if meta.get("net_sha256") != region.net_checksum():
+        raise DLEError(
+            f"{path}: stale container, built from a different {region.net_file.name} "
+            f"(region '{meta.get('region')}', sha256 {str(meta.get('net_sha256'))[:12]}...); "
+            f"{rebuild}"
+        )
+    if container.n_nodes != graph.n_nodes or meta.get("n_nodes") != graph.n_nodes:
+        raise DLEError(
+            f"{path}: container has {container.n_nodes} lane nodes, the net has "
+            f"{graph.n_nodes}; {rebuild}"
+        )
+    if not np.array_equal(container.node_keys, node_keys(graph)):
+        raise DLEError(f"{path}: container's lane nodes differ from the net's; {rebuild}")
+    return container

@@ -1,0 +1,102 @@
+"""SUMO FCD files (``sumo --fcd-output``) as a source for the regional data container.
+
+Trajectories logged anywhere (another tool, a real fleet mapped onto the net) fill the
+container through the same aggregator as this tool's own runs: each ``<timestep>`` becomes
+one snapshot, standing for the time until the next one.
+"""
+
+from __future__ import annotations
+
+import gzip
+import hashlib
+import xml.etree.ElementTree as ET
+from collections.abc import Iterator
+from pathlib import Path
+
+import numpy as np
+
+from dle_sumo.errors import DLEError
+from dle_sumo.local.aggregate import Aggregator, Snapshot
+
+FIELDS = ("id", "lane", "pos", "speed", "angle")
+
+
+def sha256(path: Path) -> str:
+    digest = hashlib.sha256()
+    with open(path, "rb") as fh:
+        for block in iter(lambda: fh.read(1 << 20), b""):
+            digest.update(block)
+    return digest.hexdigest()
+
+
+def _open(path: Path):
+    return gzip.open(path, "rb") if path.suffix == ".gz" else open(path, "rb")
+
+
+def _timesteps(path: Path) -> Iterator[tuple[float, list[tuple]]]:
+    """(time, [(id, lane, pos, speed, angle), ...]) per timestep, streaming."""
+    try:
+        with _open(path) as fh:
+            for _event, elem in ET.iterparse(fh, events=("end",)):
+                if elem.tag != "timestep":
+                    continue
+                rows = []
+                for v in elem.iter("vehicle"):
+                    values = [v.get(name) for name in FIELDS]
+                    if None in values:
+                        missing = FIELDS[values.index(None)]
+                        raise DLEError(
+                            f"{path}: vehicle '{values[0]}' at time {elem.get('time')} lacks "
+                            f"attribute '{missing}' (write FCD with lane, pos, speed, angle)"
+                        )
+                    rows.append(values)
+                try:
+                    yield float(elem.get("time")), rows
+                except TypeError:
+                    raise DLEError(f"{path}: a <timestep> lacks its 'time'") from None
+                elem.clear()
+    except ET.ParseError as exc:
+        raise DLEError(f"{path}: malformed FCD XML ({exc})") from None
+    except (OSError, EOFError) as exc:
+        raise DLEError(f"{path}: cannot read FCD file ({exc})") from None
+
+
+def _snapshot(dt: float, rows: list[tuple], path: Path, time: float) -> Snapshot:
+    try:
+        return Snapshot(
+            dt=dt,
+            ids=[r[0] for r in rows],
+            lanes=[r[1] for r in rows],
+            pos=np.array([float(r[2]) for r in rows]),
+            speed=np.array([float(r[3]) for r in rows]),
+            angle=np.array([float(r[4]) for r in rows]),
+        )
+    except ValueError as exc:
+        raise DLEError(f"{path}: non-numeric vehicle attribute at time {time} ({exc})") from None
+
+
+def aggregate_fcd(aggregator: Aggregator, paths: list[Path], begin: float = 0.0) -> dict:
+    """Feeds FCD files (each one run) into the aggregator; returns what goes into meta."""
+    files = []
+    for path in map(Path, paths):
+        if not path.is_file():
+            raise DLEError(f"{path}: FCD file does not exist")
+        aggregator.new_run()
+        previous: tuple[float, list] | None = None
+        dt = None
+        steps = 0
+        for time, rows in _timesteps(path):
+            if previous is not None:
+                dt = time - previous[0]
+                if dt <= 0:
+                    raise DLEError(f"{path}: timestep {time} does not follow {previous[0]}")
+                if previous[0] >= begin:
+                    aggregator.add(_snapshot(dt, previous[1], path, previous[0]))
+            previous = (time, rows)
+            steps += 1
+        if previous is None:
+            raise DLEError(f"{path}: no <timestep> elements: not an FCD file")
+        if previous[0] >= begin:
+            aggregator.add(_snapshot(dt or 1.0, previous[1], path, previous[0]))
+        files.append({"file": path.name, "sha256": sha256(path), "timesteps": steps})
+    return {"fcd_files": files, "begin": begin}
