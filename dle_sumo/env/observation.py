@@ -16,7 +16,7 @@ from dle_sumo.env import spec
 from dle_sumo.road.lane_graph import LaneGraph
 
 
-@dataclass
+@dataclass(slots=True)
 class VehicleState:
     """What the LCS needs of one vehicle, read from SUMO."""
 
@@ -127,12 +127,16 @@ class ObservationBuilder:
             [(v.lane_pos, v.lateral_pos, *v.position, v.speed, v.lateral_speed, v.heading)
              for v in vehicles]
         )  # fmt: skip
-        straight_s, straight_l = self.straight_lcs(ref, values[:, 2:4])
         s_graph = g.s_between[ref, v_nodes]
-        linked = ~np.isnan(s_graph)
+        l_graph = g.l_between[ref, v_nodes]
         veh = np.zeros((spec.N_VEHICLES, spec.VEHICLE_FEATURES), dtype=np.float32)
-        veh[:n_v, 0] = np.where(linked, s_graph + values[:, 0] - g.offset[v_nodes], straight_s)
-        veh[:n_v, 1] = np.where(linked, g.l_between[ref, v_nodes] + values[:, 1], straight_l)
+        veh[:n_v, 0] = s_graph + values[:, 0] - g.offset[v_nodes]
+        veh[:n_v, 1] = l_graph + values[:, 1]
+        unlinked = np.isnan(s_graph)
+        if unlinked.any():  # off the graph's reach: straight-line offsets instead
+            straight_s, straight_l = self.straight_lcs(ref, values[unlinked, 2:4])
+            veh[:n_v, 0][unlinked] = straight_s
+            veh[:n_v, 1][unlinked] = straight_l
         veh[:n_v, 2] = values[:, 4]
         veh[:n_v, 3] = values[:, 5]
         veh[:n_v, 4] = (values[:, 6] - g.heading[v_nodes] + np.pi) % (2 * np.pi) - np.pi

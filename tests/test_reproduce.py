@@ -1,0 +1,67 @@
+"""The whole study pipeline on a tiny budget: train, evaluate, table, figures."""
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import matplotlib.image
+import pytest
+
+from dle_sumo.experiments.reproduce import POLICIES, StudyConfig, markdown, reproduce
+
+ROOT = Path(__file__).resolve().parent.parent
+
+
+@pytest.fixture(scope="module")
+def study(tmp_path_factory):
+    out = tmp_path_factory.mktemp("study")
+    cfg = StudyConfig(
+        pairs=("merge",), seeds=1, steps=300, test_episodes=2, eval_every=150,
+        eval_episodes=1, out=str(out), jobs=2,
+    )  # fmt: skip
+    return cfg, reproduce(cfg)
+
+
+def test_table_is_written_and_well_formed(study):
+    cfg, summary = study
+    out = Path(cfg.out)
+    saved = json.loads((out / "results.json").read_text())
+    assert saved["rows"] == json.loads(json.dumps(summary["rows"]))
+    policies = {row["policy"] for row in saved["rows"]}
+    assert policies == {*POLICIES, "DLE (no local data)"}
+    assert len(saved["rows"]) == 3 * (len(POLICIES) + 1)  # tested on 1&2, on 1, on 2
+    for row in saved["rows"]:
+        assert 0.0 <= row["collision_rate"][0] <= 1.0
+    gm = next(r for r in saved["rows"] if r["policy"] == "GM")
+    lm = next(r for r in saved["rows"] if r["policy"] == "LM_12")
+    dle = next(r for r in saved["rows"] if r["policy"] == "DLE")
+    assert gm["params"] == 2 * lm["params"] and dle["params"] == lm["params"]
+    text = (out / "results.md").read_text()
+    assert text == markdown(saved)
+    table = [line for line in text.splitlines() if line.startswith("| merge")]
+    assert len(table) == len(saved["rows"])
+    assert all(line.count("|") == 10 for line in table)
+
+
+def test_runs_are_reused_on_a_second_call(study):
+    cfg, _ = study
+    marks = sorted(Path(cfg.out).glob("merge/*/seed_0/test.json"))
+    assert len(marks) == len(POLICIES)
+    before = {p: p.stat().st_mtime_ns for p in marks}
+    reproduce(cfg)
+    assert {p: p.stat().st_mtime_ns for p in marks} == before
+
+
+def test_figures_are_drawn_from_the_written_results(study):
+    cfg, _ = study
+    done = subprocess.run(
+        [sys.executable, str(ROOT / "analysis" / "make_figures.py"), cfg.out],
+        capture_output=True, text=True,
+    )  # fmt: skip
+    assert done.returncode == 0, done.stderr
+    figures = Path(cfg.out) / "figures"
+    for name in ("training_curves", "results_table", "params_vs_regions", "case_study_merge"):
+        png = matplotlib.image.imread(figures / f"{name}.png")
+        assert png.shape[0] > 100 and png.shape[1] > 100 and png.std() > 0
+        assert (figures / f"{name}.pdf").read_bytes().startswith(b"%PDF")
