@@ -154,10 +154,14 @@ def shipped_regions() -> list[Region]:
     return [load_region(folder) for folder in shipped_region_folders()]
 
 
+def shipped_pairs() -> list[str]:
+    """The pairs (``pair`` field) of the shipped regions, sorted."""
+    return sorted({r.pair for r in shipped_regions()})
+
+
 def regions_of_pair(pair: str) -> list[Region]:
     """The shipped regions of one pair (merge, tjunction), ordered by id."""
     found = [r for r in shipped_regions() if r.pair == pair]
     if not found:
-        pairs = sorted({r.pair for r in shipped_regions()})
-        raise DLEError(f"unknown pair '{pair}' (known: {', '.join(pairs)})")
+        raise DLEError(f"unknown pair '{pair}' (known: {', '.join(shipped_pairs())})")
     return sorted(found, key=lambda r: r.id)

@@ -19,7 +19,7 @@ from dle_sumo.env import spec
 from dle_sumo.env.observation import ObservationBuilder, VehicleState
 from dle_sumo.env.reward import RewardConfig, held_up_loss, speed_term, weighted
 from dle_sumo.errors import DLEError
-from dle_sumo.regions import Region, load_region
+from dle_sumo.regions import Region, load_region, shipped_region_folders
 from dle_sumo.road.lane_graph import LaneGraph, build_lane_graph
 from dle_sumo.sim.session import EGO, SimConfig, SumoSession, heading_from_sumo_angle
 
@@ -49,12 +49,17 @@ class DLESumoEnv(gym.Env):
 
     def __init__(
         self,
-        region: str | Path | list[str | Path] = "merge_1",
+        region: str | Path | list[str | Path] | None = None,
         local_data: bool = False,
         render_mode: str | None = None,
         config: EnvConfig | None = None,
     ):
         self.config = config or EnvConfig()
+        if region is None:  # the first shipped region, so that a bare make() works
+            shipped = shipped_region_folders()
+            if not shipped:
+                raise DLEError("no region given and no shipped regions found")
+            region = shipped[0]
         names = region if isinstance(region, list | tuple) else [region]
         if not names:
             raise DLEError("no region given")

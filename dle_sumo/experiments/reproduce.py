@@ -46,7 +46,7 @@ CI_LEVEL = 0.9
 class StudyConfig:
     """The full study's defaults; ``QUICK`` is the few-minutes preset."""
 
-    pairs: tuple[str, ...] = ("merge", "tjunction")
+    pairs: tuple[str, ...] = ()  # empty: every pair of the shipped regions
     seeds: int = 3
     steps: int = 30_000  # env steps of training per run
     test_episodes: int = 100  # per policy, region and seed
@@ -298,6 +298,10 @@ def _write(path: Path, text: str) -> None:
 
 
 def reproduce(cfg: StudyConfig) -> dict:
+    if not cfg.pairs:
+        from dle_sumo.regions import shipped_pairs
+
+        cfg = replace(cfg, pairs=tuple(shipped_pairs()))
     out = Path(cfg.out)
     out.mkdir(parents=True, exist_ok=True)
     _check_settings(out, cfg)
@@ -342,7 +346,7 @@ def _check_settings(out: Path, cfg: StudyConfig) -> None:
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
-    p.add_argument("--pair", default="all", help="merge, tjunction or all (default)")
+    p.add_argument("--pair", default="all", help="a pair of shipped regions, or all (default)")
     p.add_argument("--seeds", type=int, help=f"training seeds (default {StudyConfig.seeds})")
     p.add_argument("--steps", type=int, help=f"env steps per run (default {StudyConfig.steps})")
     p.add_argument("--episodes", type=int, help="test episodes per policy, region and seed")
@@ -353,8 +357,9 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
 
 def main(args: argparse.Namespace) -> int:
     cfg = StudyConfig(**(QUICK if args.quick else {}), quick=args.quick, jobs=args.jobs)
-    if args.pair != "all":
-        cfg = replace(cfg, pairs=(args.pair,))
+    from dle_sumo.regions import shipped_pairs
+
+    cfg = replace(cfg, pairs=tuple(shipped_pairs()) if args.pair == "all" else (args.pair,))
     for name, field_name in (("seeds", "seeds"), ("steps", "steps"), ("episodes", "test_episodes")):
         value = getattr(args, name)
         if value is not None:
