@@ -155,18 +155,22 @@ class Aggregator:
         node = g.lane_first[lane] + np.clip(k, 0, g.lane_count[lane] - 1)
         heading = np.pi / 2 - np.radians(angle)
         lat = speed * np.sin(heading - g.heading[node])
-        headway = self._headways(lane, pos, speed)
-        np.add.at(s["time"], node, dt)
-        np.add.at(s["distance"], node, speed * dt)
-        np.add.at(s["speed_sum"], node, speed * dt)
-        np.add.at(s["speed_sq_sum"], node, speed * speed * dt)
-        np.add.at(s["lat_sum"], node, lat * dt)
-        np.add.at(s["headway_sum"], node, headway * dt)
+        order = self._index_lanes(lane, pos)
+        headway = self._headways(order, lane, pos, speed)
+        n = g.n_nodes
+        for name, weight in (
+            ("time", None),
+            ("distance", speed),
+            ("speed_sum", speed),
+            ("speed_sq_sum", speed * speed),
+            ("lat_sum", lat),
+            ("headway_sum", headway),
+        ):
+            s[name] += np.bincount(node, weight, minlength=n) * dt
         self.vehicle_seconds += dt * len(lane)
 
         old = self._state
         new: dict[str, tuple[int, int, bool]] = {}
-        order = None
         approach, length = net.approach, net.length
         for i, vid in enumerate(ids):
             li, ni = int(lane[i]), int(node[i])
@@ -175,8 +179,6 @@ class Aggregator:
             if prev is not None:
                 pli, pni, stopped = prev
                 if pli != li:
-                    if order is None:
-                        order = self._index_lanes(lane, pos)
                     self._transition(pli, pni, stopped, li, ni, pos[i], i, order, lane, pos, speed)
                     stopped = False
             if approach[li] and speed[i] < STOP_SPEED and length[li] - pos[i] <= STOP_ZONE:
@@ -211,24 +213,26 @@ class Aggregator:
     # -- neighbours within one snapshot --------------------------------------------------
     @staticmethod
     def _index_lanes(lane, pos) -> dict[int, np.ndarray]:
-        """Vehicle indices per lane, ordered by position."""
+        """Vehicle indices per lane, ordered by position (rear first)."""
         order = np.lexsort((pos, lane))
         sorted_lanes = lane[order]
-        cuts = np.flatnonzero(np.diff(sorted_lanes)) + 1
-        return {int(lane[c[0]]): c for c in np.split(order, cuts)}
+        cuts = [0, *(np.flatnonzero(sorted_lanes[1:] != sorted_lanes[:-1]) + 1), len(order)]
+        return {int(sorted_lanes[a]): order[a:b] for a, b in zip(cuts, cuts[1:], strict=False)}
 
-    def _headways(self, lane, pos, speed) -> np.ndarray:
+    def _headways(self, order, lane, pos, speed) -> np.ndarray:
         """Time headway to the leader (same lane, else up to two lanes on), capped."""
         headway = np.full(len(lane), GAP_CAP)
-        order = self._index_lanes(lane, pos)
+        ranked = np.lexsort((pos, lane))
+        follower, leader = ranked[:-1], ranked[1:]
+        same = lane[follower] == lane[leader]
+        follower, leader = follower[same], leader[same]
+        headway[follower] = (pos[leader] - pos[follower]) / np.maximum(speed[follower], MIN_SPEED)
+        length = self.net.length
         for li, members in order.items():
-            if len(members) > 1:
-                ahead = np.diff(pos[members])
-                headway[members[:-1]] = ahead / np.maximum(speed[members[:-1]], MIN_SPEED)
             front = members[-1]
-            reach = GAP_CAP * max(speed[front], MIN_SPEED)
-            dist = self._nearest(li, self.net.length[li] - pos[front], reach, order, pos, True)
-            headway[front] = dist / max(speed[front], MIN_SPEED)
+            v = max(speed[front], MIN_SPEED)
+            dist = self._nearest(li, length[li] - pos[front], GAP_CAP * v, order, pos, True)
+            headway[front] = dist / v
         return np.minimum(headway, GAP_CAP)
 
     def _nearest(self, li, dist, reach, order, pos, downstream, hops=2) -> float:
