@@ -14,7 +14,7 @@ from dle_sumo.local import container as cont
 from dle_sumo.local.collect import collect_fcd, collect_sumo
 from dle_sumo.local.features import load_node_features
 from dle_sumo.local.schema import N_STATS
-from dle_sumo.regions import load_region
+from dle_sumo.regions import load_region, shipped_region_folders
 from dle_sumo.road.lane_graph import build_lane_graph
 
 
@@ -105,10 +105,13 @@ def test_stale_container_is_refused(collected, region, tmp_path):
 
 
 def test_foreign_container_is_refused(collected, tmp_path):
-    merge = load_region("merge_1")
+    shipped = shipped_region_folders()
+    if not shipped:
+        pytest.skip("no shipped region to load a foreign container into")
+    other = load_region(shipped[0])
     path = cont.save_container(collected[0], tmp_path / "local_data.npz")
-    with pytest.raises(DLEError, match="stale container"):
-        cont.load_container(path, merge, build_lane_graph(merge.net_file))
+    with pytest.raises(DLEError, match=f"stale container.*dle-sumo collect {other.id}"):
+        cont.load_container(path, other, build_lane_graph(other.net_file))
 
 
 def test_node_count_mismatch_is_refused(collected, region, graph, tmp_path):
