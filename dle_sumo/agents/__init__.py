@@ -1,0 +1,1 @@
+"""Agents: replay, DQN (LM), DLE (DQN + MINE), GM (mixture of experts), their factory."""

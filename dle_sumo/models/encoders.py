@@ -33,7 +33,7 @@ class NetSize:
     per-vehicle decision state (the flat state is N_VEHICLES * state); ``head``: the
     Q-network's two hidden layers."""
 
-    hidden: int = 64
+    hidden: int = 32
     state: int = 32
     head: int = 128
     sage_layers: int = 2
@@ -72,9 +72,13 @@ class DecisionEncoder(nn.Module):
         when no row uses it (the basic policy, LM and GM)."""
         vmask = obs["vehicle_mask"].unsqueeze(-1)
         x_c = self.vehicle_term(obs) * vmask
-        if bool(local.any()):
-            road = self.road_term(obs) * vmask * local.view(-1, 1, 1)
-            x_l = x_c + road
-        else:
+        rows = torch.nonzero(local > 0.5).squeeze(1)
+        if rows.numel() == 0:
             x_l = x_c
+        elif rows.numel() == local.shape[0]:
+            x_l = x_c + self.road_term(obs) * vmask
+        else:  # the road branch runs only on the rows that use it
+            sub = {k: v.index_select(0, rows) for k, v in obs.items()}
+            road = torch.zeros_like(x_c).index_add(0, rows, self.road_term(sub) * vmask[rows])
+            x_l = x_c + road
         return x_c.flatten(1), x_l.flatten(1)

@@ -1,9 +1,11 @@
 """GraphSAGE with mean aggregation over a batch of fixed-size, masked lane-node graphs.
 
-The batch is flattened into one graph of B * N nodes so a layer is a handful of tensor ops
-(``index_add_``), never a Python loop over nodes. Links are used in both directions: a
-lane node hears its predecessors and its successors (the env stores predecessor ->
-successor links), so information flows up and down the lane.
+Each graph's links become a row-normalised (N x N) adjacency built with one scatter
+(``index_put_``), so a layer's MEAN over neighbours is one batched matrix product: no
+Python loop over nodes, and on CPU several times faster (forward and backward) than
+gathering and scattering per link. Links are used in both directions: a lane node hears
+its predecessors and its successors (the env stores predecessor -> successor links), so
+information flows up and down the lane.
 """
 
 from __future__ import annotations
@@ -12,26 +14,21 @@ import torch
 from torch import nn
 
 
-def flat_links(edges: torch.Tensor, edge_mask: torch.Tensor, node_mask: torch.Tensor):
-    """Source, target and weight of every usable link in the flattened batch graph.
+def mean_adjacency(edges: torch.Tensor, edge_mask: torch.Tensor, node_mask: torch.Tensor):
+    """(B, N, N) matrix A with A[b, i, j] = 1 / deg(i) for each usable link i - j.
 
-    A link counts only if it is present and both its ends are present nodes, so masked
-    nodes neither send nor receive anything.
+    A link counts only if present and both ends are present nodes, so masked nodes
+    neither send nor receive anything; duplicate links count once.
     """
     batch, n_nodes = node_mask.shape
-    offset = (torch.arange(batch, device=edges.device) * n_nodes).view(batch, 1)
-    src = (edges[..., 0] + offset).reshape(-1)
-    dst = (edges[..., 1] + offset).reshape(-1)
-    flat_mask = node_mask.reshape(-1)
-    weight = edge_mask.reshape(-1) * flat_mask[src] * flat_mask[dst]
-    return torch.cat([src, dst]), torch.cat([dst, src]), torch.cat([weight, weight])
-
-
-def mean_neighbours(h: torch.Tensor, src: torch.Tensor, dst: torch.Tensor, weight: torch.Tensor):
-    """MEAN over each node's neighbours of ``h`` (flattened nodes x features); 0 if none."""
-    total = torch.zeros_like(h).index_add_(0, dst, h[src] * weight.unsqueeze(-1))
-    count = torch.zeros(h.shape[0], device=h.device, dtype=h.dtype).index_add_(0, dst, weight)
-    return total / count.clamp(min=1.0).unsqueeze(-1)
+    src, dst = edges[..., 0], edges[..., 1]
+    rows = torch.arange(batch, device=edges.device).view(batch, 1).expand_as(src)
+    weight = edge_mask * node_mask.gather(1, src) * node_mask.gather(1, dst)
+    adj = torch.zeros(batch, n_nodes, n_nodes, device=edges.device, dtype=node_mask.dtype)
+    adj.index_put_((rows, dst, src), weight, accumulate=True)
+    adj = (adj + adj.transpose(1, 2)).clamp(max=1.0)
+    adj.diagonal(dim1=1, dim2=2).zero_()  # a self-link is not a neighbour
+    return adj / adj.sum(dim=2, keepdim=True).clamp(min=1.0)
 
 
 class SAGELayer(nn.Module):
@@ -41,10 +38,10 @@ class SAGELayer(nn.Module):
         super().__init__()
         self.linear = nn.Linear(2 * dim_in, dim_out)
 
-    def forward(self, h, src, dst, weight, node_mask_flat):
-        h_n = torch.relu(mean_neighbours(h, src, dst, weight))
+    def forward(self, h, adj, node_mask):
+        h_n = torch.relu(torch.bmm(adj, h))
         out = torch.relu(self.linear(torch.cat([h, h_n], dim=-1)))
-        return out * node_mask_flat.unsqueeze(-1)
+        return out * node_mask.unsqueeze(-1)
 
 
 class GraphSAGE(nn.Module):
@@ -55,10 +52,8 @@ class GraphSAGE(nn.Module):
         self.layers = nn.ModuleList(SAGELayer(dim, dim) for _ in range(layers))
 
     def forward(self, h, edges, edge_mask, node_mask):
-        batch, n_nodes, dim = h.shape
-        src, dst, weight = flat_links(edges, edge_mask, node_mask)
-        mask_flat = node_mask.reshape(-1)
-        h = h.reshape(batch * n_nodes, dim) * mask_flat.unsqueeze(-1)
+        adj = mean_adjacency(edges, edge_mask, node_mask)
+        h = h * node_mask.unsqueeze(-1)
         for layer in self.layers:
-            h = layer(h, src, dst, weight, mask_flat)
-        return h.view(batch, n_nodes, -1)
+            h = layer(h, adj, node_mask)
+        return h

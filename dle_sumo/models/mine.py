@@ -16,14 +16,22 @@ from dle_sumo.models.encoders import mlp
 
 
 class StatisticsNetwork(nn.Module):
-    """T_w(a, b): a scalar score of a pair, an MLP over their concatenation."""
+    """T_w(a, b): a scalar score of a pair, an MLP over their concatenation, softly
+    bounded to (-bound, bound).
 
-    def __init__(self, dim_a: int, dim_b: int, hidden: int = 64):
+    The bound matters: an encoding is a deterministic function of the state, so
+    I(S; X_c) is not finite and, unbounded, T learns ever larger scores until exp(T)
+    overflows (seen within 1-2 k updates). Bounded, the DV bound saturates instead.
+    """
+
+    def __init__(self, dim_a: int, dim_b: int, hidden: int = 64, bound: float = 10.0):
         super().__init__()
         self.net = mlp([dim_a + dim_b, hidden, hidden, 1], last_relu=False)
+        self.bound = bound
 
     def forward(self, a: torch.Tensor, b: torch.Tensor) -> torch.Tensor:
-        return self.net(torch.cat([a, b], dim=-1)).squeeze(-1)
+        raw = self.net(torch.cat([a, b], dim=-1)).squeeze(-1)
+        return self.bound * torch.tanh(raw / self.bound)
 
 
 class MINE(nn.Module):

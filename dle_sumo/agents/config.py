@@ -1,0 +1,61 @@
+"""Every learner hyperparameter in one typed config; the defaults are the documented ones.
+
+The defaults were chosen for this project's budget (a run of ~20-30 k env steps in a few
+minutes on one CPU core), not copied from the paper, which gives none but the discount.
+"""
+
+from __future__ import annotations
+
+from dataclasses import asdict, dataclass, field, fields
+
+from dle_sumo.errors import DLEError
+from dle_sumo.models.encoders import NetSize
+
+
+@dataclass(frozen=True)
+class AgentConfig:
+    # DQN
+    gamma: float = 0.95  # the paper's discount
+    lr: float = 5e-4  # Adam
+    batch_size: int = 64
+    buffer_size: int = 20_000  # transitions (~3 KB each); GM splits it over its experts
+    learning_starts: int = 1_000  # env steps of random-ish play before the first update
+    train_every: int = 2  # env steps per learner update
+    target_every: int = 250  # learner updates between hard target-network copies
+    max_grad_norm: float = 10.0
+    eps_start: float = 1.0
+    eps_end: float = 0.05
+    eps_fraction: float = 0.4  # share of the run over which epsilon decays linearly
+    # DLE
+    local_prob: float = 0.5  # share of DLE's episodes that get local data
+    alpha: float = 1.0  # weight of I(Y; X_l) against I(S; X_c)
+    beta_start: float = 0.1  # weight of L_enb on the encoder; decays linearly ...
+    beta_fraction: float = 0.5  # ... to 0 over this share of the run
+    window: int = 4  # h: y = [s_{t-h}, a_{t-h}, ..., s_t]
+    mine_hidden: int = 64
+    mine_ema: float = 0.01
+    # network
+    size: NetSize = field(default_factory=NetSize)
+
+    def epsilon(self, step: int, total: int) -> float:
+        span = max(1, int(self.eps_fraction * total))
+        frac = min(1.0, step / span)
+        return self.eps_start + frac * (self.eps_end - self.eps_start)
+
+    def beta(self, step: int, total: int) -> float:
+        span = max(1, int(self.beta_fraction * total))
+        return self.beta_start * max(0.0, 1.0 - step / span)
+
+    def to_dict(self) -> dict:
+        return asdict(self)
+
+    @classmethod
+    def from_dict(cls, data: dict) -> AgentConfig:
+        known = {f.name for f in fields(cls)}
+        unknown = set(data) - known
+        if unknown:
+            raise DLEError(f"agent config: unknown field(s) {', '.join(sorted(unknown))}")
+        data = dict(data)
+        if "size" in data and isinstance(data["size"], dict):
+            data["size"] = NetSize(**data["size"])
+        return cls(**data)

@@ -1,0 +1,153 @@
+"""Double DQN over the decision-state Q-network: replay, target network, Huber loss.
+
+``DQNLearner`` owns one network's training (its buffer, target copy and optimiser);
+``DQNAgent`` is LM: one learner, acting epsilon-greedily, never using local data.
+"""
+
+from __future__ import annotations
+
+import copy
+
+import numpy as np
+import torch
+import torch.nn.functional as F
+
+from dle_sumo.agents.config import AgentConfig
+from dle_sumo.agents.obs import to_torch
+from dle_sumo.agents.replay import ReplayBuffer
+from dle_sumo.env import spec
+from dle_sumo.models.qnet import QNetwork, count_parameters
+
+
+class DQNLearner:
+    def __init__(self, net: QNetwork, cfg: AgentConfig, capacity: int, device: torch.device):
+        self.net, self.cfg, self.device = net, cfg, device
+        self.target = copy.deepcopy(net).requires_grad_(False)
+        self.buffer = ReplayBuffer(capacity)
+        self.updates = 0
+        self.optimizer = torch.optim.Adam(self.trainable(), lr=cfg.lr)
+
+    def trainable(self):
+        return list(self.net.parameters())
+
+    def sample_where(self) -> np.ndarray | None:
+        """Narrows the slots a batch may come from (None: any stored transition)."""
+        return None
+
+    def sample(self, rng: np.random.Generator):
+        idx = self.buffer.sample_indices(self.cfg.batch_size, rng, where=self.sample_where())
+        raw = self.buffer.batch(idx)
+        batch = {
+            "obs": to_torch(raw["obs"], self.device),
+            "next_obs": to_torch(raw["next_obs"], self.device),
+        }
+        for key in ("action", "reward", "terminated"):
+            batch[key] = torch.as_tensor(raw[key], device=self.device)
+        return idx, batch
+
+    def td_loss(self, batch, x: torch.Tensor) -> torch.Tensor:
+        """Huber loss against r + gamma * Q_target(s', argmax_a Q(s', a)) (double DQN);
+        ``x`` is the encoded decision state of ``batch["obs"]``."""
+        q = self.net.head(x).gather(1, batch["action"].view(-1, 1)).squeeze(1)
+        with torch.no_grad():
+            best = self.net(batch["next_obs"]).argmax(dim=1, keepdim=True)
+            q_next = self.target(batch["next_obs"]).gather(1, best).squeeze(1)
+            target = batch["reward"] + self.cfg.gamma * (1 - batch["terminated"]) * q_next
+        return F.smooth_l1_loss(q, target)
+
+    def extra_loss(self, idx, batch, encoded, beta: float) -> tuple[torch.Tensor | None, dict]:
+        """A loss added to the TD loss (DLE's L_enb); ``encoded`` = (x, x_c, x_l)."""
+        return None, {}
+
+    def update(self, rng: np.random.Generator, beta: float = 0.0) -> dict[str, float]:
+        idx, batch = self.sample(rng)
+        encoded = self.net.encode(batch["obs"])
+        td = self.td_loss(batch, encoded[0])
+        extra, logs = self.extra_loss(idx, batch, encoded, beta)
+        loss = td if extra is None else td + extra
+        self.optimizer.zero_grad(set_to_none=True)
+        loss.backward()
+        torch.nn.utils.clip_grad_norm_(self.trainable(), self.cfg.max_grad_norm)
+        self.optimizer.step()
+        self.updates += 1
+        if self.updates % self.cfg.target_every == 0:
+            self.target.load_state_dict(self.net.state_dict())
+        return {"td_loss": float(td.detach()), **logs}
+
+    def state_dict(self) -> dict:
+        return {
+            "net": self.net.state_dict(),
+            "target": self.target.state_dict(),
+            "optimizer": self.optimizer.state_dict(),
+            "buffer": self.buffer.state_dict(),
+            "updates": self.updates,
+        }
+
+    def load_state_dict(self, state: dict) -> None:
+        self.net.load_state_dict(state["net"])
+        self.target.load_state_dict(state["target"])
+        self.optimizer.load_state_dict(state["optimizer"])
+        self.buffer.load_state_dict(state["buffer"])
+        self.updates = state["updates"]
+
+
+def greedy(net: QNetwork, obs: dict, device: torch.device) -> int:
+    with torch.no_grad():
+        return int(net(to_torch(obs, device, single=True)).argmax(dim=1)[0])
+
+
+def epsilon_greedy(net, obs, epsilon: float, rng: np.random.Generator | None, device) -> int:
+    """Greedy when ``rng`` is None (evaluation)."""
+    if rng is None:
+        return greedy(net, obs, device)
+    # the random draw comes first and always happens, so the rng stream does not depend
+    # on the network's outputs
+    explore = rng.random() < epsilon
+    random_action = int(rng.integers(len(spec.ACTIONS)))
+    return random_action if explore else greedy(net, obs, device)
+
+
+class DQNAgent:
+    """LM: one Q-network trained by DQN, without local data."""
+
+    kind = "lm"
+    use_local = False
+
+    def __init__(self, cfg: AgentConfig, regions: list[str], device: torch.device):
+        self.cfg, self.regions, self.device = cfg, list(regions), device
+        self.learner = self.make_learner(QNetwork(cfg.size, self.use_local).to(device))
+
+    def make_learner(self, net: QNetwork) -> DQNLearner:
+        return DQNLearner(net, self.cfg, self.cfg.buffer_size, self.device)
+
+    @property
+    def policy(self) -> torch.nn.Module:
+        """The module whose weights are the policy (saved, counted, compared)."""
+        return self.learner.net
+
+    def n_params(self) -> int:
+        return count_parameters(self.policy)
+
+    def begin_episode(self, obs: dict, info: dict, region: str) -> None:
+        self.learner.buffer.start_episode(obs)
+
+    def act(self, obs: dict, info: dict, epsilon: float, rng: np.random.Generator | None) -> int:
+        return epsilon_greedy(self.learner.net, obs, epsilon, rng, self.device)
+
+    def store(self, action: int, reward: float, terminated: bool, next_obs: dict) -> None:
+        self.learner.buffer.add(action, reward, terminated, next_obs)
+
+    def update(self, rng: np.random.Generator, beta: float) -> dict[str, float]:
+        return self.learner.update(rng, beta)
+
+    def state_dict(self) -> dict:
+        return {"learner": self.learner.state_dict()}
+
+    def load_state_dict(self, state: dict) -> None:
+        self.learner.load_state_dict(state["learner"])
+
+    def policy_state_dict(self) -> dict:
+        return {"policy": self.policy.state_dict()}
+
+    def load_policy_state_dict(self, state: dict) -> None:
+        self.policy.load_state_dict(state["policy"])

@@ -1,0 +1,74 @@
+"""GM: a mixture of experts, one LM-sized Q-network per training region.
+
+Acting routes by the vehicle's global position (``info["global_position"]``) to the
+nearest region's expert. Each expert has its own buffer (the total buffer size split
+evenly), target network and optimiser, and is updated only on its region's transitions,
+in the episodes spent there: the sparse updates the paper blames for GM's slow learning.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import torch
+
+from dle_sumo.agents.config import AgentConfig
+from dle_sumo.agents.dqn import DQNLearner, epsilon_greedy
+from dle_sumo.models.moe import MixtureOfExperts
+from dle_sumo.models.qnet import count_parameters
+
+
+class GMAgent:
+    kind = "gm"
+    use_local = False
+
+    def __init__(self, cfg: AgentConfig, regions: list[str], device: torch.device):
+        self.cfg, self.regions, self.device = cfg, list(regions), device
+        self.moe = MixtureOfExperts(cfg.size, self.regions).to(device)
+        capacity = max(cfg.batch_size, cfg.buffer_size // len(self.regions))
+        self.learners = [DQNLearner(e, cfg, capacity, device) for e in self.moe.experts]
+        self.current = 0  # expert of the current training episode
+
+    @property
+    def policy(self) -> torch.nn.Module:
+        return self.moe
+
+    def n_params(self) -> int:
+        return count_parameters(self.moe)
+
+    def begin_episode(self, obs: dict, info: dict, region: str) -> None:
+        self.moe.set_position(region, info["global_position"])
+        self.current = self.regions.index(region)
+        self.learners[self.current].buffer.start_episode(obs)
+
+    def act(self, obs: dict, info: dict, epsilon: float, rng: np.random.Generator | None) -> int:
+        expert = self.moe.experts[self.moe.route(info["global_position"])]
+        return epsilon_greedy(expert, obs, epsilon, rng, self.device)
+
+    def store(self, action: int, reward: float, terminated: bool, next_obs: dict) -> None:
+        self.learners[self.current].buffer.add(action, reward, terminated, next_obs)
+
+    def update(self, rng: np.random.Generator, beta: float) -> dict[str, float]:
+        learner = self.learners[self.current]
+        if len(learner.buffer) < self.cfg.batch_size:
+            return {}
+        return learner.update(rng, beta)
+
+    def state_dict(self) -> dict:
+        return {
+            "learners": [learner.state_dict() for learner in self.learners],
+            "positions": dict(self.moe.positions),
+            "current": self.current,
+        }
+
+    def load_state_dict(self, state: dict) -> None:
+        for learner, s in zip(self.learners, state["learners"], strict=True):
+            learner.load_state_dict(s)
+        self.moe.positions = dict(state["positions"])
+        self.current = state["current"]
+
+    def policy_state_dict(self) -> dict:
+        return {"policy": self.moe.state_dict(), "positions": dict(self.moe.positions)}
+
+    def load_policy_state_dict(self, state: dict) -> None:
+        self.moe.load_state_dict(state["policy"])
+        self.moe.positions = dict(state["positions"])

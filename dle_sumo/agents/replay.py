@@ -1,0 +1,139 @@
+"""The replay buffer: a preallocated numpy ring that stores each observation once.
+
+Slot k holds obs_k and, once the step is taken, a_k, r_k and the termination flag; the
+next observation is slot k + 1. An episode's final observation sits in a slot that is
+never sampled itself, so a transition costs one observation (~3 KB: lane-node features in
+float16, indices in int16, masks in uint8) instead of two. Slot k also knows its step
+within the episode, which gives DLE the trajectory window y ending at s_k without a
+second copy of the states.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from dle_sumo.env import spec
+
+# storage dtype per observation key; restored to float32 / int64 when sampled
+STORAGE = {
+    "vehicles": np.float32,
+    "vehicle_mask": np.uint8,
+    "nodes": np.float16,
+    "node_mask": np.uint8,
+    "edges": np.int16,
+    "edge_mask": np.uint8,
+    "vehicle_nodes": np.int16,
+    "vehicle_node_mask": np.uint8,
+    "local_mask": np.uint8,
+}
+
+
+class ReplayBuffer:
+    def __init__(self, capacity: int):
+        space = spec.observation_space()
+        self.capacity = capacity
+        self.obs = {
+            key: np.zeros((capacity, *box.shape), dtype=STORAGE[key])
+            for key, box in space.spaces.items()
+        }
+        self.action = np.zeros(capacity, dtype=np.int64)
+        self.reward = np.zeros(capacity, dtype=np.float32)
+        self.terminated = np.zeros(capacity, dtype=np.uint8)
+        self.has_step = np.zeros(capacity, dtype=bool)  # slot holds a full transition
+        self.ep_step = np.zeros(capacity, dtype=np.int64)
+        self.head = 0  # the slot of the current (pending) observation
+        self.written = 0  # observations ever written
+        self.started = False
+
+    def _write_obs(self, obs: dict, ep_step: int) -> None:
+        if self.started:
+            self.head = (self.head + 1) % self.capacity
+        self.started = True
+        for key, array in self.obs.items():
+            array[self.head] = obs[key]
+        self.has_step[self.head] = False
+        self.ep_step[self.head] = ep_step
+        self.written += 1
+
+    def start_episode(self, obs: dict) -> None:
+        self._write_obs(obs, 0)
+
+    def add(self, action: int, reward: float, terminated: bool, next_obs: dict) -> None:
+        """Completes the pending slot with the step taken from it, then stores next_obs."""
+        k = self.head
+        self.action[k], self.reward[k], self.terminated[k] = action, reward, terminated
+        self.has_step[k] = True
+        self._write_obs(next_obs, int(self.ep_step[k]) + 1)
+
+    def __len__(self) -> int:
+        return int(self.has_step.sum())
+
+    def sample_indices(self, n: int, rng: np.random.Generator, where=None) -> np.ndarray:
+        """n slots holding transitions (``where`` optionally narrows them), with
+        replacement. The pending slot never counts, so every next_obs is intact."""
+        ok = self.has_step if where is None else self.has_step & where
+        candidates = np.flatnonzero(ok)
+        if candidates.size == 0:
+            return candidates
+        return candidates[rng.integers(0, candidates.size, size=n)]
+
+    def observations(self, idx: np.ndarray) -> dict[str, np.ndarray]:
+        out = {}
+        for key, array in self.obs.items():
+            batch = array[idx]
+            out[key] = batch.astype(np.int64 if key in ("edges", "vehicle_nodes") else np.float32)
+        return out
+
+    def batch(self, idx: np.ndarray) -> dict:
+        nxt = (idx + 1) % self.capacity
+        return {
+            "obs": self.observations(idx),
+            "next_obs": self.observations(nxt),
+            "action": self.action[idx],
+            "reward": self.reward[idx],
+            "terminated": self.terminated[idx].astype(np.float32),
+        }
+
+    def window_ok(self, h: int) -> np.ndarray:
+        """Slots whose last h predecessors within the episode are still stored."""
+        age = (self.head - np.arange(self.capacity)) % self.capacity  # 0 = newest
+        room = self.written - 1 - age  # older slots still held behind this one
+        return np.minimum(self.ep_step, h) <= np.minimum(room, self.capacity - 1 - age)
+
+    def windows(self, idx: np.ndarray, h: int) -> np.ndarray:
+        """y = [s_{k-h}, a_{k-h}, ..., s_k] for each slot (flat float32, (n, Y_DIM(h))).
+
+        s is the masked vehicle block; actions are one-hot. Before the episode's start
+        the window repeats s_0 with a zero action, so every window has the same length.
+        """
+        n_actions = len(spec.ACTIONS)
+        parts = []
+        for back in range(h, -1, -1):
+            offset = np.minimum(back, self.ep_step[idx])
+            slot = (idx - offset) % self.capacity
+            s = self.obs["vehicles"][slot] * self.obs["vehicle_mask"][slot][..., None]
+            parts.append(s.reshape(len(idx), -1))
+            if back > 0:
+                onehot = np.zeros((len(idx), n_actions), dtype=np.float32)
+                real = offset == back  # a genuine earlier step, not padding
+                onehot[real, self.action[slot[real]]] = 1.0
+                parts.append(onehot)
+        return np.concatenate(parts, axis=1).astype(np.float32)
+
+    def state_dict(self) -> dict:
+        keys = ("action", "reward", "terminated", "has_step", "ep_step")
+        state = {f"obs/{k}": v for k, v in self.obs.items()}
+        state.update({k: getattr(self, k) for k in keys})
+        state.update(head=self.head, written=self.written, started=self.started)
+        return state
+
+    def load_state_dict(self, state: dict) -> None:
+        for key in self.obs:
+            self.obs[key][...] = state[f"obs/{key}"]
+        for key in ("action", "reward", "terminated", "has_step", "ep_step"):
+            getattr(self, key)[...] = state[key]
+        self.head, self.written, self.started = state["head"], state["written"], state["started"]
+
+
+def y_dim(h: int) -> int:
+    return (h + 1) * spec.N_VEHICLES * spec.VEHICLE_FEATURES + h * len(spec.ACTIONS)

@@ -1,0 +1,348 @@
+"""``dle-sumo train``: one DLE, LM or GM run, CleanRL-style, top to bottom.
+
+Per episode: a region drawn from the run's regions, local data with probability
+``local_prob`` (DLE only), env seed derived from (seed, episode index). Every env step is
+stored; a learner update every ``train_every`` steps after ``learning_starts``.
+Evaluation (greedy, fixed seeds, ``eval_episodes`` per region) and checkpoints happen at
+the first episode boundary past each multiple of ``eval_every`` / ``checkpoint_every``.
+
+A checkpoint holds everything the rest of the run depends on (weights, optimisers, the
+replay buffer, the numpy and torch RNG states, counters, the logs' lengths), so a resumed
+run ends with the same weights as an uninterrupted one. The finished run's checkpoint
+drops the replay buffer (its bulk); ``model.pt`` holds the policy.
+
+Run directory: config.json, metrics.jsonl (one line per training episode), evals.jsonl
+(one line per evaluation), checkpoint.pt, model.pt.
+"""
+
+from __future__ import annotations
+
+import json
+import time
+from collections import deque
+from dataclasses import asdict, dataclass, field, fields
+from pathlib import Path
+
+import numpy as np
+import torch
+
+from dle_sumo.agents.checkpoint import load, save_atomic
+from dle_sumo.agents.config import AgentConfig
+from dle_sumo.agents.factory import AGENTS, make_agent
+from dle_sumo.errors import DLEError
+from dle_sumo.experiments.evaluate import CURVE_SEED_BASE, evaluate_agent
+from dle_sumo.experiments.runner import run_episode
+
+ENV_ID = "DLESumo-v0"
+
+
+@dataclass(frozen=True)
+class TrainConfig:
+    agent: str  # dle | lm | gm
+    regions: tuple[str, ...]
+    steps: int  # env steps of training
+    out: str  # run directory
+    seed: int = 0
+    eval_every: int = 2_500  # env steps between evaluations (and one at step 0)
+    eval_episodes: int = 10  # per region, as the paper's training curves
+    checkpoint_every: int = 2_500
+    device: str = "cpu"
+    threads: int = 1  # torch threads: runs go in parallel, one per core
+    progress: bool = True  # tqdm bar
+    agent_config: AgentConfig = field(default_factory=AgentConfig)
+
+    def to_dict(self) -> dict:
+        d = asdict(self)
+        d["regions"] = list(self.regions)
+        return d
+
+    @classmethod
+    def from_dict(cls, data: dict) -> TrainConfig:
+        data = dict(data)
+        unknown = set(data) - {f.name for f in fields(cls)}
+        if unknown:
+            raise DLEError(f"config.json: unknown field(s) {', '.join(sorted(unknown))}")
+        data["regions"] = tuple(data["regions"])
+        data["agent_config"] = AgentConfig.from_dict(data.get("agent_config", {}))
+        return cls(**data)
+
+
+def set_threads(n: int) -> None:
+    torch.set_num_threads(max(1, n))
+
+
+def check_device(device: str) -> str:
+    if device.startswith("cuda") and not torch.cuda.is_available():
+        raise DLEError(f"--device: '{device}' requested but CUDA is not available here")
+    if not (device == "cpu" or device.startswith("cuda")):
+        raise DLEError(f"--device: expected cpu or cuda[:N], got '{device}'")
+    return device
+
+
+def make_env(regions):
+    """The real env over the given regions (one per process: libsumo's limit)."""
+    import gymnasium
+
+    import dle_sumo  # noqa: F401  (registers DLESumo-v0)
+
+    try:
+        return gymnasium.make(ENV_ID, region=list(regions))
+    except gymnasium.error.Error as exc:
+        raise DLEError(f"cannot make env {ENV_ID}: {exc}") from None
+
+
+def episode_seed(seed: int, episode: int) -> int:
+    """The env seed of a training episode: a function of (run seed, episode index)."""
+    return int(np.random.SeedSequence([seed, episode]).generate_state(1)[0])
+
+
+def validate(cfg: TrainConfig) -> None:
+    if cfg.agent not in AGENTS:
+        raise DLEError(f"--agent: unknown agent '{cfg.agent}' (choose from {', '.join(AGENTS)})")
+    if not cfg.regions:
+        raise DLEError("--regions: at least one region is needed")
+    for name in ("steps", "eval_every", "checkpoint_every"):
+        if getattr(cfg, name) < 1:
+            raise DLEError(f"--{name.replace('_', '-')} must be at least 1")
+    check_device(cfg.device)
+
+
+def train(
+    cfg: TrainConfig, *, env=None, resume: bool = False, stop_after_steps: int | None = None
+) -> Path:
+    """Trains (or, with ``resume``, continues) a run; returns its directory.
+
+    ``env``: an env instance to use instead of making DLESumo-v0 (tests, the study).
+    ``stop_after_steps``: return right after the first checkpoint at or past this step,
+    as if the process were killed there (for testing resume).
+    """
+    validate(cfg)
+    set_threads(cfg.threads)
+    out = Path(cfg.out)
+    ckpt_path, model_path = out / "checkpoint.pt", out / "model.pt"
+    metrics_path, evals_path = out / "metrics.jsonl", out / "evals.jsonl"
+    if not resume and ckpt_path.exists():
+        raise DLEError(f"{out}: already holds a run (use --resume {out} to continue it)")
+    out.mkdir(parents=True, exist_ok=True)
+    if not resume:
+        (out / "config.json").write_text(json.dumps(cfg.to_dict(), indent=2))
+        for p in (metrics_path, evals_path):
+            p.write_text("")
+
+    acfg = cfg.agent_config
+    regions = list(cfg.regions)
+    agent = make_agent(cfg.agent, acfg, regions, cfg.device, cfg.seed)
+    rng = np.random.default_rng(cfg.seed)
+    loop = {"step": 0, "episode": 0, "updates": 0, "collisions": 0, "done": False}
+    loop["next_eval"], loop["next_ckpt"] = 0, cfg.checkpoint_every
+    if resume:
+        if not ckpt_path.is_file():
+            raise DLEError(f"{ckpt_path}: no checkpoint to resume from")
+        state = load(ckpt_path, cfg.device)
+        loop = state["loop"]
+        if loop["done"]:
+            return out
+        agent.load_state_dict(state["agent"])
+        rng.bit_generator.state = state["numpy_rng"]
+        torch.set_rng_state(state["torch_rng"])
+        for path, size in (
+            (metrics_path, state["metrics_bytes"]),
+            (evals_path, state["evals_bytes"]),
+        ):
+            with open(path, "r+b") as f:  # drop what the killed run logged after it
+                f.truncate(size)
+    recent_crashes, recent_rewards = deque(maxlen=100), deque(maxlen=10)
+
+    own_env = env is None
+    env = make_env(regions) if own_env else env
+    bar = None
+    if cfg.progress:
+        from tqdm import tqdm
+
+        bar = tqdm(total=cfg.steps, initial=loop["step"], desc=f"{cfg.agent} {'+'.join(regions)}")
+
+    def checkpoint(done: bool) -> None:
+        save_atomic(
+            {
+                "policy": agent.policy_state_dict(),
+                "agent": cfg.agent,
+                "regions": regions,
+                "agent_config": acfg.to_dict(),
+                "step": loop["step"],
+            },
+            model_path,
+        )
+        state = {
+            "loop": dict(loop, done=done),
+            "numpy_rng": rng.bit_generator.state,
+            "torch_rng": torch.get_rng_state(),
+            "metrics_bytes": metrics_path.stat().st_size,
+            "evals_bytes": evals_path.stat().st_size,
+        }
+        if not done:
+            state["agent"] = agent.state_dict()
+        save_atomic(state, ckpt_path)
+
+    def evaluate_now() -> None:
+        result = evaluate_agent(
+            env, agent, regions, cfg.eval_episodes, agent.use_local, CURVE_SEED_BASE, level=0.9
+        )
+        per_region = result["regions"]
+        line = {
+            "step": loop["step"],
+            "episode": loop["episode"],
+            "mean_reward": float(np.mean([r["mean_reward"] for r in per_region.values()])),
+            "collision_rate": float(np.mean([r["collision_rate"] for r in per_region.values()])),
+            "regions": per_region,
+        }
+        with open(evals_path, "a") as f:
+            f.write(json.dumps(line) + "\n")
+        if bar is not None:
+            bar.write(
+                f"eval @ {loop['step']}: reward {line['mean_reward']:.3f}, "
+                f"collisions {line['collision_rate']:.0%}"
+            )
+
+    ep: dict = {}  # the current training episode: region, epsilon, beta, logs, timing
+
+    def policy(obs, info):
+        return agent.act(obs, info, ep["epsilon"], rng)
+
+    def on_reset(obs, info):
+        agent.begin_episode(obs, info, ep["region"])
+
+    def on_step(obs, action, reward, next_obs, terminated, truncated, info):
+        agent.store(action, reward, terminated, next_obs)
+        loop["step"] += 1
+        ep["epsilon"] = acfg.epsilon(loop["step"], cfg.steps)
+        ep["beta"] = acfg.beta(loop["step"], cfg.steps)
+        if loop["step"] >= acfg.learning_starts and loop["step"] % acfg.train_every == 0:
+            t0 = time.perf_counter()
+            result = agent.update(rng, ep["beta"])
+            ep["learner_time"] += time.perf_counter() - t0
+            loop["updates"] += int(bool(result))
+            for key, value in result.items():
+                ep["logs"].setdefault(key, []).append(value)
+
+    try:
+        while True:
+            if loop["step"] >= loop["next_eval"]:
+                evaluate_now()
+                while loop["next_eval"] <= loop["step"]:
+                    loop["next_eval"] += cfg.eval_every
+            finished = loop["step"] >= cfg.steps
+            if finished or loop["step"] >= loop["next_ckpt"]:
+                while loop["next_ckpt"] <= loop["step"]:
+                    loop["next_ckpt"] += cfg.checkpoint_every
+                checkpoint(done=finished)
+                if stop_after_steps is not None and loop["step"] >= stop_after_steps:
+                    return out
+            if finished:
+                break
+
+            # one training episode
+            region = regions[int(rng.integers(len(regions)))]
+            local = agent.use_local and bool(rng.random() < acfg.local_prob)
+            ep.update(region=region, logs={}, learner_time=0.0)
+            ep["epsilon"] = acfg.epsilon(loop["step"], cfg.steps)
+            ep["beta"] = acfg.beta(loop["step"], cfg.steps)
+            t_start = time.perf_counter()
+            stats = run_episode(
+                env,
+                policy,
+                seed=episode_seed(cfg.seed, loop["episode"]),
+                options={"region": region, "local_data": local},
+                on_reset=on_reset,
+                on_step=on_step,
+                max_steps=cfg.steps - loop["step"],
+            )
+            wall = time.perf_counter() - t_start
+            loop["episode"] += 1
+            loop["collisions"] += int(stats.crashed)
+            recent_crashes.append(stats.crashed)
+            recent_rewards.append(stats.reward)
+            logs, learner_time = ep["logs"], ep["learner_time"]
+            n_updates = len(logs.get("td_loss", []))
+            line = {
+                "step": loop["step"],
+                "episode": loop["episode"],
+                "region": region,
+                "local_data": local,
+                "reward": stats.reward,
+                **{f"r_{k}": v for k, v in stats.terms.items()},
+                "crashed": stats.crashed,
+                "collisions": loop["collisions"],
+                "steps": stats.steps,
+                "mean_speed": stats.mean_speed,
+                "lane_changes": stats.lane_changes,
+                **{k: float(np.mean(v)) for k, v in logs.items()},
+                "epsilon": ep["epsilon"],
+                "beta": ep["beta"],
+                "updates": loop["updates"],
+                "env_steps_per_s": stats.steps / wall if wall > 0 else None,
+                "learner_updates_per_s": n_updates / learner_time if n_updates else None,
+            }
+            with open(metrics_path, "a") as f:
+                f.write(json.dumps(line) + "\n")
+            if bar is not None:
+                bar.update(stats.steps)
+                bar.set_postfix(
+                    reward=f"{np.mean(recent_rewards):.2f}",
+                    collisions=f"{np.mean(recent_crashes):.0%}",
+                    eps=f"{ep['epsilon']:.2f}",
+                )
+    finally:
+        if bar is not None:
+            bar.close()
+        if own_env:
+            env.close()
+    return out
+
+
+def add_arguments(parser) -> None:
+    parser.add_argument("--agent", choices=sorted(AGENTS), help="dle, lm or gm")
+    parser.add_argument("--regions", help="comma-separated region names, e.g. merge_1,merge_2")
+    parser.add_argument("--steps", type=int, help="env steps of training")
+    parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--out", type=Path, help="run directory (created)")
+    parser.add_argument("--resume", type=Path, metavar="DIR", help="continue the run in DIR")
+    parser.add_argument("--eval-every", type=int, default=TrainConfig.eval_every)
+    parser.add_argument("--eval-episodes", type=int, default=TrainConfig.eval_episodes)
+    parser.add_argument("--checkpoint-every", type=int, default=TrainConfig.checkpoint_every)
+    parser.add_argument("--device", default="cpu", help="cpu or cuda[:N]")
+    parser.add_argument("--no-progress", action="store_true", help="no tqdm bar")
+
+
+def main(args) -> int:
+    if args.resume is not None:
+        path = args.resume / "config.json"
+        if not path.is_file():
+            raise DLEError(f"{path}: not found (is {args.resume} a training run directory?)")
+        try:
+            cfg = TrainConfig.from_dict(json.loads(path.read_text()))
+        except (json.JSONDecodeError, TypeError, KeyError) as exc:
+            raise DLEError(f"{path}: malformed run config ({exc})") from None
+        cfg = TrainConfig(
+            **{**cfg.__dict__, "out": str(args.resume), "progress": not args.no_progress}
+        )
+        train(cfg, resume=True)
+        print(args.resume)
+        return 0
+    for name in ("agent", "regions", "steps", "out"):
+        if getattr(args, name) is None:
+            raise DLEError(f"--{name} is required (or --resume DIR)")
+    cfg = TrainConfig(
+        agent=args.agent,
+        regions=tuple(r for r in args.regions.split(",") if r),
+        steps=args.steps,
+        out=str(args.out),
+        seed=args.seed,
+        eval_every=args.eval_every,
+        eval_episodes=args.eval_episodes,
+        checkpoint_every=args.checkpoint_every,
+        device=args.device,
+        progress=not args.no_progress,
+    )
+    train(cfg)
+    print(args.out)
+    return 0

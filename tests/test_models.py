@@ -1,0 +1,112 @@
+"""Encoder, Q-network, parameter counts, the replay ring and its trajectory windows."""
+
+import numpy as np
+import torch
+from fakes import random_obs
+
+from dle_sumo.agents.config import AgentConfig
+from dle_sumo.agents.factory import make_agent
+from dle_sumo.agents.obs import to_torch
+from dle_sumo.agents.replay import ReplayBuffer, y_dim
+from dle_sumo.env import spec
+from dle_sumo.models.encoders import DecisionEncoder, NetSize
+from dle_sumo.models.qnet import QNetwork, count_parameters
+
+torch.set_num_threads(1)
+
+
+def batch(n, local, seed=0):
+    rng = np.random.default_rng(seed)
+    obs = [random_obs(rng, bool(lo)) for lo in np.broadcast_to(local, (n,))]
+    return to_torch({k: np.stack([o[k] for o in obs]) for k in obs[0]}, "cpu")
+
+
+def test_parameter_counts_dle_equals_lm_gm_is_n_times():
+    cfg = AgentConfig()
+    lm = make_agent("lm", cfg, ["a"])
+    dle = make_agent("dle", cfg, ["a", "b"])
+    for n in (2, 3):
+        gm = make_agent("gm", cfg, [f"r{i}" for i in range(n)])
+        assert gm.n_params() == n * lm.n_params()
+    assert dle.n_params() == lm.n_params()
+    assert lm.n_params() == count_parameters(QNetwork(cfg.size, use_local=False))
+
+
+def test_x_l_differs_from_x_c_only_with_local_data():
+    torch.manual_seed(0)
+    enc = DecisionEncoder(NetSize())
+    obs = batch(6, [1, 0, 1, 0, 1, 1])
+    local = obs["local_mask"][:, 0]
+    x_c, x_l = enc(obs, local)
+    off = local == 0
+    assert torch.equal(x_c[off], x_l[off])
+    assert not torch.allclose(x_c[~off], x_l[~off])
+    # the branch on a subset of rows equals running it on the whole batch
+    _, full = enc(obs, torch.ones(6))
+    assert torch.allclose(x_l[~off], full[~off], atol=1e-6)
+
+
+def test_absent_vehicles_have_no_effect():
+    torch.manual_seed(0)
+    net = QNetwork(NetSize(), use_local=True)
+    obs = batch(3, 1)
+    obs["vehicle_mask"][:, 4:] = 0.0
+    q = net(obs)
+    obs["vehicles"][:, 4:] = 3.0
+    assert torch.allclose(q, net(obs))
+
+
+def test_lm_ignores_local_data():
+    torch.manual_seed(0)
+    net = QNetwork(NetSize(), use_local=False)
+    obs = batch(4, 1)
+    q = net(obs)
+    obs["nodes"] = torch.randn_like(obs["nodes"])
+    assert torch.equal(q, net(obs))
+
+
+def test_replay_ring_wraps_and_keeps_next_obs():
+    rng = np.random.default_rng(0)
+    buf = ReplayBuffer(capacity=7)
+    step = 0
+
+    def obs_of(k):
+        o = random_obs(rng, False)
+        o["vehicles"][0, 0] = k / 100  # tag the observation with its global step
+        return o
+
+    for _ in range(5):
+        buf.start_episode(obs_of(step))
+        for t in range(3):
+            step += 1
+            buf.add(t, float(step), t == 2, obs_of(step))
+        step += 1  # the next episode's first obs gets a fresh tag
+    idx = buf.sample_indices(50, rng)
+    b = buf.batch(idx)
+    tag = np.round(b["obs"]["vehicles"][:, 0, 0] * 100)
+    nxt = np.round(b["next_obs"]["vehicles"][:, 0, 0] * 100)
+    assert np.all(nxt == tag + 1)
+    assert np.all(b["reward"] == nxt)
+    assert len(buf) <= 7
+
+
+def test_windows_pad_at_episode_start():
+    rng = np.random.default_rng(0)
+    buf = ReplayBuffer(capacity=50)
+    buf.start_episode(random_obs(rng, False))
+    for t in range(5):
+        buf.add(t % 5, 0.0, False, random_obs(rng, False))
+    h = 3
+    y = buf.windows(np.array([0, 4]), h)
+    assert y.shape == (2, y_dim(h))
+    s_dim = spec.N_VEHICLES * spec.VEHICLE_FEATURES
+    block = s_dim + len(spec.ACTIONS)
+    # slot 0: all earlier states are s_0, actions zero
+    first = y[0]
+    for j in range(h):
+        assert np.allclose(first[j * block : j * block + s_dim], first[h * block :])
+        assert not first[j * block + s_dim : (j + 1) * block].any()
+    # slot 4: actions 1, 2, 3 taken from slots 1, 2, 3
+    acts = [np.argmax(y[1][j * block + s_dim : (j + 1) * block]) for j in range(h)]
+    assert acts == [1, 2, 3]
+    assert buf.window_ok(h)[[0, 4]].all()

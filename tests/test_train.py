@@ -1,0 +1,124 @@
+"""Training runs end to end on the fake env; resume is exact; checkpoints are atomic."""
+
+import json
+
+import pytest
+import torch
+from fakes import FakeDLEEnv
+
+from dle_sumo.agents import checkpoint as ckpt
+from dle_sumo.agents.config import AgentConfig
+from dle_sumo.errors import DLEError
+from dle_sumo.experiments.evaluate import evaluate
+from dle_sumo.experiments.train import TrainConfig, train
+
+torch.set_num_threads(1)
+REGIONS = ("fake_1", "fake_2")
+
+
+def config(tmp_path, agent, name, steps=400):
+    return TrainConfig(
+        agent=agent,
+        regions=REGIONS,
+        steps=steps,
+        out=str(tmp_path / name),
+        seed=3,
+        eval_every=150,
+        eval_episodes=2,
+        checkpoint_every=100,
+        progress=False,
+        agent_config=AgentConfig(learning_starts=100, buffer_size=1000, batch_size=16),
+    )
+
+
+def weights(run_dir):
+    return ckpt.load(run_dir / "model.pt")["policy"]
+
+
+def assert_same_weights(a, b):
+    def flat(state):
+        out = {}
+        for k, v in state.items():
+            if isinstance(v, dict):
+                out.update({f"{k}.{q}": w for q, w in flat(v).items()})
+            else:
+                out[k] = v
+        return out
+
+    a, b = flat(a), flat(b)
+    assert a.keys() == b.keys()
+    for k in a:
+        if torch.is_tensor(a[k]):
+            assert torch.equal(a[k], b[k]), k
+        else:
+            assert a[k] == b[k], k
+
+
+@pytest.mark.parametrize("agent", ["dle", "lm", "gm"])
+def test_resume_ends_with_the_same_weights(tmp_path, agent):
+    full = train(config(tmp_path, agent, "full"), env=FakeDLEEnv(list(REGIONS)))
+    cut = config(tmp_path, agent, "cut")
+    train(cut, env=FakeDLEEnv(list(REGIONS)), stop_after_steps=200)  # "killed" here
+    state = ckpt.load(tmp_path / "cut" / "checkpoint.pt")
+    assert 200 <= state["loop"]["step"] < 400 and not state["loop"]["done"]
+    train(cut, env=FakeDLEEnv(list(REGIONS)), resume=True)
+    assert_same_weights(weights(full), weights(tmp_path / "cut"))
+    for name in ("metrics.jsonl", "evals.jsonl"):
+        rows = [json.loads(x) for x in (full / name).read_text().splitlines()]
+        again = [json.loads(x) for x in (tmp_path / "cut" / name).read_text().splitlines()]
+        drop = ("env_steps_per_s", "learner_updates_per_s")
+        strip = [[{k: v for k, v in r.items() if k not in drop} for r in t] for t in (rows, again)]
+        assert strip[0] == strip[1], name
+
+
+def test_run_logs_metrics_and_evaluates(tmp_path):
+    run = train(config(tmp_path, "dle", "dle", steps=300), env=FakeDLEEnv(list(REGIONS)))
+    rows = [json.loads(x) for x in (run / "metrics.jsonl").read_text().splitlines()]
+    keys = {"step", "reward", "r_collision", "collisions", "td_loss", "mi_c", "epsilon", "beta"}
+    assert keys <= set(rows[-1])
+    assert rows[-1]["step"] == 300 and {r["region"] for r in rows} == set(REGIONS)
+    assert {r["local_data"] for r in rows} == {True, False}
+    evals = [json.loads(x) for x in (run / "evals.jsonl").read_text().splitlines()]
+    assert evals[0]["step"] == 0 and evals[-1]["step"] == 300
+    assert not ckpt.load(run / "checkpoint.pt").get("agent")  # finished: buffer dropped
+    result = evaluate(run, list(REGIONS), episodes=3, env=FakeDLEEnv(list(REGIONS)))
+    assert result["local_data"] is True and result["params"] > 0
+    assert set(result["regions"]) == set(REGIONS)
+    assert result["decision_latency_ms_p99"] >= result["decision_latency_ms_median"] > 0
+    assert (run / "evaluation_local_fake_1+fake_2.json").is_file()
+    with pytest.raises(DLEError, match="already holds a run"):
+        train(config(tmp_path, "dle", "dle", steps=300), env=FakeDLEEnv(list(REGIONS)))
+
+
+def test_killed_checkpoint_write_keeps_the_old_file(tmp_path, monkeypatch):
+    path = tmp_path / "checkpoint.pt"
+    ckpt.save_atomic({"version": 1}, path)
+
+    def dying_save(obj, f):
+        f.write(b"half a checkpoint")
+        raise KeyboardInterrupt  # killed mid-write
+
+    monkeypatch.setattr(ckpt.torch, "save", dying_save)
+    with pytest.raises(KeyboardInterrupt):
+        ckpt.save_atomic({"version": 2}, path)
+    monkeypatch.undo()
+    assert ckpt.load(path) == {"version": 1}
+    assert [p.name for p in tmp_path.iterdir()] == ["checkpoint.pt"]  # no temp left
+
+
+def test_user_errors_are_one_line(tmp_path):
+    with pytest.raises(DLEError, match="--agent"):
+        train(TrainConfig(agent="xx", regions=REGIONS, steps=10, out=str(tmp_path / "x")))
+    with pytest.raises(DLEError, match="no checkpoint"):
+        train(config(tmp_path, "lm", "none"), resume=True)
+    with pytest.raises(DLEError, match="model.pt"):
+        evaluate(tmp_path, ["fake_1"], 1, env=FakeDLEEnv())
+
+
+def test_benchmark_reports_speeds():
+    from dle_sumo.experiments.bench_train import benchmark
+
+    result = benchmark("dle", "fake_1", 120, env=FakeDLEEnv("fake_1"))
+    for key in ("env_steps_per_s", "learner_updates_per_s", "decision_latency_ms_p99"):
+        assert result[key] > 0
+    assert result["params"] > 0
