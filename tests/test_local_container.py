@@ -207,3 +207,26 @@ def test_event_rules_on_hand_made_snapshots(region, graph):
     agg.add(_snap([("c", via, 0.5, 8.0), ("m", "main_w_0", foe_pos + 1, 10)]))
     assert s["entries"].sum() == 2 and s["non_yield"].sum() == 1
     assert s["gap_min"][node("side_in_0", side_end - 1)] == pytest.approx(2.9)  # 29 m / 10 m/s
+
+
+def test_fcd_gzip_and_foreign_fcd(collected, region, graph, tmp_path):
+    import gzip
+
+    fcd = collected[2]
+    packed = tmp_path / "run.fcd.xml.gz"
+    packed.write_bytes(gzip.compress(fcd.read_bytes()))
+    plain = collect_fcd(region, [fcd], graph)
+    np.testing.assert_array_equal(collect_fcd(region, [packed], graph).sums["lc_in"],
+                                  plain.sums["lc_in"])  # fmt: skip
+    foreign = tmp_path / "foreign.xml"
+    foreign.write_text(
+        '<fcd-export><timestep time="0"><vehicle id="a" x="0" y="0" angle="90" speed="1" '
+        'pos="1" lane="nowhere_0"/></timestep></fcd-export>'
+    )
+    with pytest.raises(DLEError, match="FCD from another net"):
+        collect_fcd(region, [foreign], graph)
+    lacking = tmp_path / "lacking.xml"
+    lacking.write_text('<fcd-export><timestep time="0"><vehicle id="a" x="0" y="0"/></timestep>'
+                       "</fcd-export>")  # fmt: skip
+    with pytest.raises(DLEError, match="lacks attribute 'lane'"):
+        collect_fcd(region, [lacking], graph)
