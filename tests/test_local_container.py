@@ -230,3 +230,15 @@ def test_fcd_gzip_and_foreign_fcd(collected, region, graph, tmp_path):
                        "</fcd-export>")  # fmt: skip
     with pytest.raises(DLEError, match="lacks attribute 'lane'"):
         collect_fcd(region, [lacking], graph)
+
+
+def test_saved_container_is_readable_by_others(collected, tmp_path):
+    import os
+    import stat
+
+    mask = os.umask(0o022)
+    try:
+        path = cont.save_container(collected[0], tmp_path / "local_data.npz")
+    finally:
+        os.umask(mask)
+    assert stat.S_IMODE(path.stat().st_mode) == 0o644

@@ -147,11 +147,18 @@ def save_container(container: Container, path: str | Path) -> Path:
                 info.compress_type = zipfile.ZIP_DEFLATED
                 info.external_attr = 0o644 << 16
                 zf.writestr(info, buf.getvalue(), compresslevel=9)
+        os.chmod(tmp, 0o666 & ~_umask())  # mkstemp makes 0600; a container is a shared map
         os.replace(tmp, path)
     except BaseException:
         Path(tmp).unlink(missing_ok=True)
         raise
     return path
+
+
+def _umask() -> int:
+    mask = os.umask(0)
+    os.umask(mask)
+    return mask
 
 
 def read_container(path: str | Path) -> Container:
