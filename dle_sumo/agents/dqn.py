@@ -16,6 +16,7 @@ from dle_sumo.agents.config import AgentConfig
 from dle_sumo.agents.obs import to_torch
 from dle_sumo.agents.replay import ReplayBuffer
 from dle_sumo.env import spec
+from dle_sumo.models.graphsage import with_adjacency
 from dle_sumo.models.qnet import QNetwork, count_parameters
 
 
@@ -25,7 +26,9 @@ class DQNLearner:
         self.target = copy.deepcopy(net).requires_grad_(False)
         self.buffer = ReplayBuffer(capacity)
         self.updates = 0
-        self.optimizer = torch.optim.Adam(self.trainable(), lr=cfg.lr)
+        # fused: one kernel for all parameters (several times faster than the per-tensor
+        # loop for these many small tensors)
+        self.optimizer = torch.optim.Adam(self.trainable(), lr=cfg.lr, fused=True)
 
     def trainable(self):
         return list(self.net.parameters())
@@ -38,8 +41,8 @@ class DQNLearner:
         idx = self.buffer.sample_indices(self.cfg.batch_size, rng, where=self.sample_where())
         raw = self.buffer.batch(idx)
         batch = {
-            "obs": to_torch(raw["obs"], self.device),
-            "next_obs": to_torch(raw["next_obs"], self.device),
+            "obs": with_adjacency(to_torch(raw["obs"], self.device)),
+            "next_obs": with_adjacency(to_torch(raw["next_obs"], self.device)),
         }
         for key in ("action", "reward", "terminated"):
             batch[key] = torch.as_tensor(raw[key], device=self.device)

@@ -58,7 +58,11 @@ class DecisionEncoder(nn.Module):
     def road_term(self, obs: dict[str, torch.Tensor]) -> torch.Tensor:
         """sum_j relu(x^r_j) W1 over each vehicle's linked lane nodes: (B, V, state)."""
         x_r = self.sage(
-            self.road_mlp(obs["nodes"]), obs["edges"], obs["edge_mask"], obs["node_mask"]
+            self.road_mlp(obs["nodes"]),
+            obs["edges"],
+            obs["edge_mask"],
+            obs["node_mask"],
+            obs.get("adjacency"),
         )
         batch = x_r.shape[0]
         rows = torch.arange(batch, device=x_r.device).view(batch, 1, 1)

@@ -31,6 +31,14 @@ def mean_adjacency(edges: torch.Tensor, edge_mask: torch.Tensor, node_mask: torc
     return adj / adj.sum(dim=2, keepdim=True).clamp(min=1.0)
 
 
+def with_adjacency(obs: dict[str, torch.Tensor]) -> dict[str, torch.Tensor]:
+    """The batch with its lane-graph adjacency precomputed under ``"adjacency"``, so the
+    online and target networks (and MINE) share one construction per batch."""
+    if "adjacency" not in obs and bool(obs["local_mask"].any()):
+        obs = {**obs, "adjacency": mean_adjacency(obs["edges"], obs["edge_mask"], obs["node_mask"])}
+    return obs
+
+
 class SAGELayer(nn.Module):
     """h_N = relu(MEAN(h_u, u in N(n))); h' = relu(W [h, h_N]) (method.md section 5)."""
 
@@ -51,8 +59,10 @@ class GraphSAGE(nn.Module):
         super().__init__()
         self.layers = nn.ModuleList(SAGELayer(dim, dim) for _ in range(layers))
 
-    def forward(self, h, edges, edge_mask, node_mask):
-        adj = mean_adjacency(edges, edge_mask, node_mask)
+    def forward(self, h, edges, edge_mask, node_mask, adj=None):
+        """``adj``: the batch's ``mean_adjacency``, if already built."""
+        if adj is None:
+            adj = mean_adjacency(edges, edge_mask, node_mask)
         h = h * node_mask.unsqueeze(-1)
         for layer in self.layers:
             h = layer(h, adj, node_mask)
