@@ -126,7 +126,7 @@ TJ = {
         side=dict(jmTimegapMinor=1.0, impatience=0, jmSigmaMinor=0),
         main_vph=1000,
         opp_vph=400,
-        left_share=0.4,
+        left_share=0.2,
         left_vph=200,
         right_vph=100,
     ),

@@ -25,8 +25,8 @@
     <route id="r_side1_right" edges="side1_in main_m main_e"/>
     <route id="r_side2_left" edges="side2_in opp_m opp_out"/>
     <route id="r_side2_right" edges="side2_in main_e"/>
-    <flow id="main_left" type="tjunction_1_main" route="r_main" begin="0" end="100000" probability="0.1111" departLane="1" departSpeed="desired"/>
-    <flow id="main_right" type="tjunction_1_main" route="r_main" begin="0" end="100000" probability="0.1667" departLane="0" departSpeed="desired"/>
+    <flow id="main_left" type="tjunction_1_main" route="r_main" begin="0" end="100000" probability="0.0556" departLane="1" departSpeed="desired"/>
+    <flow id="main_right" type="tjunction_1_main" route="r_main" begin="0" end="100000" probability="0.2222" departLane="0" departSpeed="desired"/>
     <flow id="opp" type="tjunction_1_main" route="r_opp" begin="0" end="100000" probability="0.1111" departLane="0" departSpeed="desired"/>
     <flow id="side1_left" type="tjunction_1_side" route="r_side1_left" begin="0" end="100000" probability="0.0556" departLane="0" departSpeed="desired"/>
     <flow id="side1_right" type="tjunction_1_side" route="r_side1_right" begin="0" end="100000" probability="0.0278" departLane="0" departSpeed="desired"/>
