@@ -8,6 +8,7 @@ unless ``reset(options={"region": ...})`` names one.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -243,9 +244,23 @@ class DLESumoEnv(gym.Env):
             for vid, dist in vehicle.getNeighbors(EGO, mode):
                 if dist <= gap and vehicle.getSignals(vid) & blinker:
                     held.add(vid)
-        for foe in vehicle.getJunctionFoes(EGO, self.config.junction_foe_range):
-            if foe[8]:  # foeResponse: the foe has to yield to the ego
-                held.add(foe[0])
+        reach = self.config.junction_foe_range
+        first_in_line: dict[str, tuple[float, str]] = {}
+        for (
+            foe_id,
+            ego_dist,
+            foe_dist,
+            *_rest,
+            foe_lane,
+            _ego_yields,
+            foe_yields,
+        ) in vehicle.getJunctionFoes(EGO, reach):
+            # SUMO lists every vehicle on a conflicting link, however far up the side road:
+            # only the first one on each foe lane near the junction waits for the ego itself
+            if foe_yields and ego_dist <= reach and foe_dist <= reach:
+                if foe_dist < first_in_line.get(foe_lane, (math.inf, ""))[0]:
+                    first_in_line[foe_lane] = (foe_dist, foe_id)
+        held.update(foe_id for _, foe_id in first_in_line.values())
         return held_up_loss([(vehicle.getSpeed(v), vehicle.getAllowedSpeed(v)) for v in held])
 
     def _info(self, terms, crashed: bool, passed: bool, lane_changed: bool) -> dict:
