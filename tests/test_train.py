@@ -122,3 +122,9 @@ def test_benchmark_reports_speeds():
     for key in ("env_steps_per_s", "learner_updates_per_s", "decision_latency_ms_p99"):
         assert result[key] > 0
     assert result["params"] > 0
+
+
+def test_evaluation_file_named_after_region_folders(tmp_path):
+    run = train(config(tmp_path, "lm", "lm", steps=50), env=FakeDLEEnv(list(REGIONS)))
+    evaluate(run, ["some/dir/fake_1"], episodes=1, env=FakeDLEEnv("fake_1"))
+    assert (run / "evaluation_nolocal_fake_1.json").is_file()

@@ -144,7 +144,8 @@ def evaluate(
         **result,
     }
     if write:
-        name = f"evaluation_{'local' if local else 'nolocal'}_{'+'.join(regions)}.json"
+        tags = "+".join(Path(r).name for r in regions)  # a region may be given as a folder
+        name = f"evaluation_{'local' if local else 'nolocal'}_{tags}.json"
         (run_dir / name).write_text(json.dumps(result, indent=2))
     return result
 
