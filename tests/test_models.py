@@ -109,4 +109,16 @@ def test_windows_pad_at_episode_start():
     # slot 4: actions 1, 2, 3 taken from slots 1, 2, 3
     acts = [np.argmax(y[1][j * block + s_dim : (j + 1) * block]) for j in range(h)]
     assert acts == [1, 2, 3]
-    assert buf.window_ok(h)[[0, 4]].all()
+    assert buf.valid(np.array([0, 4]), h).all()
+
+
+def test_window_sampling_skips_overwritten_history():
+    rng = np.random.default_rng(0)
+    buf = ReplayBuffer(capacity=10)
+    buf.start_episode(random_obs(rng, False))
+    for t in range(25):  # one long episode: the ring holds only its last 10 states
+        buf.add(t % 5, 0.0, False, random_obs(rng, False))
+    idx = buf.sample_indices(200, rng, window=4)
+    age = (buf.head - idx) % buf.capacity
+    assert np.all(age <= buf.capacity - 1 - 4) and np.all(age >= 1)  # history kept, not pending
+    assert not buf.valid(np.array([(buf.head + 1) % 10]), 4).any()  # the oldest slot

@@ -13,7 +13,6 @@ meaningful while beta decays); the encoder gets it scaled by beta through
 
 from __future__ import annotations
 
-import numpy as np
 import torch
 
 from dle_sumo.agents.config import AgentConfig
@@ -36,6 +35,7 @@ class DLELearner(DQNLearner):
         self.mine_c = MINE(s_dim, state_dim, cfg.mine_hidden, cfg.mine_ema).to(device)
         self.mine_l = MINE(y_dim(cfg.window), state_dim, cfg.mine_hidden, cfg.mine_ema).to(device)
         self.shuffle = torch.Generator().manual_seed(0)  # reseeded by the agent
+        self.window = cfg.window  # batches need intact windows y
         super().__init__(net, cfg, capacity, device)
 
     def trainable(self):
@@ -57,10 +57,6 @@ class DLELearner(DQNLearner):
             loss = loss + self.cfg.alpha * loss_l
             logs["mi_l"] = float(mi_l)
         return loss, logs
-
-    def sample_where(self) -> np.ndarray:
-        # slots whose trajectory window y is still intact in the ring
-        return self.buffer.window_ok(self.cfg.window)
 
     def state_dict(self) -> dict:
         state = super().state_dict()

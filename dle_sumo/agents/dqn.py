@@ -33,12 +33,10 @@ class DQNLearner:
     def trainable(self):
         return list(self.net.parameters())
 
-    def sample_where(self) -> np.ndarray | None:
-        """Narrows the slots a batch may come from (None: any stored transition)."""
-        return None
+    window: int | None = None  # DLE: batches need intact trajectory windows of this length
 
     def sample(self, rng: np.random.Generator):
-        idx = self.buffer.sample_indices(self.cfg.batch_size, rng, where=self.sample_where())
+        idx = self.buffer.sample_indices(self.cfg.batch_size, rng, self.window)
         raw = self.buffer.batch(idx)
         batch = {
             "obs": with_adjacency(to_torch(raw["obs"], self.device)),

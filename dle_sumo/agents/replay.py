@@ -68,14 +68,31 @@ class ReplayBuffer:
     def __len__(self) -> int:
         return int(self.has_step.sum())
 
-    def sample_indices(self, n: int, rng: np.random.Generator, where=None) -> np.ndarray:
-        """n slots holding transitions (``where`` optionally narrows them), with
-        replacement. The pending slot never counts, so every next_obs is intact."""
-        ok = self.has_step if where is None else self.has_step & where
-        candidates = np.flatnonzero(ok)
-        if candidates.size == 0:
-            return candidates
+    def sample_indices(self, n: int, rng: np.random.Generator, window: int | None = None):
+        """n slots holding transitions, uniformly with replacement; with ``window`` only
+        slots whose trajectory window of that length is intact. The pending slot never
+        counts, so every next_obs is intact. Rejection sampling: nearly every slot is
+        valid, and this avoids scanning the whole ring per batch."""
+        filled = min(self.written, self.capacity)
+        if not self.has_step[:filled].any():
+            return np.zeros(0, dtype=np.int64)
+        chosen = np.zeros(0, dtype=np.int64)
+        for _ in range(100):
+            draw = rng.integers(0, filled, size=2 * n)
+            chosen = np.concatenate([chosen, draw[self.valid(draw, window)]])
+            if chosen.size >= n:
+                return chosen[:n]
+        # almost nothing valid (a tiny buffer): fall back to any stored transition
+        candidates = np.flatnonzero(self.has_step)
         return candidates[rng.integers(0, candidates.size, size=n)]
+
+    def valid(self, idx: np.ndarray, window: int | None = None) -> np.ndarray:
+        ok = self.has_step[idx]
+        if window is not None:
+            age = (self.head - idx) % self.capacity  # 0 = newest
+            room = np.minimum(self.written - 1 - age, self.capacity - 1 - age)
+            ok &= np.minimum(self.ep_step[idx], window) <= room
+        return ok
 
     def observations(self, idx: np.ndarray) -> dict[str, np.ndarray]:
         out = {}
@@ -93,12 +110,6 @@ class ReplayBuffer:
             "reward": self.reward[idx],
             "terminated": self.terminated[idx].astype(np.float32),
         }
-
-    def window_ok(self, h: int) -> np.ndarray:
-        """Slots whose last h predecessors within the episode are still stored."""
-        age = (self.head - np.arange(self.capacity)) % self.capacity  # 0 = newest
-        room = self.written - 1 - age  # older slots still held behind this one
-        return np.minimum(self.ep_step, h) <= np.minimum(room, self.capacity - 1 - age)
 
     def windows(self, idx: np.ndarray, h: int) -> np.ndarray:
         """y = [s_{k-h}, a_{k-h}, ..., s_k] for each slot (flat float32, (n, Y_DIM(h))).

@@ -19,19 +19,31 @@ class StatisticsNetwork(nn.Module):
     """T_w(a, b): a scalar score of a pair, an MLP over their concatenation, softly
     bounded to (-bound, bound).
 
-    The bound matters: an encoding is a deterministic function of the state, so
-    I(S; X_c) is not finite and, unbounded, T learns ever larger scores until exp(T)
-    overflows (seen within 1-2 k updates). Bounded, the DV bound saturates instead.
+    The first layer is split, W [a; b] = W_a a + W_b b, so the joint and the shuffled
+    pairs share one pass over each side (``pairs``). The bound matters: an encoding is a
+    deterministic function of the state, so I(S; X_c) is not finite and, unbounded, T
+    learns ever larger scores until exp(T) overflows (seen within 1-2 k updates).
+    Bounded, the DV bound saturates instead.
     """
 
     def __init__(self, dim_a: int, dim_b: int, hidden: int = 64, bound: float = 10.0):
         super().__init__()
-        self.net = mlp([dim_a + dim_b, hidden, hidden, 1], last_relu=False)
+        self.in_a = nn.Linear(dim_a, hidden)
+        self.in_b = nn.Linear(dim_b, hidden, bias=False)
+        self.rest = mlp([hidden, hidden, 1], last_relu=False)
         self.bound = bound
 
-    def forward(self, a: torch.Tensor, b: torch.Tensor) -> torch.Tensor:
-        raw = self.net(torch.cat([a, b], dim=-1)).squeeze(-1)
+    def score(self, pre: torch.Tensor) -> torch.Tensor:
+        raw = self.rest(torch.relu(pre)).squeeze(-1)
         return self.bound * torch.tanh(raw / self.bound)
+
+    def forward(self, a: torch.Tensor, b: torch.Tensor) -> torch.Tensor:
+        return self.score(self.in_a(a) + self.in_b(b))
+
+    def pairs(self, a: torch.Tensor, b: torch.Tensor, perm: torch.Tensor):
+        """(T(a_i, b_i), T(a_i, b_perm(i))) for all i."""
+        pa, pb = self.in_a(a), self.in_b(b)
+        return self.score(pa + pb), self.score(pa + pb[perm])
 
 
 class MINE(nn.Module):
@@ -48,8 +60,8 @@ class MINE(nn.Module):
         gradient; ``estimate`` is the DV bound on this batch, in nats."""
         n = a.shape[0]
         perm = torch.randperm(n, generator=generator, device="cpu").to(b.device)
-        t_joint = self.t(a, b).mean()
-        t_marg = self.t(a, b[perm])
+        t_joint, t_marg = self.t.pairs(a, b, perm)
+        t_joint = t_joint.mean()
         log_mean_exp = torch.logsumexp(t_marg, 0) - math.log(n)
         estimate = t_joint - log_mean_exp
         mean_exp = log_mean_exp.exp()
