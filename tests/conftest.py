@@ -38,6 +38,10 @@ ROUTES = """<routes>
 BLOCKER = """<vehicle id="blocker" type="car" depart="0" departLane="0" departPos="120">
     <route edges="AB BC"/><stop lane="AB_0" endPos="125" duration="100000"/>
   </vehicle>"""
+NETCONVERT = (
+    "netconvert --node-files plain.nod.xml --edge-files plain.edg.xml "
+    "--output-file net.net.xml --no-turnarounds true"
+)
 MANIFEST = """id = "{id}"
 name = "test road"
 pair = "test"
@@ -45,7 +49,7 @@ global_position = [0.0, 0.0]
 speed_limit = 16.67
 horizon = 40
 warmup = 20.0
-netconvert = "netconvert --node-files plain.nod.xml --edge-files plain.edg.xml --output-file net.net.xml --no-turnarounds true"
+netconvert = "{netconvert}"
 
 [ego]
 route = ["AB", "BC"]
@@ -61,12 +65,11 @@ def make_region(folder: Path, region_id: str = "test_road", blocker: bool = Fals
     (folder / "plain.edg.xml").write_text(EDGES)
     (folder / "routes.rou.xml").write_text(ROUTES.format(blocker=BLOCKER if blocker else ""))
     lanes = "[0]" if blocker else "[0, 1]"
-    (folder / "region.toml").write_text(MANIFEST.format(id=region_id, lanes=lanes))
-    subprocess.run(
-        [sumo_binary("netconvert"), "--node-files", "plain.nod.xml", "--edge-files",
-         "plain.edg.xml", "--output-file", "net.net.xml", "--no-turnarounds", "true"],
-        cwd=folder, check=True, capture_output=True,
-    )  # fmt: skip
+    (folder / "region.toml").write_text(
+        MANIFEST.format(id=region_id, lanes=lanes, netconvert=NETCONVERT)
+    )
+    command = [sumo_binary("netconvert"), *NETCONVERT.split()[1:]]
+    subprocess.run(command, cwd=folder, check=True, capture_output=True)
     return folder
 
 

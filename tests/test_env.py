@@ -88,12 +88,13 @@ def test_actions_change_speed_and_lane(env):
 def test_episode_truncates_at_the_horizon(env):
     env.reset(seed=3)
     horizon = env.unwrapped.regions[0].horizon
-    for step in range(1, horizon + 1):
+    steps = 0
+    truncated = False
+    while not truncated and steps <= horizon:
         _, _, terminated, truncated, info = env.step(spec.SLOWER)  # slow: never reaches the end
+        steps += 1
         assert not terminated
-        if truncated:
-            break
-    assert step == horizon and truncated
+    assert steps == horizon and truncated
 
 
 def test_render_draws_a_frame(env):
