@@ -12,6 +12,7 @@ from _common import load_results, plt, results_dir, save
 
 def cell(value, percent=False):
     mean, half = value
+    half = float("nan") if half is None else half
     if percent:
         return f"{100 * mean:.0f}%" + ("" if half != half else f" ±{100 * half:.0f}")
     return f"{mean:.2f}" + ("" if half != half else f" ±{half:.2f}")

@@ -110,3 +110,21 @@ def test_cli_prints_one_line_and_exits_2(region_copy):
     assert done.returncode == 2
     lines = done.stderr.strip().splitlines()
     assert len(lines) == 1 and lines[0].startswith("error: ") and "'horizon'" in lines[0]
+
+
+def test_ego_vtype_not_in_the_route_file(region_copy):
+    edit_manifest(region_copy, "depart_lanes", 'vtype = "no_such_type"\ndepart_lanes')
+    with pytest.raises(DLEError) as e:
+        make_env(region_copy)
+    assert_one_line(e, "region.toml", "cannot insert the ego", "no_such_type")
+
+
+def test_corrupt_model_file_in_a_run_dir(tmp_path):
+    (tmp_path / "model.pt").write_bytes(b"not a checkpoint")
+    done = subprocess.run(
+        [sys.executable, "-m", "dle_sumo.cli", "evaluate", str(tmp_path), "--regions", "merge_1"],
+        capture_output=True, text=True,
+    )  # fmt: skip
+    assert done.returncode == 2
+    lines = done.stderr.strip().splitlines()
+    assert len(lines) == 1 and "model.pt" in lines[0] and "not a readable checkpoint" in lines[0]

@@ -123,3 +123,32 @@ def test_several_regions_in_one_env(road_region, blocked_region):
     assert seen == {"test_road", "blocked"}
     assert env.reset(seed=0, options={"region": "blocked"})[1]["region"] == "blocked"
     env.close()
+
+
+ROLLOUT = """
+import sys, numpy as np, gymnasium as gym, dle_sumo
+env = gym.make(dle_sumo.ENV_ID, region=sys.argv[1])
+env.reset(seed=11)
+rng = np.random.default_rng(5)
+for _ in range(40):
+    obs, r, term, trunc, info = env.step(int(rng.integers(5)))
+    print(repr(r), obs["vehicles"].tobytes().hex()[:64])
+    if term or trunc:
+        break
+"""
+
+
+def test_same_seed_same_episode_across_processes(road_region):
+    """Bit-equal across processes too (hash seeds differ: no set or dict order leaks in)."""
+    import os
+    import subprocess
+    import sys
+
+    outputs = []
+    for hash_seed in ("1", "2"):
+        done = subprocess.run(
+            [sys.executable, "-c", ROLLOUT, str(road_region)], capture_output=True, text=True,
+            env={**os.environ, "PYTHONHASHSEED": hash_seed}, check=True,
+        )  # fmt: skip
+        outputs.append(done.stdout)
+    assert outputs[0] == outputs[1] and len(outputs[0].splitlines()) > 5

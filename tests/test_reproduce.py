@@ -8,7 +8,7 @@ from pathlib import Path
 import matplotlib.image
 import pytest
 
-from dle_sumo.experiments.reproduce import POLICIES, StudyConfig, markdown, reproduce
+from dle_sumo.experiments.reproduce import POLICIES, StudyConfig, _json, markdown, reproduce
 
 ROOT = Path(__file__).resolve().parent.parent
 
@@ -27,7 +27,7 @@ def test_table_is_written_and_well_formed(study):
     cfg, summary = study
     out = Path(cfg.out)
     saved = json.loads((out / "results.json").read_text())
-    assert saved["rows"] == json.loads(json.dumps(summary["rows"]))
+    assert saved["rows"] == json.loads(_json(summary["rows"]))  # strict JSON: NaN -> null
     policies = {row["policy"] for row in saved["rows"]}
     assert policies == {*POLICIES, "DLE (no local data)"}
     assert len(saved["rows"]) == 3 * (len(POLICIES) + 1)  # tested on 1&2, on 1, on 2

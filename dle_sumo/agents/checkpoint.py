@@ -12,6 +12,8 @@ from pathlib import Path
 
 import torch
 
+from dle_sumo.errors import DLEError
+
 
 def save_atomic(obj, path: Path) -> None:
     path = Path(path)
@@ -27,5 +29,15 @@ def save_atomic(obj, path: Path) -> None:
         raise
 
 
-def load(path: Path, device="cpu"):
-    return torch.load(path, map_location=device, weights_only=False)
+def load(path: Path, device="cpu", keys: tuple[str, ...] = ()):
+    """A checkpoint's dict; a truncated, foreign or incomplete file is a one-line DLEError."""
+    try:
+        data = torch.load(path, map_location=device, weights_only=False)
+    except FileNotFoundError:
+        raise DLEError(f"{path}: not found") from None
+    except Exception as exc:  # torch raises RuntimeError, UnpicklingError, EOFError, ...
+        raise DLEError(f"{path}: not a readable checkpoint ({type(exc).__name__}: {exc})") from None
+    missing = [k for k in keys if not isinstance(data, dict) or k not in data]
+    if missing:
+        raise DLEError(f"{path}: not a dle-sumo checkpoint (missing {', '.join(missing)})")
+    return data

@@ -261,7 +261,10 @@ class DLESumoEnv(gym.Env):
                 if foe_dist < first_in_line.get(foe_lane, (math.inf, ""))[0]:
                     first_in_line[foe_lane] = (foe_dist, foe_id)
         held.update(foe_id for _, foe_id in first_in_line.values())
-        return held_up_loss([(vehicle.getSpeed(v), vehicle.getAllowedSpeed(v)) for v in held])
+        # sorted: a set's order depends on PYTHONHASHSEED, and float sums on their order
+        return held_up_loss(
+            [(vehicle.getSpeed(v), vehicle.getAllowedSpeed(v)) for v in sorted(held)]
+        )
 
     def _info(self, terms, crashed: bool, passed: bool, lane_changed: bool) -> dict:
         region = self._current.region

@@ -25,10 +25,15 @@ CURVE_SEED_BASE = 2_000_000  # training-curve evaluations: 2_000_000 + i
 
 
 def t_quantile(p: float, dof: int) -> float:
-    """Student t quantile (Cornish-Fisher expansion around the normal; fine for dof >= 3)."""
-    z = _normal_quantile(p)
+    """Student t quantile: exact for 1 and 2 degrees of freedom (2 or 3 seeds), else the
+    Cornish-Fisher expansion around the normal (within 1 % from 3 on)."""
     if dof <= 0:
         return float("nan")
+    if dof == 1:
+        return math.tan(math.pi * (p - 0.5))
+    if dof == 2:
+        return (2 * p - 1) * math.sqrt(2 / (4 * p * (1 - p)))
+    z = _normal_quantile(p)
     g1 = (z**3 + z) / 4
     g2 = (5 * z**5 + 16 * z**3 + 3 * z) / 96
     g3 = (3 * z**7 + 19 * z**5 + 17 * z**3 - 15 * z) / 384
@@ -100,7 +105,7 @@ def load_policy(run_dir: Path, device: str = "cpu"):
     path = Path(run_dir) / "model.pt"
     if not path.is_file():
         raise DLEError(f"{path}: no saved model (is {run_dir} a training run directory?)")
-    saved = load(path, device)
+    saved = load(path, device, keys=("agent_config", "agent", "regions", "policy", "step"))
     cfg = AgentConfig.from_dict(saved["agent_config"])
     agent = make_agent(saved["agent"], cfg, saved["regions"], device)
     agent.load_policy_state_dict(saved["policy"])

@@ -33,7 +33,8 @@ import libsumo
 import numpy as np
 
 from dle_sumo.env.spec import FASTER, IDLE, LANE_LEFT, SLOWER
-from dle_sumo.regions import Region, load_region, regions_of_pair
+from dle_sumo.errors import DLEError
+from dle_sumo.regions import Region, load_region, regions_of_pair, shipped_pairs
 
 EGO = "ego"
 LOOKAHEAD = 150.0  # m: the leader is searched this far ahead
@@ -243,13 +244,15 @@ def markdown_table(results: list[dict]) -> str:
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
-    p.add_argument("--pair", choices=["merge", "tjunction", "all"], default="all")
+    p.add_argument("--pair", default="all", help="a pair of shipped regions, or all (default)")
     p.add_argument("--episodes", type=int, default=100, help="episodes per policy and region")
     p.add_argument("--seed", type=int, default=0, help="first seed; episode k uses seed + k")
 
 
 def main(args: argparse.Namespace) -> int:
-    pairs = ["merge", "tjunction"] if args.pair == "all" else [args.pair]
+    if args.episodes <= 0:
+        raise DLEError(f"--episodes must be positive, got {args.episodes}")
+    pairs = shipped_pairs() if args.pair == "all" else [args.pair]
     results = []
     start = time.perf_counter()
     for pair in pairs:

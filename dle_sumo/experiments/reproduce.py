@@ -102,7 +102,10 @@ def run_job(job: dict) -> dict:
     run_dir = Path(job["dir"])
     done_file = run_dir / "test.json"
     if done_file.is_file():
-        return json.loads(done_file.read_text())
+        try:
+            return json.loads(done_file.read_text())
+        except json.JSONDecodeError:
+            done_file.unlink()  # written atomically, so only a hand-edited file is broken
     cfg = TrainConfig(
         agent=job["agent"],
         regions=tuple(job["train_regions"]),
@@ -140,9 +143,7 @@ def run_job(job: dict) -> dict:
         },
         "decision_latency_ms_median": tests["default"]["decision_latency_ms_median"],
     }
-    tmp = done_file.with_suffix(".tmp")
-    tmp.write_text(json.dumps(result, indent=2))
-    os.replace(tmp, done_file)
+    _write(done_file, _json(result))
     return result
 
 
@@ -244,8 +245,9 @@ def _short(region: str, regions: list[str]) -> str:
     return str(regions.index(region) + 1)
 
 
-def _fmt(value: tuple[float, float], percent: bool = False) -> str:
+def _fmt(value: tuple[float, float | None], percent: bool = False) -> str:
     mean, half = value
+    half = float("nan") if half is None else half
     if percent:
         return f"{100 * mean:.0f}%" + ("" if np.isnan(half) else f" ± {100 * half:.0f}")
     return f"{mean:.2f}" + ("" if np.isnan(half) else f" ± {half:.2f}")
@@ -291,6 +293,21 @@ def params_against_regions(max_regions: int = 8) -> dict:
     return counts
 
 
+def _json(data) -> str:
+    """Strict JSON: NaN (a one-seed interval has no width) is written as null."""
+
+    def clean(x):
+        if isinstance(x, float) and x != x:
+            return None
+        if isinstance(x, dict):
+            return {k: clean(v) for k, v in x.items()}
+        if isinstance(x, list | tuple):
+            return [clean(v) for v in x]
+        return x
+
+    return json.dumps(clean(data), indent=2, allow_nan=False)
+
+
 def _write(path: Path, text: str) -> None:
     tmp = path.with_suffix(path.suffix + ".tmp")
     tmp.write_text(text)
@@ -312,20 +329,23 @@ def reproduce(cfg: StudyConfig) -> dict:
     from tqdm import tqdm
 
     bar = tqdm(total=len(jobs), desc="study runs", unit="run")
-    with ProcessPoolExecutor(max_workers=workers, mp_context=get_context("spawn")) as pool:
-        futures = {pool.submit(run_job, job): job for job in jobs}
+    pool = ProcessPoolExecutor(max_workers=workers, mp_context=get_context("spawn"))
+    try:
+        futures = [pool.submit(run_job, job) for job in jobs]
         for future in as_completed(futures):
             result = future.result()
             results.append(result)
             bar.set_postfix_str(f"{result['pair']} {result['policy']} seed {result['seed']}")
             bar.update()
-    bar.close()
+    finally:  # a failed or interrupted run stops the study, not after the whole queue
+        pool.shutdown(wait=True, cancel_futures=True)
+        bar.close()
     summary = summarise(cfg, results)
     summary["wall_s"] = time.perf_counter() - start
     summary["workers"] = workers
-    _write(out / "results.json", json.dumps(summary, indent=2))
+    _write(out / "results.json", _json(summary))
     _write(out / "results.md", markdown(summary))
-    _write(out / "params.json", json.dumps(params_against_regions(), indent=2))
+    _write(out / "params.json", _json(params_against_regions()))
     return summary
 
 
@@ -334,7 +354,12 @@ def _check_settings(out: Path, cfg: StudyConfig) -> None:
     settings = out / "study.json"
     mine = {k: v for k, v in asdict(cfg).items() if k not in ("jobs", "pairs", "out")}
     if settings.is_file():
-        theirs = json.loads(settings.read_text())
+        try:
+            theirs = json.loads(settings.read_text())
+        except json.JSONDecodeError as exc:
+            raise DLEError(
+                f"{settings}: malformed ({exc}); delete it or use another --out"
+            ) from None
         if theirs != mine:
             diff = ", ".join(f"{k}={theirs.get(k)}" for k in mine if theirs.get(k) != mine[k])
             raise DLEError(
@@ -351,11 +376,15 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--steps", type=int, help=f"env steps per run (default {StudyConfig.steps})")
     p.add_argument("--episodes", type=int, help="test episodes per policy, region and seed")
     p.add_argument("--jobs", type=int, default=0, help="parallel processes (default: cores)")
-    p.add_argument("--out", type=Path, help="results folder (default results/study[_quick])")
+    p.add_argument(
+        "--out", type=Path, help="results folder (default results/study, or results/quick)"
+    )
     p.add_argument("--quick", action="store_true", help="a few-minutes preset (noisy)")
 
 
 def main(args: argparse.Namespace) -> int:
+    if args.jobs < 0:
+        raise DLEError(f"--jobs must be 0 (one per core) or positive, got {args.jobs}")
     cfg = StudyConfig(**(QUICK if args.quick else {}), quick=args.quick, jobs=args.jobs)
     from dle_sumo.regions import shipped_pairs
 

@@ -145,10 +145,16 @@ class SumoSession:
             lane = int(rng.choice(spec.depart_lanes))
             pos = float(rng.uniform(*spec.depart_pos))
             speed = float(rng.uniform(*spec.depart_speed))
-            vehicle.add(
-                EGO, EGO_ROUTE, typeID=spec.vtype, depart="now",
-                departLane=str(lane), departPos=f"{pos:.2f}", departSpeed=f"{speed:.2f}",
-            )  # fmt: skip
+            try:
+                vehicle.add(
+                    EGO, EGO_ROUTE, typeID=spec.vtype, depart="now",
+                    departLane=str(lane), departPos=f"{pos:.2f}", departSpeed=f"{speed:.2f}",
+                )  # fmt: skip
+            except self.sumo.TraCIException as exc:
+                raise DLEError(
+                    f"{region.folder / 'region.toml'}: cannot insert the ego (ego.vtype "
+                    f"'{spec.vtype}', lane {lane}, depart_pos {pos:.1f}): {exc}"
+                ) from None
             for _ in range(self.config.insert_attempts):
                 self.sumo.simulationStep()
                 if self.sumo.simulation.getDepartedNumber() and EGO in (
