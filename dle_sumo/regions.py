@@ -54,6 +54,9 @@ class Region:
     def net_checksum(self) -> str:
         return hashlib.sha256(self.net_file.read_bytes()).hexdigest()
 
+    def route_checksum(self) -> str:
+        return hashlib.sha256(self.route_file.read_bytes()).hexdigest()
+
 
 def _get(data: dict, key: str, kind, path: Path, default=None):
     """One manifest field, checked for type, with a message naming file and field."""

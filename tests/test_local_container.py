@@ -104,6 +104,29 @@ def test_stale_container_is_refused(collected, region, tmp_path):
         load_node_features(edited, graph)
 
 
+def test_container_of_a_copied_folder_is_refused(collected, region, tmp_path):
+    """Adding a region by copying a folder: its old container must not pass as the new one's."""
+    folder = copy_region(region.folder, tmp_path / "copied")
+    manifest = folder / "region.toml"
+    manifest.write_text(manifest.read_text().replace(f'id = "{region.id}"', 'id = "copied"'))
+    copied = load_region(folder)
+    assert copied.id == "copied"
+    cont.save_container(collected[0], copied.local_data_file)
+    with pytest.raises(DLEError, match=r"belongs to region.*dle-sumo collect copied"):
+        load_node_features(copied, build_lane_graph(copied.net_file))
+
+
+def test_container_with_edited_routes_is_refused(collected, region, tmp_path):
+    folder = copy_region(region.folder, tmp_path / "routes_edited")
+    edited = load_region(folder)
+    cont.save_container(collected[0], edited.local_data_file)
+    graph = build_lane_graph(edited.net_file)
+    load_node_features(edited, graph)
+    edited.route_file.write_text(edited.route_file.read_text() + "<!-- new flows -->\n")
+    with pytest.raises(DLEError, match=r"stale container.*routes.*dle-sumo collect"):
+        load_node_features(edited, graph)
+
+
 def test_foreign_container_is_refused(collected, tmp_path):
     shipped = shipped_region_folders()
     if not shipped:

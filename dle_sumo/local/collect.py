@@ -127,6 +127,7 @@ def collect_sumo(
         bar.close()
     source = {
         "source": "sumo",
+        "routes_sha256": region.route_checksum(),
         "seeds": seeds,
         "settings": {
             "runs": runs,

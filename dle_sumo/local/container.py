@@ -214,6 +214,16 @@ def load_container(path: str | Path, region: Region, graph: LaneGraph) -> Contai
             f"(region '{meta.get('region')}', sha256 {str(meta.get('net_sha256'))[:12]}...); "
             f"{rebuild}"
         )
+    if meta.get("region") != region.id:
+        raise DLEError(
+            f"{path}: container belongs to region '{meta.get('region')}', not '{region.id}' "
+            f"(a copied folder keeps its old data); {rebuild}"
+        )
+    routes = meta.get("routes_sha256")  # only containers collected from SUMO runs know them
+    if routes is not None and routes != region.route_checksum():
+        raise DLEError(
+            f"{path}: stale container, built from a different {region.route_file.name}; {rebuild}"
+        )
     if container.n_nodes != graph.n_nodes or meta.get("n_nodes") != graph.n_nodes:
         raise DLEError(
             f"{path}: container has {container.n_nodes} lane nodes, the net has "
