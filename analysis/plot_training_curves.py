@@ -43,7 +43,8 @@ def main() -> None:
             half = np.nan_to_num(np.array([h for _, h in stats]))
             ax.plot(steps, mean, color=colour, label=f"{policy} ({rewards.shape[0]} seeds)")
             ax.fill_between(steps, mean - half, mean + half, color=colour, alpha=0.2)
-        ax.set_title(f"{pair}: evaluation reward (10 episodes per region)")
+        episodes = summary["config"]["eval_episodes"]
+        ax.set_title(f"{pair}: evaluation reward ({episodes} episodes per region)")
         ax.set_xlabel("environment steps")
         ax.set_ylabel("mean episode reward over both regions")
         ax.legend(fontsize=8)

@@ -23,7 +23,7 @@ SUBCOMMANDS = {
     "train": ("dle_sumo.experiments.train", "train a DLE, LM or GM policy"),
     "evaluate": ("dle_sumo.experiments.evaluate", "evaluate a trained policy"),
     "reproduce": ("dle_sumo.experiments.reproduce", "the paper's study: Table III and figures"),
-    "bench": ("dle_sumo.experiments.bench", "speed benchmarks (env, collect, train)"),
+    "bench": ("dle_sumo.experiments.bench", "speed benchmarks (env, train)"),
 }
 
 

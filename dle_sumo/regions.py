@@ -75,6 +75,8 @@ def _get(data: dict, key: str, kind, path: Path, default=None):
 
 
 def _pair_of_floats(data: dict, key: str, path: Path, default) -> tuple[float, float]:
+    if key not in data and default is None:
+        raise DLEError(f"{path}: missing field '{key}'")
     value = data.get(key, default)
     ok = isinstance(value, list | tuple) and len(value) == 2
     ok = ok and all(isinstance(v, int | float) and not isinstance(v, bool) for v in value)
@@ -138,11 +140,13 @@ def load_region(name_or_path: str | Path) -> Region:
 def resolve_folder(name_or_path: str | Path) -> Path:
     """A shipped region's name, or any folder holding a region manifest."""
     candidate = Path(name_or_path)
-    if (candidate / MANIFEST).is_file() or candidate.is_dir():
-        return candidate.resolve()
     shipped = NETWORKS_DIR / str(name_or_path)
-    if shipped.is_dir():
+    if (candidate / MANIFEST).is_file():
+        return candidate.resolve()
+    if shipped.is_dir():  # a shipped name wins over a stray folder of that name
         return shipped
+    if candidate.is_dir():
+        return candidate.resolve()
     known = ", ".join(r.name for r in shipped_region_folders()) or "none"
     raise DLEError(f"unknown region '{name_or_path}' (shipped regions: {known})")
 
@@ -154,7 +158,13 @@ def shipped_region_folders() -> list[Path]:
 
 
 def shipped_regions() -> list[Region]:
-    return [load_region(folder) for folder in shipped_region_folders()]
+    regions = [load_region(folder) for folder in shipped_region_folders()]
+    seen: dict[str, Path] = {}
+    for r in regions:
+        if r.id in seen:
+            raise DLEError(f"region id '{r.id}' is used by both {seen[r.id]} and {r.folder}")
+        seen[r.id] = r.folder
+    return regions
 
 
 def shipped_pairs() -> list[str]:

@@ -19,28 +19,34 @@ def builder(road_region):
 
 
 def features(builder, ego, other):
+    """The other vehicle's s and l relative to the ego (both are stored relative to n^r_0)."""
     obs, _ = builder.build(ego, [other], None)
-    s = obs["vehicles"][1, 0] * spec.S_SCALE
-    lat = obs["vehicles"][1, 1] * spec.L_SCALE
+    s = (obs["vehicles"][1, 0] - obs["vehicles"][0, 0]) * spec.S_SCALE
+    lat = (obs["vehicles"][1, 1] - obs["vehicles"][0, 1]) * spec.L_SCALE
+    assert abs(obs["vehicles"][0, 0] * spec.S_SCALE) < 4.2  # the ego is within half a spacing
     return s, lat
 
 
 def test_leader_on_the_same_lane_is_ahead_and_centred(builder):
     s, lat = features(builder, vehicle("AB_0", 100.0), vehicle("AB_0", 130.0))
-    assert s == pytest.approx(30.0, abs=5.0) and s > 0
+    assert s == pytest.approx(30.0, abs=1e-3)
     assert lat == pytest.approx(0.0, abs=1e-3)
 
 
 def test_leader_across_the_junction(builder):
-    # ego 20 m before the junction, the other 25 m past it on the next edge
+    # ego 20 m before the junction, the other 25 m past it on the next edge; along the
+    # lane graph that is 20 m + the internal lane + 25 m
+    graph = builder.graph
+    internal = graph.lane_ids[graph.lane[graph.successor[graph.node_at("AB_0", 299.9)]]]
+    assert internal.startswith(":B_")
     s, lat = features(builder, vehicle("AB_0", 280.0), vehicle("BC_0", 25.0))
-    assert s == pytest.approx(45.0, abs=5.0)
+    assert s == pytest.approx(45.0, abs=0.5)  # the straight junction's internal lane is short
     assert lat == pytest.approx(0.0, abs=1e-3)
 
 
 def test_vehicle_on_the_left_lane_and_behind(builder):
     s, lat = features(builder, vehicle("AB_0", 150.0), vehicle("AB_1", 120.0, lateral=0.4))
-    assert s == pytest.approx(-30.0, abs=5.0)
+    assert s == pytest.approx(-30.0, abs=1e-3)
     assert lat == pytest.approx(3.2 + 0.4, abs=1e-3)
 
 
