@@ -48,7 +48,6 @@ def test_dqn_reaches_the_chain_optimum():
     greedy = lambda o, i: agent.act(o, i, 0.0, None)  # noqa: E731
     for start in range(3):
         stats = run_episode(env, greedy, seed=0, options={"start": start})
-        assert stats.reward == np.float64(stats.reward)
         assert abs(stats.reward - env.optimum(start)) < 1e-6, (start, stats.reward)
     # a random policy is far from it
     rand = np.random.default_rng(1)

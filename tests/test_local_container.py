@@ -129,8 +129,7 @@ def test_container_with_edited_routes_is_refused(collected, region, tmp_path):
 
 def test_foreign_container_is_refused(collected, tmp_path):
     shipped = shipped_region_folders()
-    if not shipped:
-        pytest.skip("no shipped region to load a foreign container into")
+    assert shipped, "the shipped regions are missing"
     other = load_region(shipped[0])
     path = cont.save_container(collected[0], tmp_path / "local_data.npz")
     with pytest.raises(DLEError, match=f"stale container.*dle-sumo collect {other.id}"):

@@ -30,8 +30,7 @@ def collected(tmp_path_factory):
 
     def get(name: str):
         if name not in cache:
-            if not (NETWORKS_DIR / name / "region.toml").is_file():
-                pytest.skip(f"region {name} is not shipped yet")
+            assert (NETWORKS_DIR / name / "region.toml").is_file(), f"{name} is not shipped"
             region = load_region(name)
             container, _ = collect_sumo(
                 region, runs=RUNS, seconds=SECONDS, seed=SEED, progress=False
