@@ -7,6 +7,7 @@ code names a region: everything region-specific lives in the folder.
 from __future__ import annotations
 
 import hashlib
+import re
 import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -14,6 +15,7 @@ from pathlib import Path
 from dle_sumo.errors import DLEError
 
 MANIFEST = "region.toml"
+_XML_COMMENT = re.compile(rb"<!--.*?-->", re.DOTALL)
 NETWORKS_DIR = Path(__file__).resolve().parent.parent / "networks"
 
 
@@ -52,7 +54,9 @@ class Region:
         return self.folder / "local_data.npz"
 
     def net_checksum(self) -> str:
-        return hashlib.sha256(self.net_file.read_bytes()).hexdigest()
+        """sha256 of the net without its XML comments: netconvert stamps the build time into
+        a comment, and a rebuild that changes nothing else must not make data stale."""
+        return hashlib.sha256(_XML_COMMENT.sub(b"", self.net_file.read_bytes())).hexdigest()
 
     def route_checksum(self) -> str:
         return hashlib.sha256(self.route_file.read_bytes()).hexdigest()

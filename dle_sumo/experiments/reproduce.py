@@ -341,8 +341,9 @@ def reproduce(cfg: StudyConfig) -> dict:
         pool.shutdown(wait=True, cancel_futures=True)
         bar.close()
     summary = summarise(cfg, results)
-    summary["wall_s"] = time.perf_counter() - start
+    summary["wall_s"] = time.perf_counter() - start  # this invocation (reused runs are free)
     summary["workers"] = workers
+    summary["run_seconds_total"] = sum(r["wall_s"] for r in results)  # what the runs took
     _write(out / "results.json", _json(summary))
     _write(out / "results.md", markdown(summary))
     _write(out / "params.json", _json(params_against_regions()))
