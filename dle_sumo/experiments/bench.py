@@ -26,37 +26,36 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--agent", default="lm", choices=["lm", "dle", "gm"], help="for 'train'")
 
 
-def bare_loop(env, steps: int, rng: np.random.Generator) -> float:
-    """Seconds for ``steps`` decisions of the SUMO loop alone, through the env's session."""
+def bare_loop(env, episodes: list[int], rng: np.random.Generator) -> float:
+    """Seconds for the SUMO loop alone, through the env's session: the same number of
+    resets and decisions per episode as the env run it is compared with."""
     inner = env.unwrapped
     session = inner._session
     region = inner.regions[0]
-    done = 0
     start = time.perf_counter()
-    while done < steps:
+    for decisions in episodes:
         session.reset(region, rng)
         vehicle = session.sumo.vehicle
-        for _ in range(region.horizon):
+        for _ in range(decisions):
             vehicle.setSpeed("ego", float(rng.uniform(0, region.speed_limit)))
-            crashed, passed = session.advance(region.decision_period)
-            done += 1
-            if crashed or passed or done >= steps:
-                break
+            session.advance(region.decision_period)
     return time.perf_counter() - start
 
 
-def env_loop(env, steps: int, seed: int) -> float:
-    """Seconds for ``steps`` random-action decisions of an env, resets included."""
+def env_loop(env, steps: int, seed: int) -> tuple[float, list[int]]:
+    """Seconds for ``steps`` random-action decisions of an env, resets included, and the
+    decisions of each episode it started (the first one after ``env``'s own reset)."""
     env.action_space.seed(seed)
-    env.reset(seed=seed)
+    episodes = [0]
     start = time.perf_counter()
-    episode = 0
+    env.reset(seed=seed)
     for _ in range(steps):
         _, _, terminated, truncated, _ = env.step(env.action_space.sample())
+        episodes[-1] += 1
         if terminated or truncated:
-            episode += 1
-            env.reset(seed=seed + episode)
-    return time.perf_counter() - start
+            env.reset(seed=seed + len(episodes))
+            episodes.append(0)
+    return time.perf_counter() - start, episodes
 
 
 def highway_merge(steps: int, seed: int) -> float | None:
@@ -67,7 +66,7 @@ def highway_merge(steps: int, seed: int) -> float | None:
     import gymnasium as gym
 
     env = gym.make("merge-v0")
-    return steps / env_loop(env, steps, seed)
+    return steps / env_loop(env, steps, seed)[0]
 
 
 def bench_env(region_name: str, steps: int, seed: int, highway: float | None) -> dict:
@@ -83,8 +82,9 @@ def bench_env(region_name: str, steps: int, seed: int, highway: float | None) ->
     rng = np.random.default_rng(seed)
     env_time = bare_time = 0.0
     for k in range(rounds):
-        env_time += env_loop(env, per_round, seed + 1000 * k)
-        bare_time += bare_loop(env, per_round, rng)
+        seconds, episodes = env_loop(env, per_round, seed + 1000 * k)
+        env_time += seconds
+        bare_time += bare_loop(env, episodes, rng)
     env.close()
     env_rate = per_round * rounds / env_time
     bare_rate = per_round * rounds / bare_time
