@@ -175,9 +175,6 @@ class ObservationBuilder:
         }
         return obs, ref
 
-    def empty(self) -> dict[str, np.ndarray]:
-        return {key: np.zeros(box.shape, dtype=box.dtype) for key, box in self.space.items()}
-
 
 _VEHICLE_SCALES = np.array(
     [spec.S_SCALE, spec.L_SCALE, spec.V_SCALE, spec.VLAT_SCALE, math.pi], dtype=np.float32
