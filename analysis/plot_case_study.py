@@ -49,7 +49,12 @@ def main() -> None:
         row[1].set_title("speed (m/s)")
         heading = np.unwrap(np.array([s["heading"] for s in steps]))
         row[2].plot(t[1:], np.degrees(np.diff(heading)), color=colour)
-        row[2].set_title("steering: heading change (deg per step)")
+        row[2].set_title("steering: heading change (deg per step); lane dashed")
+        # SUMO's LC2013 lane changes are instantaneous, so the heading barely moves: the
+        # lane index shows the lateral decisions
+        lane = row[2].twinx()
+        lane.step(t, [s["lane"] for s in steps], where="post", color="0.4", ls="--")
+        lane.set_ylabel("lane index (-1: on a junction)")
         actions = [s["action"] for s in steps[1:]]
         row[3].step(t[1:], actions, where="post", color=colour)
         row[3].set_yticks(range(len(ACTIONS)), ACTIONS)
