@@ -16,6 +16,7 @@ import numpy as np
 
 from dle_sumo.errors import DLEError
 from dle_sumo.regions import load_region, shipped_regions
+from dle_sumo.sim.session import EGO
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
@@ -37,7 +38,7 @@ def bare_loop(env, episodes: list[int], rng: np.random.Generator) -> float:
         session.reset(region, rng)
         vehicle = session.sumo.vehicle
         for _ in range(decisions):
-            vehicle.setSpeed("ego", float(rng.uniform(0, region.speed_limit)))
+            vehicle.setSpeed(EGO, float(rng.uniform(0, region.speed_limit)))
             session.advance(region.decision_period)
     return time.perf_counter() - start
 

@@ -35,8 +35,8 @@ import numpy as np
 from dle_sumo.env.spec import FASTER, IDLE, LANE_LEFT, SLOWER
 from dle_sumo.errors import DLEError
 from dle_sumo.regions import Region, load_region, regions_of_pair, shipped_pairs
+from dle_sumo.sim.session import EGO
 
-EGO = "ego"
 LOOKAHEAD = 150.0  # m: the leader is searched this far ahead
 CUTIN_RANGE = 50.0  # m: a new leader closer than this counts as a cut-in
 # Gap rule of the leader-following controller: brake (one speed level) when the gap is

@@ -29,11 +29,10 @@ import torch
 from dle_sumo.agents.checkpoint import load, save_atomic
 from dle_sumo.agents.config import AgentConfig
 from dle_sumo.agents.factory import AGENTS, make_agent
+from dle_sumo.env import ENV_ID
 from dle_sumo.errors import DLEError
 from dle_sumo.experiments.evaluate import CURVE_SEED_BASE, evaluate_agent
 from dle_sumo.experiments.runner import run_episode
-
-ENV_ID = "DLESumo-v0"
 
 
 @dataclass(frozen=True)
