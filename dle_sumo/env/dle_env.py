@@ -145,7 +145,10 @@ class DLESumoEnv(gym.Env):
         self._session.reset(data.region, self.np_random)
         region = data.region
         self._levels = np.linspace(0.0, region.speed_limit, self.config.speed_levels)
-        speed = self._session.sumo.vehicle.getSpeed(EGO)
+        vehicle = self._session.sumo.vehicle
+        speed = vehicle.getSpeed(EGO)
+        # where the ego entered its first edge: the route position is this plus its odometer
+        self._depart = vehicle.getLanePosition(EGO) - vehicle.getDistance(EGO)
         self._level = int(np.argmin(np.abs(self._levels - speed)))
         self._session.sumo.vehicle.setSpeed(EGO, float(self._levels[self._level]))
         self._steps = 0
@@ -174,7 +177,7 @@ class DLESumoEnv(gym.Env):
         self._steps += 1
         if not passed:
             self._obs = self._observe()
-        speed = self._ego.speed if not passed else self._last_speed
+        speed = self._ego.speed  # on arrival: the last state observed before it
         terms = {
             "collision": float(crashed),
             "speed": speed_term(speed, region.speed_limit, self.config.reward),
@@ -219,7 +222,6 @@ class DLESumoEnv(gym.Env):
     def _observe(self) -> dict[str, np.ndarray]:
         vehicle = self._session.sumo.vehicle
         self._ego = ego = self._read(vehicle, EGO)
-        self._last_speed = ego.speed
         ids = [v for v in vehicle.getIDList() if v != EGO]
         others: list[VehicleState] = []
         if ids:
@@ -271,7 +273,7 @@ class DLESumoEnv(gym.Env):
         vehicle = self._session.sumo.vehicle
         ego = self._ego
         if not passed:
-            self._route_pos = vehicle.getDistance(EGO) + self._depart_pos()
+            self._route_pos = vehicle.getDistance(EGO) + self._depart
         route_pos = self._route_pos
         edge_id, _, index = ego.lane_id.rpartition("_")
         return {
@@ -291,13 +293,6 @@ class DLESumoEnv(gym.Env):
             "local_data": self._episode_local,
             "step": self._steps,
         }
-
-    def _depart_pos(self) -> float:
-        if self._steps == 0:
-            self._depart = self._session.sumo.vehicle.getLanePosition(EGO) - (
-                self._session.sumo.vehicle.getDistance(EGO)
-            )
-        return self._depart
 
     # -- rendering, closing ----------------------------------------------------------
     def render(self):

@@ -15,7 +15,7 @@ import time
 import numpy as np
 
 from dle_sumo.errors import DLEError
-from dle_sumo.regions import load_region, shipped_regions
+from dle_sumo.regions import shipped_regions
 from dle_sumo.sim.session import EGO
 
 
@@ -90,7 +90,7 @@ def bench_env(region_name: str, steps: int, seed: int, highway: float | None) ->
     env_rate = per_round * rounds / env_time
     bare_rate = per_round * rounds / bare_time
     result = {
-        "region": load_region(region_name).id,
+        "region": env.unwrapped.regions[0].id,
         "steps": per_round * rounds,
         "env_steps_per_s": round(env_rate, 1),
         "bare_steps_per_s": round(bare_rate, 1),
