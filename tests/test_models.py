@@ -10,6 +10,7 @@ from dle_sumo.agents.obs import to_torch
 from dle_sumo.agents.replay import ReplayBuffer, y_dim
 from dle_sumo.env import spec
 from dle_sumo.models.encoders import DecisionEncoder, NetSize
+from dle_sumo.models.graphsage import with_adjacency
 from dle_sumo.models.qnet import QNetwork, count_parameters
 
 torch.set_num_threads(1)
@@ -122,3 +123,52 @@ def test_window_sampling_skips_overwritten_history():
     age = (buf.head - idx) % buf.capacity
     assert np.all(age <= buf.capacity - 1 - 4) and np.all(age >= 1)  # history kept, not pending
     assert not buf.valid(np.array([(buf.head + 1) % 10]), 4).any()  # the oldest slot
+
+
+def test_precomputed_adjacency_gives_the_same_encoding_on_mixed_batches():
+    # with_adjacency builds only the rows with local data; the encoding must not change
+    torch.manual_seed(0)
+    enc = DecisionEncoder(NetSize())
+    obs = batch(7, [1, 0, 0, 1, 0, 1, 1], seed=3)
+    local = obs["local_mask"][:, 0]
+    plain = enc(obs, local)
+    pre = with_adjacency(obs)
+    assert "adjacency" in pre
+    assert torch.all(pre["adjacency"][local < 0.5] == 0)
+    for a, b in zip(plain, enc(pre, local), strict=True):
+        assert torch.allclose(a, b, atol=1e-6)
+
+
+def _dle_with_batches(beta_start):
+    agent = make_agent("dle", AgentConfig(batch_size=16, beta_start=beta_start), ["a"])
+    rng = np.random.default_rng(0)
+    for episode in range(3):
+        agent.begin_episode(random_obs(rng, episode % 2 == 0), {}, "a")
+        for _ in range(20):
+            agent.store(int(rng.integers(5)), 0.1, False, random_obs(rng, episode % 2 == 0))
+    return agent, rng
+
+
+def test_dle_skips_mine_once_beta_is_zero():
+    agent, rng = _dle_with_batches(0.1)
+    learner = agent.learner
+    mine = [p.detach().clone() for p in learner.mine_c.parameters()]
+    net = [p.detach().clone() for p in learner.net.parameters()]
+    assert "mi_c" not in agent.update(rng, beta=0.0)
+    assert all(torch.equal(a, b) for a, b in zip(mine, learner.mine_c.parameters(), strict=True))
+    assert not all(torch.equal(a, b) for a, b in zip(net, learner.net.parameters(), strict=True))
+    assert "mi_c" in agent.update(rng, beta=0.1)
+    assert not all(
+        torch.equal(a, b) for a, b in zip(mine, learner.mine_c.parameters(), strict=True)
+    )
+
+
+def test_dle_clips_q_network_and_mine_gradients_separately():
+    agent, _ = _dle_with_batches(0.1)
+    learner = agent.learner
+    groups = learner.clip_groups()
+    assert [len(g) for g in groups] == [
+        len(list(learner.net.parameters())),
+        len([*learner.mine_c.parameters(), *learner.mine_l.parameters()]),
+    ]
+    assert sum(len(g) for g in groups) == len(learner.trainable())

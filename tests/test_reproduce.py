@@ -6,6 +6,7 @@ import sys
 from pathlib import Path
 
 import matplotlib.image
+import numpy as np
 import pytest
 
 from dle_sumo.experiments.reproduce import POLICIES, StudyConfig, _json, markdown, reproduce
@@ -39,9 +40,18 @@ def test_table_is_written_and_well_formed(study):
     assert gm["params"] == 2 * lm["params"] and dle["params"] == lm["params"]
     text = (out / "results.md").read_text()
     assert text == markdown(saved)
-    table = [line for line in text.splitlines() if line.startswith("| merge")]
+    lines = [line for line in text.splitlines() if line.startswith("| merge")]
+    table = [line for line in lines if line.count("|") == 10]
     assert len(table) == len(saved["rows"])
-    assert all(line.count("|") == 10 for line in table)
+    # the curves' end: one row per policy, its last-quarter mean and change
+    curves = [line for line in lines if line.count("|") == 5]
+    assert len(curves) == len(saved["curves"]) == len(POLICIES)
+    assert len(table) + len(curves) == len(lines)
+    for row in saved["curves"]:
+        run = Path(cfg.out) / "merge" / row["policy"] / "seed_0" / "evals.jsonl"
+        rewards = [json.loads(line)["mean_reward"] for line in run.read_text().splitlines()]
+        q = max(1, len(rewards) // 4)
+        assert row["late_mean"][0] == pytest.approx(np.mean(rewards[-q:]))
 
 
 def test_runs_are_reused_on_a_second_call(study):

@@ -74,8 +74,15 @@ def test_resume_ends_with_the_same_weights(tmp_path, agent):
 def test_run_logs_metrics_and_evaluates(tmp_path):
     run = train(config(tmp_path, "dle", "dle", steps=300), env=FakeDLEEnv(list(REGIONS)))
     rows = [json.loads(x) for x in (run / "metrics.jsonl").read_text().splitlines()]
-    keys = {"step", "reward", "r_collision", "collisions", "td_loss", "mi_c", "epsilon", "beta"}
+    keys = {"step", "reward", "r_collision", "collisions", "td_loss", "epsilon", "beta"}
     assert keys <= set(rows[-1])
+    # MINE runs while beta > 0 and is skipped once beta has decayed to 0
+    learning = [r for r in rows if "td_loss" in r]
+    assert any(r["beta"] > 0 and "mi_c" in r for r in learning)
+    pairs = zip(rows[:-1], rows[1:], strict=True)
+    after = [r for prev, r in pairs if prev["beta"] == 0 and "td_loss" in r]
+    assert after and all("mi_c" not in r for r in after)  # whole episodes at beta = 0
+    assert learning[-1]["beta"] == 0
     assert rows[-1]["step"] == 300 and {r["region"] for r in rows} == set(REGIONS)
     assert {r["local_data"] for r in rows} == {True, False}
     evals = [json.loads(x) for x in (run / "evals.jsonl").read_text().splitlines()]

@@ -1,6 +1,6 @@
 """Every learner hyperparameter in one typed config; the defaults are the documented ones.
 
-The defaults were chosen for this project's budget (a run of ~20-30 k env steps in a few
+The defaults were chosen for this project's budget (a run of ~60 k env steps in a few
 minutes on one CPU core), not copied from the paper, which gives none but the discount.
 """
 
@@ -20,7 +20,7 @@ class AgentConfig:
     batch_size: int = 64
     buffer_size: int = 20_000  # transitions (~3 KB each); GM splits it over its experts
     learning_starts: int = 1_000  # env steps of random-ish play before the first update
-    train_every: int = 2  # env steps per learner update
+    train_every: int = 4  # env steps per learner update (16 samples per env step)
     target_every: int = 250  # learner updates between hard target-network copies
     max_grad_norm: float = 10.0
     eps_start: float = 1.0

@@ -6,9 +6,11 @@ the window y are read from the stored states, and x_c, x_l are re-encoded with t
 current encoder when sampled. Stored encodings would be stale and, detached, could not
 carry L_enb's gradient into the encoder, which is the point of the loss.
 
-The statistics networks always get the full MINE gradient (their estimates stay
-meaningful while beta decays); the encoder gets it scaled by beta through
-``scale_grad``, so one backward pass serves both and the TD loss.
+The statistics networks get the full MINE gradient while beta > 0 (their estimates
+stay meaningful while beta decays); the encoder gets it scaled by beta through
+``scale_grad``, so one backward pass serves both and the TD loss. Once beta reaches 0
+MINE is skipped. Gradient norms are clipped per group (Q-network, MINE), so MINE's
+gradients never shrink the TD step.
 """
 
 from __future__ import annotations
@@ -41,7 +43,14 @@ class DLELearner(DQNLearner):
     def trainable(self):
         return [*self.net.parameters(), *self.mine_c.parameters(), *self.mine_l.parameters()]
 
+    def clip_groups(self):
+        return [list(self.net.parameters()), [*self.mine_c.parameters(), *self.mine_l.parameters()]]
+
     def extra_loss(self, idx, batch, encoded, beta: float):
+        if beta <= 0.0:
+            # L_enb no longer reaches the encoder: the statistics networks would train
+            # for nothing (and their estimates are not reported past this point)
+            return None, {}
         obs = batch["obs"]
         _, x_c, x_l = encoded
         s = (obs["vehicles"] * obs["vehicle_mask"].unsqueeze(-1)).flatten(1)

@@ -33,6 +33,11 @@ class DQNLearner:
     def trainable(self):
         return list(self.net.parameters())
 
+    def clip_groups(self) -> list[list[torch.nn.Parameter]]:
+        """Parameter groups whose gradient norms are clipped separately, so that an
+        auxiliary loss (DLE's MINE) cannot shrink the Q-network's TD step."""
+        return [list(self.net.parameters())]
+
     window: int | None = None  # DLE: batches need intact trajectory windows of this length
 
     def sample(self, rng: np.random.Generator):
@@ -68,7 +73,8 @@ class DQNLearner:
         loss = td if extra is None else td + extra
         self.optimizer.zero_grad(set_to_none=True)
         loss.backward()
-        torch.nn.utils.clip_grad_norm_(self.trainable(), self.cfg.max_grad_norm)
+        for group in self.clip_groups():
+            torch.nn.utils.clip_grad_norm_(group, self.cfg.max_grad_norm)
         self.optimizer.step()
         self.updates += 1
         if self.updates % self.cfg.target_every == 0:

@@ -48,9 +48,9 @@ class StudyConfig:
 
     pairs: tuple[str, ...] = ()  # empty: every pair of the shipped regions
     seeds: int = 3
-    steps: int = 30_000  # env steps of training per run
+    steps: int = 60_000  # env steps of training per run
     test_episodes: int = 100  # per policy, region and seed
-    eval_every: int = 2_500  # training-curve evaluations (10 episodes per region)
+    eval_every: int = 5_000  # training-curve evaluations (10 episodes per region)
     eval_episodes: int = 10
     jobs: int = 0  # parallel processes; 0: one per CPU core
     out: str = "results/study"
@@ -142,9 +142,23 @@ def run_job(job: dict) -> dict:
             name: {r: _summary(v) for r, v in t["regions"].items()} for name, t in tests.items()
         },
         "decision_latency_ms_median": tests["default"]["decision_latency_ms_median"],
+        "curve": curve_end(run_dir / "evals.jsonl"),
     }
     _write(done_file, _json(result))
     return result
+
+
+def curve_end(evals_path: Path) -> dict:
+    """The training curve's end: its mean over the last quarter of the evaluations and
+    the change from the quarter before. A change within the noise is what "converged"
+    means in the results."""
+    rewards = [json.loads(line)["mean_reward"] for line in evals_path.read_text().splitlines()]
+    q = max(1, len(rewards) // 4)
+    last, before = rewards[-q:], rewards[-2 * q : -q] or rewards[-q:]
+    return {
+        "late_mean": float(np.mean(last)),
+        "late_change": float(np.mean(last) - np.mean(before)),
+    }
 
 
 def _summary(region_result: dict) -> dict:
@@ -235,7 +249,18 @@ def summarise(cfg: StudyConfig, results: list[dict]) -> dict:
                         "params": next(r["params"] for r in runs if r["policy"] == policy),
                     }
                 )
-    return {"config": asdict(cfg), "ci_level": CI_LEVEL, "rows": rows}
+    curves = [
+        {
+            "pair": pair,
+            "policy": policy,
+            "late_mean": mean_ci([r["curve"]["late_mean"] for r in chosen], CI_LEVEL),
+            "late_change": mean_ci([r["curve"]["late_change"] for r in chosen], CI_LEVEL),
+        }
+        for pair in cfg.pairs
+        for policy in POLICIES
+        if (chosen := [r for r in results if r["pair"] == pair and r["policy"] == policy])
+    ]
+    return {"config": asdict(cfg), "ci_level": CI_LEVEL, "rows": rows, "curves": curves}
 
 
 POLICIES_OWN = ("LM_1", "LM_2")  # the regions' own optimal policies, by region index
@@ -275,6 +300,19 @@ def markdown(summary: dict) -> str:
             f"| {_fmt(row['apr_own'])} | {_fmt(row['apr_gm'])} "
             f"| {_fmt(row['collision_rate'], percent=True)} | {_fmt(row['mean_reward'])} "
             f"| {row['params']:,} |"
+        )
+    lines += [
+        "",
+        "Training curves' end (mean evaluation reward over both regions): the last quarter "
+        "of the evaluations, and its change from the quarter before.",
+        "",
+        "| pair | policy | curve, last quarter | change from the quarter before |",
+        "|---|---|---|---|",
+    ]
+    for row in summary.get("curves", []):
+        lines.append(
+            f"| {row['pair']} | {row['policy']} | {_fmt(row['late_mean'])} "
+            f"| {_fmt(row['late_change'])} |"
         )
     return "\n".join(lines) + "\n"
 

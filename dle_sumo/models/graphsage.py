@@ -33,10 +33,20 @@ def mean_adjacency(edges: torch.Tensor, edge_mask: torch.Tensor, node_mask: torc
 
 def with_adjacency(obs: dict[str, torch.Tensor]) -> dict[str, torch.Tensor]:
     """The batch with its lane-graph adjacency precomputed under ``"adjacency"``, so the
-    online and target networks (and MINE) share one construction per batch."""
-    if "adjacency" not in obs and bool(obs["local_mask"].any()):
-        obs = {**obs, "adjacency": mean_adjacency(obs["edges"], obs["edge_mask"], obs["node_mask"])}
-    return obs
+    online and target networks (and MINE) share one construction per batch. Only rows
+    with local data use the road branch, so only theirs are built (the rest stay 0)."""
+    if "adjacency" in obs:
+        return obs
+    rows = torch.nonzero(obs["local_mask"][:, 0] > 0.5).squeeze(1)
+    if rows.numel() == 0:
+        return obs
+    if rows.numel() == obs["local_mask"].shape[0]:
+        adj = mean_adjacency(obs["edges"], obs["edge_mask"], obs["node_mask"])
+    else:
+        n_nodes = obs["node_mask"].shape[1]
+        adj = obs["node_mask"].new_zeros(obs["node_mask"].shape[0], n_nodes, n_nodes)
+        adj[rows] = mean_adjacency(*(obs[k][rows] for k in ("edges", "edge_mask", "node_mask")))
+    return {**obs, "adjacency": adj}
 
 
 class SAGELayer(nn.Module):
