@@ -27,20 +27,26 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--agent", default="lm", choices=["lm", "dle", "gm"], help="for 'train'")
 
 
-def bare_loop(env, episodes: list[int], rng: np.random.Generator) -> float:
-    """Seconds for the SUMO loop alone, through the env's session: the same number of
-    resets and decisions per episode as the env run it is compared with."""
+def bare_loop(env, episodes: list[int], rng: np.random.Generator) -> tuple[float, float, list]:
+    """The SUMO loop alone, through the env's session: the same number of resets and
+    decisions per episode as the env run it is compared with. Returns the seconds in
+    all, the seconds spent in resets, and the vehicle count at each decision (what the
+    SUMO step's cost grows with)."""
     inner = env.unwrapped
     session = inner._session
     region = inner.regions[0]
+    reset_time, vehicles = 0.0, []
     start = time.perf_counter()
     for decisions in episodes:
+        t0 = time.perf_counter()
         session.reset(region, rng)
+        reset_time += time.perf_counter() - t0
         vehicle = session.sumo.vehicle
         for _ in range(decisions):
             vehicle.setSpeed(EGO, float(rng.uniform(0, region.speed_limit)))
             session.advance(region.decision_period)
-    return time.perf_counter() - start
+            vehicles.append(vehicle.getIDCount())
+    return time.perf_counter() - start, reset_time, vehicles
 
 
 def env_loop(env, steps: int, seed: int) -> tuple[float, list[int]]:
@@ -81,24 +87,35 @@ def bench_env(region_name: str, steps: int, seed: int, highway: float | None) ->
     rounds = 10
     per_round = max(steps // rounds, 1)
     rng = np.random.default_rng(seed)
-    env_time = bare_time = 0.0
+    env_time = bare_time = reset_time = 0.0
+    vehicles, n_episodes = [], 0
     for k in range(rounds):
         seconds, episodes = env_loop(env, per_round, seed + 1000 * k)
         env_time += seconds
-        bare_time += bare_loop(env, episodes, rng)
+        bare, resets, counts = bare_loop(env, episodes, rng)
+        bare_time, reset_time = bare_time + bare, reset_time + resets
+        vehicles += counts
+        n_episodes += len(episodes)
     env.close()
-    env_rate = per_round * rounds / env_time
-    bare_rate = per_round * rounds / bare_time
+    steps = per_round * rounds
+    env_rate, bare_rate = steps / env_time, steps / bare_time
+    # the bare loop without its resets: the most any env over this traffic could reach
+    stepping_rate = steps / max(bare_time - reset_time, 1e-9)
     result = {
         "region": env.unwrapped.regions[0].id,
-        "steps": per_round * rounds,
+        "steps": steps,
         "env_steps_per_s": round(env_rate, 1),
         "bare_steps_per_s": round(bare_rate, 1),
         "ratio": round(env_rate / bare_rate, 3),
+        "bare_without_resets_steps_per_s": round(stepping_rate, 1),
+        "reset_ms": round(1000 * reset_time / n_episodes, 2),
+        "decisions_per_episode": round(steps / n_episodes, 1),
+        "vehicles_mean": round(float(np.mean(vehicles)), 1),
     }
     if highway is not None:
         result["highway_merge_v0_steps_per_s"] = round(highway, 1)
         result["ratio_to_highway_merge_v0"] = round(env_rate / highway, 1)
+        result["bare_without_resets_to_highway_merge_v0"] = round(stepping_rate / highway, 1)
     return result
 
 
