@@ -11,5 +11,4 @@ def test_bench_env_reports_rates_and_ratio(road_region):
     assert abs(result["ratio"] - expected) < 0.01
     # the bare loop's own split: without its resets it can only be faster
     assert result["bare_without_resets_steps_per_s"] > result["bare_steps_per_s"]
-    assert result["reset_ms"] > 0 and result["vehicles_mean"] >= 1
-    assert result["decisions_per_episode"] > 0
+    assert result["reset_ms"] > 0 and result["vehicles_mean"] > 1  # the ego and traffic

@@ -1,6 +1,9 @@
 """Encoder, Q-network, parameter counts, the replay ring and its trajectory windows."""
 
+from dataclasses import replace
+
 import numpy as np
+import pytest
 import torch
 from fakes import random_obs
 
@@ -152,23 +155,36 @@ def _dle_with_batches(beta_start):
 def test_dle_skips_mine_once_beta_is_zero():
     agent, rng = _dle_with_batches(0.1)
     learner = agent.learner
-    mine = [p.detach().clone() for p in learner.mine_c.parameters()]
-    net = [p.detach().clone() for p in learner.net.parameters()]
+    assert "mi_c" in agent.update(rng, beta=0.1)  # MINE trained once: Adam has momentum
+
+    def snapshot(*modules):
+        return [p.detach().clone() for m in modules for p in m.parameters()]
+
+    def same(a, b):
+        return all(torch.equal(x, y) for x, y in zip(a, b, strict=True))
+
+    mine, net = snapshot(learner.mine_c, learner.mine_l), snapshot(learner.net)
     assert "mi_c" not in agent.update(rng, beta=0.0)
-    assert all(torch.equal(a, b) for a, b in zip(mine, learner.mine_c.parameters(), strict=True))
-    assert not all(torch.equal(a, b) for a, b in zip(net, learner.net.parameters(), strict=True))
-    assert "mi_c" in agent.update(rng, beta=0.1)
-    assert not all(
-        torch.equal(a, b) for a, b in zip(mine, learner.mine_c.parameters(), strict=True)
-    )
+    assert same(mine, snapshot(learner.mine_c, learner.mine_l))  # no step, not even momentum
+    assert not same(net, snapshot(learner.net))
 
 
-def test_dle_clips_q_network_and_mine_gradients_separately():
-    agent, _ = _dle_with_batches(0.1)
+def test_dle_clips_q_network_and_mine_gradients_separately(monkeypatch):
+    # a tiny max norm: each group must be clipped to it on its own, so the Q-network's
+    # gradient direction is the one it would have without the MINE networks beside it
+    agent, rng = _dle_with_batches(0.1)
     learner = agent.learner
-    groups = learner.clip_groups()
-    assert [len(g) for g in groups] == [
-        len(list(learner.net.parameters())),
-        len([*learner.mine_c.parameters(), *learner.mine_l.parameters()]),
-    ]
-    assert sum(len(g) for g in groups) == len(learner.trainable())
+    learner.cfg = replace(learner.cfg, max_grad_norm=1e-3)
+    seen = {}
+
+    def capture(*args, **kwargs):
+        for name, group in (("net", learner.net), ("mine", learner.mine_c)):
+            grads = [p.grad for p in group.parameters() if p.grad is not None]
+            seen[name] = float(torch.linalg.vector_norm(torch.stack([g.norm() for g in grads])))
+
+    monkeypatch.setattr(learner.optimizer, "step", capture)
+    learner.update(rng, beta=0.1)
+    assert seen["net"] == pytest.approx(1e-3, rel=1e-3)
+    # MINE's group holds mine_c and mine_l, so mine_c alone is at most the max norm
+    assert 0 < seen["mine"] <= 1e-3 * (1 + 1e-3)
+    assert len(learner.clip_groups()) == 2

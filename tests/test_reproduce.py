@@ -3,12 +3,14 @@
 import json
 import subprocess
 import sys
+from dataclasses import replace
 from pathlib import Path
 
 import matplotlib.image
 import numpy as np
 import pytest
 
+from dle_sumo.errors import DLEError
 from dle_sumo.experiments.reproduce import POLICIES, StudyConfig, _json, markdown, reproduce
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -61,6 +63,28 @@ def test_runs_are_reused_on_a_second_call(study):
     before = {p: p.stat().st_mtime_ns for p in marks}
     reproduce(cfg)
     assert {p: p.stat().st_mtime_ns for p in marks} == before
+
+
+def test_a_run_recorded_without_its_curve_end_gets_it_on_reuse(study):
+    cfg, _ = study
+    done = Path(cfg.out) / "merge" / "GM" / "seed_0" / "test.json"
+    result = json.loads(done.read_text())
+    expected = result.pop("curve")
+    done.write_text(json.dumps(result))  # as an older version wrote it
+    summary = reproduce(cfg)
+    assert json.loads(done.read_text())["curve"] == expected
+    assert any(row["policy"] == "GM" for row in summary["curves"])
+
+
+def test_a_study_folder_with_other_learner_settings_is_refused(study, tmp_path):
+    cfg, _ = study
+    other = tmp_path / "other"
+    other.mkdir()
+    settings = json.loads((Path(cfg.out) / "study.json").read_text())
+    settings["agent_config"]["train_every"] += 1
+    (other / "study.json").write_text(json.dumps(settings))
+    with pytest.raises(DLEError, match="train_every|agent_config"):
+        reproduce(replace(cfg, out=str(other)))
 
 
 def test_figures_are_drawn_from_the_written_results(study):

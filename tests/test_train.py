@@ -16,7 +16,7 @@ torch.set_num_threads(1)
 REGIONS = ("fake_1", "fake_2")
 
 
-def config(tmp_path, agent, name, steps=400):
+def config(tmp_path, agent, name, steps=400, **agent_config):
     return TrainConfig(
         agent=agent,
         regions=REGIONS,
@@ -27,7 +27,9 @@ def config(tmp_path, agent, name, steps=400):
         eval_episodes=2,
         checkpoint_every=100,
         progress=False,
-        agent_config=AgentConfig(learning_starts=100, buffer_size=1000, batch_size=16),
+        agent_config=AgentConfig(
+            learning_starts=100, buffer_size=1000, batch_size=16, **agent_config
+        ),
     )
 
 
@@ -54,10 +56,15 @@ def assert_same_weights(a, b):
             assert a[k] == b[k], k
 
 
-@pytest.mark.parametrize("agent", ["dle", "lm", "gm"])
-def test_resume_ends_with_the_same_weights(tmp_path, agent):
-    full = train(config(tmp_path, agent, "full"), env=FakeDLEEnv(list(REGIONS)))
-    cut = config(tmp_path, agent, "cut")
+@pytest.mark.parametrize(
+    ("agent", "beta_fraction"),
+    [("dle", 0.5), ("dle", 1.0), ("lm", 0.5), ("gm", 0.5)],
+)  # DLE with beta_fraction 1.0: MINE still runs after the resume (its RNG, its averages)
+def test_resume_ends_with_the_same_weights(tmp_path, agent, beta_fraction):
+    full = train(
+        config(tmp_path, agent, "full", beta_fraction=beta_fraction), env=FakeDLEEnv(list(REGIONS))
+    )
+    cut = config(tmp_path, agent, "cut", beta_fraction=beta_fraction)
     train(cut, env=FakeDLEEnv(list(REGIONS)), stop_after_steps=200)  # "killed" here
     state = ckpt.load(tmp_path / "cut" / "checkpoint.pt")
     assert 200 <= state["loop"]["step"] < 400 and not state["loop"]["done"]

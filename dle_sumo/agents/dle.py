@@ -9,8 +9,9 @@ carry L_enb's gradient into the encoder, which is the point of the loss.
 The statistics networks get the full MINE gradient while beta > 0 (their estimates
 stay meaningful while beta decays); the encoder gets it scaled by beta through
 ``scale_grad``, so one backward pass serves both and the TD loss. Once beta reaches 0
-MINE is skipped. Gradient norms are clipped per group (Q-network, MINE), so MINE's
-gradients never shrink the TD step.
+MINE is skipped. Gradient norms are clipped per group (Q-network, statistics networks),
+so the statistics networks' gradients never shrink the TD step (the encoder's share of
+L_enb, scaled by beta, is clipped with the Q-network it belongs to).
 """
 
 from __future__ import annotations

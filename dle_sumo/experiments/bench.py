@@ -88,18 +88,19 @@ def bench_env(region_name: str, steps: int, seed: int, highway: float | None) ->
     per_round = max(steps // rounds, 1)
     rng = np.random.default_rng(seed)
     env_time = bare_time = reset_time = 0.0
-    vehicles, n_episodes = [], 0
+    vehicles, n_resets, complete = [], 0, []
     for k in range(rounds):
         seconds, episodes = env_loop(env, per_round, seed + 1000 * k)
         env_time += seconds
         bare, resets, counts = bare_loop(env, episodes, rng)
         bare_time, reset_time = bare_time + bare, reset_time + resets
         vehicles += counts
-        n_episodes += len(episodes)
+        n_resets += len(episodes)
+        complete += episodes[:-1]  # the round's last episode is cut off by the round's end
     env.close()
     steps = per_round * rounds
     env_rate, bare_rate = steps / env_time, steps / bare_time
-    # the bare loop without its resets: the most any env over this traffic could reach
+    # the bare loop without its resets: a ceiling even for an env whose resets cost nothing
     stepping_rate = steps / max(bare_time - reset_time, 1e-9)
     result = {
         "region": env.unwrapped.regions[0].id,
@@ -108,9 +109,9 @@ def bench_env(region_name: str, steps: int, seed: int, highway: float | None) ->
         "bare_steps_per_s": round(bare_rate, 1),
         "ratio": round(env_rate / bare_rate, 3),
         "bare_without_resets_steps_per_s": round(stepping_rate, 1),
-        "reset_ms": round(1000 * reset_time / n_episodes, 2),
-        "decisions_per_episode": round(steps / n_episodes, 1),
-        "vehicles_mean": round(float(np.mean(vehicles)), 1),
+        "reset_ms": round(1000 * reset_time / n_resets, 2),
+        "decisions_per_episode": round(float(np.mean(complete)), 1) if complete else None,
+        "vehicles_mean": round(float(np.mean(vehicles)), 1),  # the ego included
     }
     if highway is not None:
         result["highway_merge_v0_steps_per_s"] = round(highway, 1)

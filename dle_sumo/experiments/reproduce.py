@@ -103,9 +103,14 @@ def run_job(job: dict) -> dict:
     done_file = run_dir / "test.json"
     if done_file.is_file():
         try:
-            return json.loads(done_file.read_text())
+            result = json.loads(done_file.read_text())
         except json.JSONDecodeError:
             done_file.unlink()  # written atomically, so only a hand-edited file is broken
+        else:
+            if "curve" not in result:  # written before the curves' end was recorded
+                result["curve"] = curve_end(run_dir / "evals.jsonl")
+                _write(done_file, _json(result))
+            return result
     cfg = TrainConfig(
         agent=job["agent"],
         regions=tuple(job["train_regions"]),
@@ -303,8 +308,8 @@ def markdown(summary: dict) -> str:
         )
     lines += [
         "",
-        "Training curves' end (mean evaluation reward over both regions): the last quarter "
-        "of the evaluations, and its change from the quarter before.",
+        "Training curves' end (mean evaluation reward over the policy's training regions): "
+        "the last quarter of the evaluations, and its change from the quarter before.",
         "",
         "| pair | policy | curve, last quarter | change from the quarter before |",
         "|---|---|---|---|",
@@ -390,8 +395,11 @@ def reproduce(cfg: StudyConfig) -> dict:
 
 def _check_settings(out: Path, cfg: StudyConfig) -> None:
     """An interrupted study resumes only with the settings it was started with."""
+    from dle_sumo.agents.config import AgentConfig
+
     settings = out / "study.json"
     mine = {k: v for k, v in asdict(cfg).items() if k not in ("jobs", "pairs", "out")}
+    mine["agent_config"] = AgentConfig().to_dict()  # the learners' defaults the runs use
     if settings.is_file():
         try:
             theirs = json.loads(settings.read_text())
