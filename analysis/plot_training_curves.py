@@ -46,7 +46,7 @@ def main() -> None:
         episodes = summary["config"]["eval_episodes"]
         ax.set_title(f"{pair}: evaluation reward ({episodes} episodes per region)")
         ax.set_xlabel("environment steps")
-        ax.set_ylabel("mean episode reward over both regions")
+        ax.set_ylabel("mean episode reward over the training regions")
         ax.legend(fontsize=8)
         ax.grid(alpha=0.3)
     save(fig, path, "training_curves")
