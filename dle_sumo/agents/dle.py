@@ -41,9 +41,6 @@ class DLELearner(DQNLearner):
         self.window = cfg.window  # batches need intact windows y
         super().__init__(net, cfg, capacity, device)
 
-    def trainable(self):
-        return [*self.net.parameters(), *self.mine_c.parameters(), *self.mine_l.parameters()]
-
     def clip_groups(self):
         return [list(self.net.parameters()), [*self.mine_c.parameters(), *self.mine_l.parameters()]]
 

@@ -30,13 +30,14 @@ class DQNLearner:
         # loop for these many small tensors)
         self.optimizer = torch.optim.Adam(self.trainable(), lr=cfg.lr, fused=True)
 
-    def trainable(self):
-        return list(self.net.parameters())
-
     def clip_groups(self) -> list[list[torch.nn.Parameter]]:
         """Parameter groups whose gradient norms are clipped separately, so that an
         auxiliary loss (DLE's MINE) cannot shrink the Q-network's TD step."""
         return [list(self.net.parameters())]
+
+    def trainable(self) -> list[torch.nn.Parameter]:
+        """Everything the optimiser steps: the clip groups together."""
+        return [p for group in self.clip_groups() for p in group]
 
     window: int | None = None  # DLE: batches need intact trajectory windows of this length
 
