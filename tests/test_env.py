@@ -59,14 +59,34 @@ def test_observations_stay_in_space_and_info_names_reward_terms(env):
         assert env.observation_space.contains(obs)
         terms = info["rewards"]
         assert set(terms) == {"collision", "speed", "lane_change", "politeness"}
-        expected = (
+        raw = (
             cfg.collision * terms["collision"] + cfg.speed * terms["speed"]
             + cfg.lane_change * terms["lane_change"] + cfg.politeness * terms["politeness"]
         )  # fmt: skip
-        assert reward == pytest.approx(expected)
+        # the paper's mapping: lmap(raw, [w_c + w_p, w_v], [0, 1])
+        low, high = cfg.collision + cfg.politeness, cfg.speed
+        assert cfg.mode == "mapped" and reward == pytest.approx((raw - low) / (high - low))
         assert 0.0 <= terms["speed"] <= 1.0
         if terminated or truncated:
             break
+
+
+def test_raw_reward_mode_returns_the_weighted_sum(road_region):
+    from dle_sumo.env.config import EnvConfig
+    from dle_sumo.env.reward import RewardConfig, weighted
+
+    raw_env = gym.make(
+        dle_sumo.ENV_ID, region=str(road_region), config=EnvConfig(reward=RewardConfig(mode="raw"))
+    )
+    try:
+        raw_env.reset(seed=1)
+        for _ in range(5):
+            _, reward, terminated, truncated, info = raw_env.step(spec.FASTER)
+            assert reward == pytest.approx(weighted(info["rewards"], RewardConfig()))
+            if terminated or truncated:
+                break
+    finally:
+        raw_env.close()
 
 
 def test_actions_change_speed_and_lane(env):
@@ -113,7 +133,7 @@ def test_driving_into_a_stopped_leader_collides_and_terminates(blocked_region):
             if terminated or truncated:
                 break
         assert terminated and info["crashed"] and not truncated
-        assert info["rewards"]["collision"] == 1.0 and reward < 0
+        assert info["rewards"]["collision"] == 1.0 and reward < 0.231  # <= (w_v - w_p) / 1.3
     env.close()
 
 

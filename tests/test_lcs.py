@@ -19,10 +19,10 @@ def builder(road_region):
 
 
 def features(builder, ego, other):
-    """The other vehicle's s and l relative to the ego (both are stored relative to n^r_0)."""
+    """The other vehicle's s and l relative to the ego (its row is stored relative to the ego)."""
     obs, _ = builder.build(ego, [other], None)
-    s = (obs["vehicles"][1, 0] - obs["vehicles"][0, 0]) * spec.S_SCALE
-    lat = (obs["vehicles"][1, 1] - obs["vehicles"][0, 1]) * spec.L_SCALE
+    s = obs["vehicles"][1, 0] * spec.S_SCALE
+    lat = obs["vehicles"][1, 1] * spec.L_SCALE
     assert abs(obs["vehicles"][0, 0] * spec.S_SCALE) < 4.2  # the ego is within half a spacing
     return s, lat
 
@@ -48,6 +48,14 @@ def test_vehicle_on_the_left_lane_and_behind(builder):
     s, lat = features(builder, vehicle("AB_0", 150.0), vehicle("AB_1", 120.0, lateral=0.4))
     assert s == pytest.approx(-30.0, abs=1e-3)
     assert lat == pytest.approx(3.2 + 0.4, abs=1e-3)
+
+
+def test_speeds_ego_absolute_others_relative(builder):
+    obs, _ = builder.build(
+        vehicle("AB_0", 100.0, speed=14.0), [vehicle("AB_0", 130.0, speed=11.0)], None
+    )
+    assert obs["vehicles"][0, 2] * spec.V_SCALE == pytest.approx(14.0, abs=1e-4)
+    assert obs["vehicles"][1, 2] * spec.DV_SCALE == pytest.approx(-3.0, abs=1e-4)  # closing
 
 
 def test_ego_row_and_masks(builder):

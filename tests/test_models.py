@@ -94,6 +94,26 @@ def test_replay_ring_wraps_and_keeps_next_obs():
     assert len(buf) <= 7
 
 
+def test_n_step_returns_stop_at_the_episode_end():
+    rng = np.random.default_rng(0)
+    buf = ReplayBuffer(capacity=20)
+    gamma = 0.5
+    # episode 1: 3 steps ending in a termination; episode 2: 2 steps, then truncated
+    for rewards, last_terminates in (([1.0, 2.0, 4.0], True), ([8.0, 16.0], False)):
+        buf.start_episode(random_obs(rng, False))
+        for t, r in enumerate(rewards):
+            buf.add(0, r, last_terminates and t == len(rewards) - 1, random_obs(rng, False))
+    b = buf.batch(np.array([0, 1, 2, 4, 5]), n_step=3, gamma=gamma)
+    assert b["reward"].tolist() == [1 + 0.5 * 2 + 0.25 * 4, 2 + 0.5 * 4, 4, 8 + 0.5 * 16, 16]
+    assert b["discount"].tolist() == [0.0, 0.0, 0.0, 0.25, 0.5]  # terminal: no bootstrap
+    # the truncated episode bootstraps from its final observation (slot 6)
+    assert np.array_equal(
+        b["next_obs"]["vehicles"][3], buf.observations(np.array([6]))["vehicles"][0]
+    )
+    one = buf.batch(np.array([0, 4]), n_step=1, gamma=gamma)
+    assert one["reward"].tolist() == [1.0, 8.0] and one["discount"].tolist() == [0.5, 0.5]
+
+
 def test_windows_pad_at_episode_start():
     rng = np.random.default_rng(0)
     buf = ReplayBuffer(capacity=50)

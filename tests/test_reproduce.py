@@ -10,6 +10,7 @@ import matplotlib.image
 import numpy as np
 import pytest
 
+from dle_sumo.env import crashes
 from dle_sumo.errors import DLEError
 from dle_sumo.experiments.reproduce import POLICIES, StudyConfig, _json, markdown, reproduce
 
@@ -43,17 +44,45 @@ def test_table_is_written_and_well_formed(study):
     text = (out / "results.md").read_text()
     assert text == markdown(saved)
     lines = [line for line in text.splitlines() if line.startswith("| merge")]
-    table = [line for line in lines if line.count("|") == 10]
-    assert len(table) == len(saved["rows"])
-    # the curves' end: one row per policy, its last-quarter mean and change
-    curves = [line for line in lines if line.count("|") == 5]
-    assert len(curves) == len(saved["curves"]) == len(POLICIES)
-    assert len(table) + len(curves) == len(lines)
+    by_width: dict[int, list[str]] = {}
+    for line in lines:
+        by_width.setdefault(line.count("|"), []).append(line)
+    # the main table (12 columns), the crash taxonomy (5 + one per kind), the safety
+    # checks (7), the curves' end (5)
+    assert len(by_width[13]) == len(saved["rows"])
+    assert len(by_width[6 + len(crashes.KINDS)]) == len(saved["taxonomy"])
+    assert len(by_width[6]) == len(saved["curves"]) == len(POLICIES)
+    assert len(by_width[8]) == len(
+        {(c["policy"], c["tested_on"], c["check"]) for c in saved["checks"]}
+    )
+    assert sum(len(v) for v in by_width.values()) == len(lines)
+    # the taxonomy: every tested policy on each region, plus the two scripted policies
+    assert len(saved["taxonomy"]) == 2 * (len(POLICIES) + 1 + 2)
+    for row in saved["taxonomy"]:
+        total = sum(sum(v.values()) for v in row["crashes"].values())
+        assert 0 <= total <= row["episodes"]
     for row in saved["curves"]:
         run = Path(cfg.out) / "merge" / row["policy"] / "seed_0" / "evals.jsonl"
         rewards = [json.loads(line)["mean_reward"] for line in run.read_text().splitlines()]
         q = max(1, len(rewards) // 4)
         assert row["late_mean"][0] == pytest.approx(np.mean(rewards[-q:]))
+    # the final weights are tested beside the selected ones
+    lm1 = next(r for r in saved["rows"] if r["policy"] == "LM_1" and r["tested_on"] == "1")
+    assert set(lm1["final"]) >= {"apr_own", "collision_rate", "rear_end_rate"}
+
+
+def test_safety_checks_hold_the_learners_to_the_scripted_bar(study):
+    cfg, summary = study
+    scripted = summary["scripted"]["merge"]["regions"]
+    checks = [c for c in summary["checks"] if c["check"] == "R_c" and c["tested_on"] == "2"]
+    safest = min(p["collision_rate"] for p in scripted["merge_2"]["policies"].values())
+    assert {c["policy"] for c in checks} == {"LM_2", "GM"}
+    for c in checks:
+        assert c["bar"] == pytest.approx(safest + 0.03)
+        assert c["ok"] == (c["value"] <= c["bar"] + 1e-9)
+    halves = [c for c in summary["checks"] if c["check"] == "APR half-width"]
+    assert {c["policy"] for c in halves} == {"LM_12", "GM", "DLE"}
+    assert not any(c["ok"] for c in halves)  # one seed: no interval, so not passed
 
 
 def test_runs_are_reused_on_a_second_call(study):

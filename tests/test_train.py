@@ -99,7 +99,7 @@ def test_run_logs_metrics_and_evaluates(tmp_path):
     assert result["local_data"] is True and result["params"] > 0
     assert set(result["regions"]) == set(REGIONS)
     assert result["decision_latency_ms_p99"] >= result["decision_latency_ms_median"] > 0
-    assert (run / "evaluation_local_fake_1+fake_2.json").is_file()
+    assert (run / "evaluation_best_local_fake_1+fake_2.json").is_file()
     with pytest.raises(DLEError, match="already holds a run"):
         train(config(tmp_path, "dle", "dle", steps=300), env=FakeDLEEnv(list(REGIONS)))
 
@@ -141,4 +141,68 @@ def test_benchmark_reports_speeds():
 def test_evaluation_file_named_after_region_folders(tmp_path):
     run = train(config(tmp_path, "lm", "lm", steps=50), env=FakeDLEEnv(list(REGIONS)))
     evaluate(run, ["some/dir/fake_1"], episodes=1, env=FakeDLEEnv("fake_1"))
-    assert (run / "evaluation_nolocal_fake_1.json").is_file()
+    assert (run / "evaluation_best_nolocal_fake_1.json").is_file()
+
+
+def test_best_validation_model_is_kept_and_tested_by_default(tmp_path):
+    run = train(config(tmp_path, "lm", "lm", steps=450), env=FakeDLEEnv(list(REGIONS)))
+    evals = [json.loads(x) for x in (run / "evals.jsonl").read_text().splitlines()]
+    eligible = [e for e in evals if e["step"] >= 0.5 * 450]  # select_after: half the run
+    best = max(eligible, key=lambda e: e["mean_reward"])  # the first of equal scores
+    assert [e["step"] for e in eligible] == [300, 450]
+    saved = ckpt.load(run / "best.pt")
+    assert saved["step"] == best["step"] == ckpt.load(run / "checkpoint.pt")["loop"]["best_step"]
+    final = evaluate(run, ["fake_1"], 2, env=FakeDLEEnv("fake_1"), which="final", write=False)
+    chosen = evaluate(run, ["fake_1"], 2, env=FakeDLEEnv("fake_1"), write=False)
+    assert final["trained_steps"] == 450 and chosen["trained_steps"] == best["step"]
+
+
+def test_runs_record_their_env_and_layout(tmp_path):
+    from dle_sumo.env import spec
+    from dle_sumo.env.config import EnvConfig
+
+    run = train(config(tmp_path, "lm", "lm", steps=50), env=FakeDLEEnv(list(REGIONS)))
+    saved = ckpt.load(run / "model.pt")
+    assert saved["layout"] == spec.layout()
+    assert EnvConfig.from_dict(saved["env_config"]) == EnvConfig()
+    on_disk = json.loads((run / "config.json").read_text())
+    assert on_disk["env_config"]["reward"]["mode"] == "mapped"
+    assert TrainConfig.from_dict(on_disk).env_config == EnvConfig()
+
+
+def test_a_model_of_another_layout_or_env_is_refused_in_one_line(tmp_path):
+    run = train(config(tmp_path, "lm", "lm", steps=50), env=FakeDLEEnv(list(REGIONS)))
+    saved = ckpt.load(run / "model.pt")
+    ckpt.save_atomic({**saved, "layout": {**saved["layout"], "version": 1}}, run / "best.pt")
+    with pytest.raises(DLEError, match=r"observation layout differs: version 1 \(now ") as err:
+        evaluate(run, ["fake_1"], 1, env=FakeDLEEnv("fake_1"))
+    assert "\n" not in str(err.value)
+    env_cfg = {**saved["env_config"], "speed_levels": 9, "extra": 1}
+    ckpt.save_atomic({**saved, "env_config": env_cfg}, run / "best.pt")
+    with pytest.raises(DLEError, match="unknown field.s. extra"):
+        evaluate(run, ["fake_1"], 1, env=FakeDLEEnv("fake_1"))
+    config_path = run / "config.json"
+    data = json.loads(config_path.read_text())
+    del data["env_config"]
+    config_path.write_text(json.dumps(data))
+    with pytest.raises(DLEError, match="records no env_config"):
+        TrainConfig.from_dict(data)
+
+
+def test_an_env_with_other_settings_is_refused(tmp_path, road_region):
+    from dle_sumo.env.config import EnvConfig
+    from dle_sumo.env.reward import RewardConfig
+    from dle_sumo.experiments.train import make_env
+
+    env = make_env([str(road_region)], EnvConfig(reward=RewardConfig(mode="raw")))
+    try:
+        cfg = TrainConfig(
+            agent="lm", regions=(str(road_region),), steps=10, out=str(tmp_path / "r"),
+            progress=False,
+        )  # fmt: skip
+        with pytest.raises(
+            DLEError, match=r"other env settings: reward.mode='mapped' \(now 'raw'\)"
+        ):
+            train(cfg, env=env)
+    finally:
+        env.close()

@@ -1,7 +1,11 @@
 """Every learner hyperparameter in one typed config; the defaults are the documented ones.
 
-The defaults were chosen for this project's budget (a run of ~60 k env steps in a few
+The defaults were chosen for this project's budget (a run of 40 k env steps in a few
 minutes on one CPU core), not copied from the paper, which gives none but the discount.
+The DQN settings (n-step returns, MSE loss, soft target updates, a buffer that holds the
+whole run, a shorter exploration phase) replaced plain one-step DQN with Huber loss and
+hard target copies after the learned drivers kept rear-ending their leaders under the
+paper's [0, 1] reward: docs/learner.md has the measurements behind each.
 """
 
 from __future__ import annotations
@@ -11,6 +15,8 @@ from dataclasses import asdict, dataclass, field, fields
 from dle_sumo.errors import DLEError
 from dle_sumo.models.encoders import NetSize
 
+LOSSES = ("mse", "huber")
+
 
 @dataclass(frozen=True)
 class AgentConfig:
@@ -18,14 +24,21 @@ class AgentConfig:
     gamma: float = 0.95  # the paper's discount
     lr: float = 5e-4  # Adam
     batch_size: int = 64
-    buffer_size: int = 20_000  # transitions (~3 KB each); GM splits it over its experts
+    # transitions (~3 KB each); GM splits it over its experts. Large enough to keep the
+    # whole run: crash examples must not age out once the policy stops crashing
+    buffer_size: int = 60_000
     learning_starts: int = 1_000  # env steps of random-ish play before the first update
     train_every: int = 4  # env steps per learner update (16 samples per env step)
-    target_every: int = 250  # learner updates between hard target-network copies
+    n_step: int = 3  # n-step returns: a crash reaches the Q-values of the run-up faster
+    # "mse" or "huber": under the [0, 1] reward the Q-values grow to ~1 / (1 - gamma) = 20
+    # and a crash is an error of that size, which Huber's linear tail would cap at 1
+    loss: str = "mse"
+    tau: float = 0.005  # soft target updates, target <- tau online + (1 - tau) target ...
+    target_every: int = 250  # ... or, with tau = 0, hard copies every this many updates
     max_grad_norm: float = 10.0
     eps_start: float = 1.0
     eps_end: float = 0.05
-    eps_fraction: float = 0.4  # share of the run over which epsilon decays linearly
+    eps_fraction: float = 0.25  # share of the run over which epsilon decays linearly
     # DLE
     local_prob: float = 0.5  # share of DLE's episodes that get local data
     alpha: float = 1.0  # weight of I(Y; X_l) against I(S; X_c)
@@ -36,6 +49,16 @@ class AgentConfig:
     mine_ema: float = 0.01
     # network
     size: NetSize = field(default_factory=NetSize)
+
+    def __post_init__(self):
+        if self.loss not in LOSSES:
+            raise DLEError(
+                f"agent config: loss must be one of {', '.join(LOSSES)}, got {self.loss!r}"
+            )
+        if self.n_step < 1:
+            raise DLEError(f"agent config: n_step must be at least 1, got {self.n_step}")
+        if not 0.0 <= self.tau <= 1.0:
+            raise DLEError(f"agent config: tau must be in [0, 1], got {self.tau}")
 
     def epsilon(self, step: int, total: int) -> float:
         span = max(1, int(self.eps_fraction * total))

@@ -24,6 +24,8 @@ class DQNLearner:
     def __init__(self, net: QNetwork, cfg: AgentConfig, capacity: int, device: torch.device):
         self.net, self.cfg, self.device = net, cfg, device
         self.target = copy.deepcopy(net).requires_grad_(False)
+        self._online_params = list(net.parameters())
+        self._target_params = list(self.target.parameters())
         self.buffer = ReplayBuffer(capacity)
         self.updates = 0
         # fused: one kernel for all parameters (several times faster than the per-tensor
@@ -43,23 +45,25 @@ class DQNLearner:
 
     def sample(self, rng: np.random.Generator):
         idx = self.buffer.sample_indices(self.cfg.batch_size, rng, self.window)
-        raw = self.buffer.batch(idx)
+        raw = self.buffer.batch(idx, self.cfg.n_step, self.cfg.gamma)
         batch = {
             "obs": with_adjacency(to_torch(raw["obs"], self.device)),
             "next_obs": with_adjacency(to_torch(raw["next_obs"], self.device)),
         }
-        for key in ("action", "reward", "terminated"):
+        for key in ("action", "reward", "discount"):
             batch[key] = torch.as_tensor(raw[key], device=self.device)
         return idx, batch
 
     def td_loss(self, batch, x: torch.Tensor) -> torch.Tensor:
-        """Huber loss against r + gamma * Q_target(s', argmax_a Q(s', a)) (double DQN);
-        ``x`` is the encoded decision state of ``batch["obs"]``."""
+        """TD loss against the n-step target R + gamma^n Q_target(s', argmax_a Q(s', a))
+        (double DQN); ``x`` is the encoded decision state of ``batch["obs"]``."""
         q = self.net.head(x).gather(1, batch["action"].view(-1, 1)).squeeze(1)
         with torch.no_grad():
             best = self.net(batch["next_obs"]).argmax(dim=1, keepdim=True)
             q_next = self.target(batch["next_obs"]).gather(1, best).squeeze(1)
-            target = batch["reward"] + self.cfg.gamma * (1 - batch["terminated"]) * q_next
+            target = batch["reward"] + batch["discount"] * q_next
+        if self.cfg.loss == "mse":
+            return F.mse_loss(q, target)
         return F.smooth_l1_loss(q, target)
 
     def extra_loss(self, idx, batch, encoded, beta: float) -> tuple[torch.Tensor | None, dict]:
@@ -78,7 +82,10 @@ class DQNLearner:
             torch.nn.utils.clip_grad_norm_(group, self.cfg.max_grad_norm)
         self.optimizer.step()
         self.updates += 1
-        if self.updates % self.cfg.target_every == 0:
+        if self.cfg.tau > 0:  # soft (Polyak) target updates
+            with torch.no_grad():
+                torch._foreach_lerp_(self._target_params, self._online_params, self.cfg.tau)
+        elif self.updates % self.cfg.target_every == 0:
             self.target.load_state_dict(self.net.state_dict())
         return {"td_loss": float(td.detach()), **logs}
 

@@ -101,14 +101,32 @@ class ReplayBuffer:
             out[key] = batch.astype(np.int64 if key in ("edges", "vehicle_nodes") else np.float32)
         return out
 
-    def batch(self, idx: np.ndarray) -> dict:
-        nxt = (idx + 1) % self.capacity
+    def batch(self, idx: np.ndarray, n_step: int = 1, gamma: float = 1.0) -> dict:
+        """Transitions from the slots ``idx`` with n-step returns: ``reward`` is
+        sum_i gamma^i r_{k+i} over up to ``n_step`` steps, cut short where the episode
+        ends; ``next_obs`` is the state to bootstrap from and ``discount`` its factor
+        gamma^m, 0 after a termination (a truncated episode still bootstraps)."""
+        ret = np.zeros(len(idx), dtype=np.float64)
+        discount = np.ones(len(idx), dtype=np.float64)  # gamma^m, m the steps summed
+        last = idx.copy()  # the last slot whose step is summed
+        live = np.ones(len(idx), dtype=bool)
+        for i in range(n_step):
+            ret[live] += discount[live] * self.reward[last[live]]
+            discount[live] *= gamma
+            ended = live & (self.terminated[last] > 0)
+            discount[ended] = 0.0
+            live &= ~ended
+            if i + 1 < n_step:  # walk on while the next slot's step was taken
+                nxt = (last + 1) % self.capacity
+                live &= self.has_step[nxt]
+                last = np.where(live, nxt, last)
+        boot = (last + 1) % self.capacity
         return {
             "obs": self.observations(idx),
-            "next_obs": self.observations(nxt),
+            "next_obs": self.observations(boot),
             "action": self.action[idx],
-            "reward": self.reward[idx],
-            "terminated": self.terminated[idx].astype(np.float32),
+            "reward": ret.astype(np.float32),
+            "discount": discount.astype(np.float32),
         }
 
     def windows(self, idx: np.ndarray, h: int) -> np.ndarray:

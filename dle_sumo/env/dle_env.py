@@ -9,31 +9,24 @@ unless ``reset(options={"region": ...})`` names one.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 
 import gymnasium as gym
 import numpy as np
 import sumolib
 
-from dle_sumo.env import spec
+from dle_sumo.env import crashes, spec
+from dle_sumo.env.config import EnvConfig
 from dle_sumo.env.observation import ObservationBuilder, VehicleState
-from dle_sumo.env.reward import RewardConfig, held_up_loss, speed_term, weighted
+from dle_sumo.env.reward import held_up_loss, scalar, speed_term
 from dle_sumo.errors import DLEError
 from dle_sumo.regions import Region, load_region, shipped_region_folders
 from dle_sumo.road.lane_graph import LaneGraph, build_lane_graph
-from dle_sumo.sim.session import EGO, SimConfig, SumoSession, heading_from_sumo_angle
+from dle_sumo.sim.session import EGO, SumoSession, heading_from_sumo_angle
 
 LEFT_BLINKER, RIGHT_BLINKER = 2, 1  # SUMO signal bits
-
-
-@dataclass(frozen=True)
-class EnvConfig:
-    reward: RewardConfig = field(default_factory=RewardConfig)
-    sim: SimConfig = field(default_factory=SimConfig)
-    speed_levels: int = 7  # target speeds 0 .. speed limit, evenly spaced
-    window_ahead: float = 40.0  # m: the lane-node window is centred this far ahead of the ego
-    junction_foe_range: float = 60.0  # m: junction foes this close may be held up by the ego
+LEADER_RANGE = 100.0  # m: the ego's leader is tracked this far ahead (crash taxonomy)
 
 
 @dataclass
@@ -156,12 +149,15 @@ class DLESumoEnv(gym.Env):
             self._builders[region.id] = ObservationBuilder(data.graph, self.config.window_ahead)
         self._builder = self._builders[region.id]
         self._obs = self._observe()
+        self._leader, self._leader_decisions, self._leader_by_ego = "", 0, False
+        self._track_leader(lane_changed=False)
         info = self._info(
             {"collision": 0.0, "speed": 0.0, "lane_change": 0.0, "politeness": 0.0},
             crashed=False,
             passed=False,
             lane_changed=False,
         )
+        info["crash"] = None
         return self._obs, info
 
     def step(self, action):
@@ -175,8 +171,11 @@ class DLESumoEnv(gym.Env):
         lane_changed = self._apply(action, vehicle)
         crashed, passed = self._session.advance(region.decision_period)
         self._steps += 1
+        crash = self._crash(lane_changed) if crashed else None
         if not passed:
             self._obs = self._observe()
+        if not (crashed or passed):
+            self._track_leader(lane_changed)
         speed = self._ego.speed  # on arrival: the last state observed before it
         terms = {
             "collision": float(crashed),
@@ -184,10 +183,11 @@ class DLESumoEnv(gym.Env):
             "lane_change": float(lane_changed),
             "politeness": 0.0 if passed else self._politeness(),
         }
-        reward = weighted(terms, self.config.reward)
+        reward = scalar(terms, self.config.reward)
         terminated = crashed or passed
         truncated = not terminated and self._steps >= region.horizon
         info = self._info(terms, crashed=crashed, passed=passed, lane_changed=lane_changed)
+        info["crash"] = crash
         return self._obs, float(reward), terminated, truncated, info
 
     def _apply(self, action: int, vehicle) -> bool:
@@ -232,6 +232,52 @@ class DLESumoEnv(gym.Env):
         self._others = others
         obs, self._ref = self._builder.build(ego, others, self._episode_local_data)
         return obs
+
+    def _track_leader(self, lane_changed: bool) -> None:
+        """For how many decisions the ego's current leader has led it, and whether it
+        became the leader through the ego's own lane change."""
+        found = self._session.sumo.vehicle.getLeader(EGO, LEADER_RANGE)
+        leader = found[0] if found else ""
+        if leader and leader == self._leader:
+            self._leader_decisions += 1
+        else:
+            self._leader, self._leader_decisions = leader, 1 if leader else 0
+            self._leader_by_ego = lane_changed
+
+    def _crash(self, lane_changed: bool) -> dict:
+        """The ego's collision classified (``crashes.py``) from SUMO's record."""
+        record = self._session.collision
+        vehicle = self._session.sumo.vehicle
+        route = list(self._current.region.ego.route)
+        if record is None:
+            speed = vehicle.getSpeed(EGO)
+            return crashes.Crash("unrecorded", "", "", "", "", "", speed, 0.0).to_dict()
+        ego_is_collider = record.collider == EGO
+        other = record.victim if ego_is_collider else record.collider
+        try:
+            other_route = list(vehicle.getRoute(other))
+        except self._session.sumo.TraCIException:  # a person, or already removed
+            other_route = []
+        led = self._leader_decisions if other == self._leader else 0
+        kind = crashes.classify(
+            ego=EGO,
+            collider=record.collider,
+            victim=record.victim,
+            sumo_type=record.type,
+            ego_changed_lane=lane_changed
+            or (other == self._leader and self._leader_by_ego and led < crashes.CUT_IN_DECISIONS),
+            leader_decisions=led,
+        )
+        return crashes.Crash(
+            kind=kind,
+            other=other,
+            other_origin=crashes.origin(other_route, route),
+            entry_edge=other_route[0] if other_route else "",
+            sumo_type=record.type,
+            lane=record.lane,
+            ego_speed=float(record.colliderSpeed if ego_is_collider else record.victimSpeed),
+            other_speed=float(record.victimSpeed if ego_is_collider else record.colliderSpeed),
+        ).to_dict()
 
     def _politeness(self) -> float:
         """r_p over the vehicles the ego holds up: its follower, side followers signalling

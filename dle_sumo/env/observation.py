@@ -139,8 +139,14 @@ class ObservationBuilder:
             veh[:n_v, 1][unlinked] = straight_l
         veh[:n_v, 2] = values[:, 4]
         veh[:n_v, 3] = values[:, 5]
-        veh[:n_v, 4] = (values[:, 6] - g.heading[v_nodes] + np.pi) % (2 * np.pi) - np.pi
+        # heading: the ego's relative to its lane; the others' relative to the ego's own,
+        # so a car crossing the ego's path (a left-turner) shows as one
+        veh[0, 4] = values[0, 6] - g.heading[v_nodes[0]]
+        veh[1:n_v, 4] = values[1:, 6] - values[0, 6]
+        veh[:n_v, 4] = (veh[:n_v, 4] + np.pi) % (2 * np.pi) - np.pi
+        veh[1:n_v, :3] -= veh[0, :3]  # the others relative to the ego (highway-env's way)
         veh[:n_v, :5] /= _VEHICLE_SCALES
+        veh[0, 2] *= spec.DV_SCALE / spec.V_SCALE  # the ego's own speed on its own scale
         veh[0, 5] = 1.0
         np.clip(veh, -spec.BOUND, spec.BOUND, out=veh)
         v_mask = np.zeros(spec.N_VEHICLES, dtype=np.float32)
@@ -177,5 +183,5 @@ class ObservationBuilder:
 
 
 _VEHICLE_SCALES = np.array(
-    [spec.S_SCALE, spec.L_SCALE, spec.V_SCALE, spec.VLAT_SCALE, math.pi], dtype=np.float32
+    [spec.S_SCALE, spec.L_SCALE, spec.DV_SCALE, spec.VLAT_SCALE, math.pi], dtype=np.float32
 )

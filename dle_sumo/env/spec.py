@@ -4,8 +4,13 @@ All arrays have fixed shapes; absent vehicles, nodes and links are zero and mask
 
 - ``vehicles`` (N_VEHICLES, VEHICLE_FEATURES): row 0 is the ego, then the nearest
   vehicles by distance. Features in the lane coordinate system (LCS) of the ego's
-  reference lane node n^r_0: s / S_SCALE, l / L_SCALE, v_long / V_SCALE, v_lat / VLAT_SCALE,
-  heading relative to the lane / pi, is_ego.
+  reference lane node n^r_0. The ego row: s / S_SCALE, l / L_SCALE (its offset from
+  n^r_0), v_long / V_SCALE, v_lat / VLAT_SCALE, heading relative to its lane / pi, 1.
+  The other rows are relative to the ego row, as highway-env's Kinematics observation
+  (the paper's) gives them: (s - s_ego) / S_SCALE, (l - l_ego) / L_SCALE,
+  (v_long - v_ego) / DV_SCALE, v_lat / VLAT_SCALE, (heading - heading_ego) / pi, 0. So a
+  gap and its closing speed are read off one row, whatever the row's place in the
+  distance order, and a car crossing the ego's path shows by its heading.
 - ``vehicle_mask`` (N_VEHICLES,): 1 where a vehicle is present.
 - ``nodes`` (N_NODES, NODE_FEATURES): lane nodes nearest the ego. Channels
   0..NODE_GEOMETRY-1 are relative to n^r_0: ds, dl (LCS), dx, dy (in n^r_0's frame),
@@ -35,14 +40,19 @@ NODE_FEATURES = NODE_GEOMETRY + N_STATS + 1
 N_EDGES = 128
 LINKS_PER_VEHICLE = 2
 
-S_SCALE = 100.0  # m
+S_SCALE = 50.0  # m
 L_SCALE = 10.0  # m
-V_SCALE = 20.0  # m/s
+V_SCALE = 20.0  # m/s, the ego's own speed
+DV_SCALE = 5.0  # m/s, other vehicles' speed relative to the ego's
 VLAT_SCALE = 2.0  # m/s
 POS_SCALE = 100.0  # m, node dx/dy and ds/dl
 LIMIT_SCALE = 30.0  # m/s
 WIDTH_SCALE = 5.0  # m
 BOUND = 5.0  # every float feature is clipped to [-BOUND, BOUND]
+
+# Changes whenever the meaning or shape of an observation changes: saved models record it
+# and are refused under another layout.
+LAYOUT_VERSION = 2  # 2: ego-relative vehicle rows (1: all rows relative to n^r_0)
 
 ACTIONS = ("lane_left", "idle", "lane_right", "faster", "slower")
 LANE_LEFT, IDLE, LANE_RIGHT, FASTER, SLOWER = range(5)
@@ -71,3 +81,25 @@ def observation_space() -> spaces.Dict:
             "local_mask": mask((1,)),
         }
     )
+
+
+def layout() -> dict:
+    """What a saved model's inputs and outputs were: recorded with it, compared on load."""
+    return {
+        "version": LAYOUT_VERSION,
+        "actions": list(ACTIONS),
+        "shapes": {key: list(box.shape) for key, box in observation_space().spaces.items()},
+    }
+
+
+def layout_differences(saved: dict | None) -> str:
+    """'' when a saved layout is this code's; else what differs, for a one-line error."""
+    current = layout()
+    if not saved:
+        return "it records no observation layout (saved by an older dle-sumo)"
+    if saved == current:
+        return ""
+    diff = [
+        f"{k} {saved.get(k)!r} (now {current[k]!r})" for k in current if saved.get(k) != current[k]
+    ]
+    return "its observation layout differs: " + "; ".join(diff)

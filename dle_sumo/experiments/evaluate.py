@@ -17,6 +17,8 @@ import numpy as np
 from dle_sumo.agents.checkpoint import load
 from dle_sumo.agents.config import AgentConfig
 from dle_sumo.agents.factory import make_agent
+from dle_sumo.env import crashes, spec
+from dle_sumo.env.config import EnvConfig
 from dle_sumo.errors import DLEError
 from dle_sumo.experiments.runner import run_episode
 
@@ -87,6 +89,10 @@ def evaluate_agent(env, agent, regions, episodes, local, seed_base, level=0.95) 
             "ci_level": level,
             "ci_half_width": half,
             "collision_rate": float(np.mean([r.crashed for r in runs])),
+            "crashes": crashes.tally([r.crash for r in runs]),
+            "rear_end_rate": float(
+                np.mean([bool(r.crash) and r.crash["kind"] == "rear_end" for r in runs])
+            ),
             "mean_speed": float(np.mean([r.mean_speed for r in runs])),
             "lane_changes_per_episode": float(np.mean([r.lane_changes for r in runs])),
             "mean_steps": float(np.mean([r.steps for r in runs])),
@@ -100,12 +106,24 @@ def evaluate_agent(env, agent, regions, episodes, local, seed_base, level=0.95) 
     return {"regions": out, **latency}
 
 
-def load_policy(run_dir: Path, device: str = "cpu"):
-    """The agent of a run directory with its latest saved policy weights."""
-    path = Path(run_dir) / "model.pt"
+MODELS = {"best": "best.pt", "final": "model.pt"}  # which saved policy of a run
+
+
+def load_policy(run_dir: Path, device: str = "cpu", which: str = "best"):
+    """The agent of a run directory with the chosen saved policy weights: ``best`` (the
+    best validation evaluation; the final weights where a run has none) or ``final``."""
+    path = Path(run_dir) / MODELS[which]
+    if which == "best" and not path.is_file():
+        path = Path(run_dir) / MODELS["final"]
     if not path.is_file():
         raise DLEError(f"{path}: no saved model (is {run_dir} a training run directory?)")
     saved = load(path, device, keys=("agent_config", "agent", "regions", "policy", "step"))
+    problem = spec.layout_differences(saved.get("layout"))
+    if problem:
+        raise DLEError(f"{path}: cannot be run by this code: {problem}; retrain the run")
+    if "env_config" not in saved:
+        raise DLEError(f"{path}: records no env settings (saved by an older dle-sumo); retrain")
+    saved["env_config"] = EnvConfig.from_dict(saved["env_config"], f"{path}: env_config")
     cfg = AgentConfig.from_dict(saved["agent_config"])
     agent = make_agent(saved["agent"], cfg, saved["regions"], device)
     agent.load_policy_state_dict(saved["policy"])
@@ -123,17 +141,20 @@ def evaluate(
     device: str = "cpu",
     seed_base: int = EVAL_SEED_BASE,
     write: bool = True,
+    which: str = "best",
 ) -> dict:
     """Evaluates a run's policy; ``local=None`` means the agent's own choice (DLE: with
-    local data; LM and GM: without). Writes ``evaluation_<local>_<regions>.json``."""
-    from dle_sumo.experiments.train import make_env, set_threads
+    local data; LM and GM: without); ``which``: the best-validation or the final weights.
+    Writes ``evaluation_<which>_<local>_<regions>.json``."""
+    from dle_sumo.experiments.train import check_env_config, make_env, set_threads
 
     set_threads(1)
     run_dir = Path(run_dir)
-    agent, saved = load_policy(run_dir, device)
+    agent, saved = load_policy(run_dir, device, which)
     local = agent.use_local if local is None else bool(local)
     own_env = env is None
-    env = make_env(regions) if own_env else env
+    env = make_env(regions, saved["env_config"]) if own_env else env
+    check_env_config(env, saved["env_config"], f"the model of {run_dir}")
     try:
         result = evaluate_agent(env, agent, regions, episodes, local, seed_base)
     finally:
@@ -144,13 +165,14 @@ def evaluate(
         "agent": saved["agent"],
         "trained_regions": saved["regions"],
         "trained_steps": saved["step"],
+        "model": which,
         "local_data": local,
         "params": agent.n_params(),
         **result,
     }
     if write:
         tags = "+".join(Path(r).name for r in regions)  # a region may be given as a folder
-        name = f"evaluation_{'local' if local else 'nolocal'}_{tags}.json"
+        name = f"evaluation_{which}_{'local' if local else 'nolocal'}_{tags}.json"
         (run_dir / name).write_text(json.dumps(result, indent=2))
     return result
 
@@ -168,6 +190,12 @@ def add_arguments(parser) -> None:
         help="give local data (default: DLE yes, LM/GM no)",
     )
     parser.add_argument("--device", default="cpu")
+    parser.add_argument(
+        "--model",
+        choices=sorted(MODELS),
+        default="best",
+        help="the weights of the best validation evaluation (default) or the final ones",
+    )
 
 
 def main(args) -> int:
@@ -177,7 +205,12 @@ def main(args) -> int:
     if args.episodes < 1:
         raise DLEError(f"--episodes must be at least 1, got {args.episodes}")
     result = evaluate(
-        args.run_dir, regions, args.episodes, args.local, device=check_device(args.device)
+        args.run_dir,
+        regions,
+        args.episodes,
+        args.local,
+        device=check_device(args.device),
+        which=args.model,
     )
     shown = {
         k: v

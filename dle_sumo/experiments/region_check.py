@@ -32,6 +32,9 @@ from functools import cache
 import libsumo
 import numpy as np
 
+from dle_sumo.env.config import EnvConfig
+from dle_sumo.env.crashes import tally
+from dle_sumo.env.reward import REWARD_MODES, RewardConfig
 from dle_sumo.env.spec import FASTER, IDLE, LANE_LEFT, SLOWER
 from dle_sumo.errors import DLEError
 from dle_sumo.regions import Region, load_region, regions_of_pair, shipped_pairs
@@ -138,6 +141,7 @@ class PolicyResult:
     crashed: np.ndarray
     cutins: np.ndarray
     steps: np.ndarray
+    crashes: list  # the env's crash records (None where the episode had none)
 
     def summary(self) -> dict:
         n = len(self.returns)
@@ -145,6 +149,10 @@ class PolicyResult:
             "mean_return": float(self.returns.mean()),
             "se_return": float(self.returns.std(ddof=1) / math.sqrt(n)) if n > 1 else 0.0,
             "collision_rate": float(self.crashed.mean()),
+            "rear_end_rate": float(
+                np.mean([bool(c) and c["kind"] == "rear_end" for c in self.crashes])
+            ),
+            "crashes": tally(self.crashes),
             "cutins_per_episode": float(self.cutins.mean()),
             "mean_steps": float(self.steps.mean()),
             "episodes": n,
@@ -153,7 +161,7 @@ class PolicyResult:
 
 def run_policy(env, region: Region, policy, episodes: int, seed: int) -> PolicyResult:
     counter = CutInCounter(region)
-    returns, crashed, cutins, steps = [], [], [], []
+    returns, crashed, cutins, steps, records = [], [], [], [], []
     for k in range(episodes):
         obs, info = env.reset(seed=seed + k, options={"region": region.id})
         counter.reset()
@@ -167,9 +175,12 @@ def run_policy(env, region: Region, policy, episodes: int, seed: int) -> PolicyR
                 counter.update(bool(info["lane_changed"]))
         returns.append(total)
         crashed.append(bool(info["crashed"]))
+        records.append(info.get("crash"))
         cutins.append(counter.count)
         steps.append(n)
-    return PolicyResult(np.array(returns), np.array(crashed), np.array(cutins), np.array(steps))
+    return PolicyResult(
+        np.array(returns), np.array(crashed), np.array(cutins), np.array(steps), records
+    )
 
 
 def compare_policies(region: str | Region, episodes: int = 100, seed: int = 0, env=None) -> dict:
@@ -207,14 +218,16 @@ def compare_policies(region: str | Region, episodes: int = 100, seed: int = 0, e
     }
 
 
-def check_pair(pair: str, episodes: int, seed: int) -> list[dict]:
+def check_pair(pair: str, episodes: int, seed: int, config: EnvConfig | None = None) -> list[dict]:
     """compare_policies for each region of a pair, sharing one env (one SUMO)."""
     import gymnasium
 
     import dle_sumo.env  # noqa: F401
 
     regions = regions_of_pair(pair)
-    env = gymnasium.make("DLESumo-v0", region=[str(r.folder) for r in regions])
+    env = gymnasium.make(
+        "DLESumo-v0", region=[str(r.folder) for r in regions], config=config or EnvConfig()
+    )
     try:
         return [compare_policies(r, episodes, seed, env=env) for r in regions]
     finally:
@@ -247,6 +260,12 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--pair", default="all", help="a pair of shipped regions, or all (default)")
     p.add_argument("--episodes", type=int, default=100, help="episodes per policy and region")
     p.add_argument("--seed", type=int, default=0, help="first seed; episode k uses seed + k")
+    p.add_argument(
+        "--reward",
+        choices=REWARD_MODES,
+        default=RewardConfig.mode,
+        help="the env's reward: the paper's [0, 1] mapping (default) or the raw weighted sum",
+    )
 
 
 def main(args: argparse.Namespace) -> int:
@@ -256,7 +275,8 @@ def main(args: argparse.Namespace) -> int:
     results = []
     start = time.perf_counter()
     for pair in pairs:
-        found = check_pair(pair, args.episodes, args.seed)
+        config = EnvConfig(reward=RewardConfig(mode=args.reward))
+        found = check_pair(pair, args.episodes, args.seed, config)
         results += found
         winners = {r["winner"] for r in found}
         flip = "flips" if len(winners) == len(found) > 1 else "does NOT flip"
@@ -264,7 +284,8 @@ def main(args: argparse.Namespace) -> int:
     print()
     print(markdown_table(results))
     print(
-        f"\n({args.episodes} episodes per policy and region, seeds {args.seed}.."
+        f"\n({args.reward} reward, {args.episodes} episodes per policy and region, "
+        f"seeds {args.seed}.."
         f"{args.seed + args.episodes - 1}, {time.perf_counter() - start:.0f} s)"
     )
     return 0

@@ -48,10 +48,10 @@ class StudyConfig:
 
     pairs: tuple[str, ...] = ()  # empty: every pair of the shipped regions
     seeds: int = 3
-    steps: int = 60_000  # env steps of training per run
+    steps: int = 40_000  # env steps of training per run
     test_episodes: int = 100  # per policy, region and seed
-    eval_every: int = 5_000  # training-curve evaluations (10 episodes per region)
-    eval_episodes: int = 10
+    eval_every: int = 5_000  # training-curve / validation evaluations ...
+    eval_episodes: int = 20  # ... of this many episodes per region (validation seeds)
     jobs: int = 0  # parallel processes; 0: one per CPU core
     out: str = "results/study"
     quick: bool = False
@@ -91,7 +91,18 @@ def jobs_of(cfg: StudyConfig) -> list[dict]:
                     }
                 )
     # the slowest runs (several regions, bigger models) first: better packing on few cores
-    return sorted(jobs, key=lambda j: (-len(j["train_regions"]), j["agent"] == "lm"))
+    jobs = sorted(jobs, key=lambda j: (-len(j["train_regions"]), j["agent"] == "lm"))
+    for pair in cfg.pairs:  # short jobs last
+        jobs.append(
+            {
+                "kind": "scripted",
+                "pair": pair,
+                "regions": pair_regions(pair),
+                "dir": str(Path(cfg.out) / pair),
+                "test_episodes": cfg.test_episodes,
+            }
+        )
+    return jobs
 
 
 def run_job(job: dict) -> dict:
@@ -111,6 +122,8 @@ def run_job(job: dict) -> dict:
                 result["curve"] = curve_end(run_dir / "evals.jsonl")
                 _write(done_file, _json(result))
             return result
+    if job.get("kind") == "scripted":
+        return run_scripted(job)
     cfg = TrainConfig(
         agent=job["agent"],
         regions=tuple(job["train_regions"]),
@@ -126,14 +139,20 @@ def run_job(job: dict) -> dict:
     if run_dir.exists() and not resume:
         shutil.rmtree(run_dir)  # killed before its first checkpoint: nothing to keep
     start = time.perf_counter()
-    env = make_env(job["regions"])
+    env = make_env(job["regions"], cfg.env_config)
     try:
         train(cfg, env=env, resume=resume)
-        tests = {"default": evaluate(run_dir, job["regions"], job["test_episodes"], env=env)}
-        if job["agent"] == "dle":
-            tests["nolocal"] = evaluate(
-                run_dir, job["regions"], job["test_episodes"], local=False, env=env
+
+        def test(which: str, local: bool | None = None) -> dict:
+            return evaluate(
+                run_dir, job["regions"], job["test_episodes"], local, env=env, which=which
             )
+
+        # the policy tested is the one of the best validation evaluation; the final
+        # weights are tested beside it, so the selection can be judged
+        tests = {"default": test("best"), "final": test("final")}
+        if job["agent"] == "dle":
+            tests["nolocal"] = test("best", local=False)
         if job["policy"] in CASE_POLICIES:
             case = case_study(run_dir, job["regions"][-1], env)
             (run_dir / "case_study.json").write_text(json.dumps(case))
@@ -142,6 +161,7 @@ def run_job(job: dict) -> dict:
     result = {
         **{k: job[k] for k in ("pair", "policy", "agent", "train_regions", "seed", "steps")},
         "params": tests["default"]["params"],
+        "best_step": tests["default"]["trained_steps"],
         "wall_s": time.perf_counter() - start,
         "tests": {
             name: {r: _summary(v) for r, v in t["regions"].items()} for name, t in tests.items()
@@ -167,8 +187,45 @@ def curve_end(evals_path: Path) -> dict:
 
 
 def _summary(region_result: dict) -> dict:
-    keys = ("mean_reward", "collision_rate", "mean_speed", "lane_changes_per_episode")
+    keys = (
+        "mean_reward",
+        "collision_rate",
+        "rear_end_rate",
+        "crashes",
+        "mean_speed",
+        "lane_changes_per_episode",
+    )
     return {k: region_result[k] for k in keys}
+
+
+def run_scripted(job: dict) -> dict:
+    """The region check's scripted policies on the study's test seeds: the safety bar
+    the learned drivers are held to."""
+    from dle_sumo.experiments.evaluate import EVAL_SEED_BASE
+    from dle_sumo.experiments.region_check import compare_policies
+    from dle_sumo.experiments.train import make_env
+
+    path = Path(job["dir"]) / "scripted.json"
+    if path.is_file():
+        return json.loads(path.read_text())
+    start = time.perf_counter()
+    env = make_env(job["regions"])
+    try:
+        found = [
+            compare_policies(r, job["test_episodes"], EVAL_SEED_BASE, env=env)
+            for r in job["regions"]
+        ]
+    finally:
+        env.close()
+    result = {
+        "pair": job["pair"],
+        "policy": "scripted",
+        "regions": {r["region"]: r for r in found},
+        "wall_s": time.perf_counter() - start,
+    }
+    path.parent.mkdir(parents=True, exist_ok=True)
+    _write(path, _json(result))
+    return result
 
 
 def case_study(run_dir: Path, region: str, env) -> dict:
@@ -215,16 +272,20 @@ def case_study(run_dir: Path, region: str, env) -> dict:
 
 # -- the table ---------------------------------------------------------------------------
 def summarise(cfg: StudyConfig, results: list[dict]) -> dict:
-    """APR (two normalisations) and R_c per policy and test set, with CIs over seeds."""
+    """APR (two normalisations), R_c, rear-ends and the crash taxonomy per policy and
+    test set, with CIs over seeds; the final weights' scores beside the selected ones;
+    the scripted policies' results; and the issue's safety checks per seed."""
     from dle_sumo.experiments.evaluate import mean_ci
 
-    rows = []
+    scripted = {r["pair"]: r for r in results if r.get("policy") == "scripted"}
+    results = [r for r in results if r.get("policy") != "scripted"]
+    rows, taxonomy = [], []
     for pair in cfg.pairs:
         regions = pair_regions(pair)
         runs = [r for r in results if r["pair"] == pair]
 
         def means(policy, test="default", runs=runs):
-            """Per seed: region -> mean test reward; and collision rates."""
+            """Per seed: region -> that test's summary."""
             chosen = sorted((r for r in runs if r["policy"] == policy), key=lambda r: r["seed"])
             return [r["tests"][test] for r in chosen]
 
@@ -233,25 +294,45 @@ def summarise(cfg: StudyConfig, results: list[dict]) -> dict:
         gm = {r: np.mean([t[r]["mean_reward"] for t in means("GM")]) for r in regions}
         entries = [(p, "default") for p in POLICIES] + [("DLE", "nolocal")]
         for policy, test in entries:
+            name = policy if test == "default" else "DLE (no local data)"
             per_seed = means(policy, test)
             trained = next(r["train_regions"] for r in runs if r["policy"] == policy)
             for tested in (regions, *([r] for r in regions)):
-                aprs_own = [apr({r: t[r]["mean_reward"] for r in tested}, own) for t in per_seed]
-                aprs_gm = [apr({r: t[r]["mean_reward"] for r in tested}, gm) for t in per_seed]
-                crash = [np.mean([t[r]["collision_rate"] for r in tested]) for t in per_seed]
-                reward = [np.mean([t[r]["mean_reward"] for r in tested]) for t in per_seed]
-                rows.append(
+                values = _scores(per_seed, tested, own, gm)
+                row = {
+                    "pair": pair,
+                    "policy": name,
+                    "trained_on": "&".join(_short(r, regions) for r in trained),
+                    "tested_on": "&".join(_short(r, regions) for r in tested),
+                    "seeds": len(per_seed),
+                    **{k: mean_ci(v, CI_LEVEL) for k, v in values.items()},
+                    "per_seed": values,
+                    "params": next(r["params"] for r in runs if r["policy"] == policy),
+                }
+                if test == "default":  # the final weights, for judging the selection
+                    final = _scores(means(policy, "final"), tested, own, gm)
+                    row["final"] = {k: mean_ci(v, CI_LEVEL) for k, v in final.items()}
+                rows.append(row)
+            for region in regions:  # the crash taxonomy, summed over seeds
+                taxonomy.append(
                     {
                         "pair": pair,
-                        "policy": policy if test == "default" else "DLE (no local data)",
-                        "trained_on": "&".join(_short(r, regions) for r in trained),
-                        "tested_on": "&".join(_short(r, regions) for r in tested),
-                        "seeds": len(per_seed),
-                        "mean_reward": mean_ci(reward, CI_LEVEL),
-                        "apr_own": mean_ci(aprs_own, CI_LEVEL),
-                        "apr_gm": mean_ci(aprs_gm, CI_LEVEL),
-                        "collision_rate": mean_ci(crash, CI_LEVEL),
-                        "params": next(r["params"] for r in runs if r["policy"] == policy),
+                        "policy": name,
+                        "tested_on": _short(region, regions),
+                        "episodes": cfg.test_episodes * len(per_seed),
+                        "crashes": _sum_tallies([t[region]["crashes"] for t in per_seed]),
+                    }
+                )
+        for region in regions:
+            found = scripted.get(pair, {}).get("regions", {}).get(region)
+            for policy, res in (found or {}).get("policies", {}).items():
+                taxonomy.append(
+                    {
+                        "pair": pair,
+                        "policy": f"scripted {policy}",
+                        "tested_on": _short(region, regions),
+                        "episodes": res["episodes"],
+                        "crashes": res["crashes"],
                     }
                 )
     curves = [
@@ -260,12 +341,107 @@ def summarise(cfg: StudyConfig, results: list[dict]) -> dict:
             "policy": policy,
             "late_mean": mean_ci([r["curve"]["late_mean"] for r in chosen], CI_LEVEL),
             "late_change": mean_ci([r["curve"]["late_change"] for r in chosen], CI_LEVEL),
+            "best_steps": [r.get("best_step") for r in chosen],
         }
         for pair in cfg.pairs
         for policy in POLICIES
         if (chosen := [r for r in results if r["pair"] == pair and r["policy"] == policy])
     ]
-    return {"config": asdict(cfg), "ci_level": CI_LEVEL, "rows": rows, "curves": curves}
+    return {
+        "config": asdict(cfg),
+        "ci_level": CI_LEVEL,
+        "rows": rows,
+        "curves": curves,
+        "taxonomy": taxonomy,
+        "scripted": scripted,
+        "checks": safety_checks(cfg, rows, scripted),
+    }
+
+
+def _scores(tests: list[dict], tested: list[str], own: dict, gm: dict) -> dict:
+    """Per seed: APR (both normalisations), R_c, rear-end rate and mean reward over the
+    tested regions."""
+
+    def over(key):
+        return [float(np.mean([t[r][key] for r in tested])) for t in tests]
+
+    return {
+        "apr_own": [apr({r: t[r]["mean_reward"] for r in tested}, own) for t in tests],
+        "apr_gm": [apr({r: t[r]["mean_reward"] for r in tested}, gm) for t in tests],
+        "collision_rate": over("collision_rate"),
+        "rear_end_rate": over("rear_end_rate"),
+        "mean_reward": over("mean_reward"),
+    }
+
+
+SAFETY_MARGIN = 0.03  # R_c at most this much above the safer scripted policy
+REAR_END_BAR = 0.01  # rear-ends of an ordinary leader per test episode
+OWN_APR_BAR = 0.9  # no seed's own-region APR below this
+CI_BAR = 0.06  # APR half-width for the policies trained on both regions
+
+
+def safety_checks(cfg: StudyConfig, rows: list[dict], scripted: dict) -> list[dict]:
+    """The learned drivers against the bars of the study's acceptance criteria, per seed:
+    LM_i and GM in their own regions collide at most SAFETY_MARGIN more often than the
+    safer scripted policy there and rear-end a leader in at most REAR_END_BAR of the
+    episodes; no seed's own-region APR is below OWN_APR_BAR; LM_12, GM and DLE have an
+    APR half-width of at most CI_BAR."""
+    checks = []
+
+    def row_of(pair, policy, tested):
+        return next(
+            r for r in rows
+            if r["pair"] == pair and r["policy"] == policy and r["tested_on"] == tested
+        )  # fmt: skip
+
+    def add(pair, policy, tested, what, values, bar, upper=True):
+        for seed, value in enumerate(values):
+            ok = value <= bar + 1e-9 if upper else value >= bar - 1e-9
+            checks.append(
+                {"pair": pair, "policy": policy, "tested_on": tested, "check": what,
+                 "seed": seed, "value": value, "bar": bar, "ok": bool(ok)}
+            )  # fmt: skip
+
+    for pair in cfg.pairs:
+        regions = pair_regions(pair)
+        for i, region in enumerate(regions):
+            tested = _short(region, regions)
+            found = scripted.get(pair, {}).get("regions", {}).get(region)
+            safest = min(
+                (p["collision_rate"] for p in (found or {}).get("policies", {}).values()),
+                default=float("nan"),
+            )
+            for policy in (POLICIES_OWN[i], "GM"):
+                row = row_of(pair, policy, tested)
+                add(pair, policy, tested, "R_c", row["per_seed"]["collision_rate"],
+                    safest + SAFETY_MARGIN)  # fmt: skip
+                add(pair, policy, tested, "rear-end rate", row["per_seed"]["rear_end_rate"],
+                    REAR_END_BAR)  # fmt: skip
+            own_row = row_of(pair, POLICIES_OWN[i], tested)
+            add(pair, POLICIES_OWN[i], tested, "own-region APR", own_row["per_seed"]["apr_own"],
+                OWN_APR_BAR, upper=False)  # fmt: skip
+        both = "&".join(_short(r, regions) for r in regions)
+        for policy in ("LM_12", "GM", "DLE"):
+            row = row_of(pair, policy, both)
+            add(pair, policy, both, "own-region APR", row["per_seed"]["apr_own"], OWN_APR_BAR,
+                upper=False)  # fmt: skip
+            half = row["apr_own"][1]
+            checks.append(
+                {"pair": pair, "policy": policy, "tested_on": both, "check": "APR half-width",
+                 "seed": None, "value": half, "bar": CI_BAR,
+                 "ok": bool(half == half and half <= CI_BAR + 1e-9)}
+            )  # fmt: skip
+    return checks
+
+
+def _sum_tallies(tallies: list[dict]) -> dict:
+    out: dict[str, dict[str, int]] = {}
+    for t in tallies:
+        for kind, by_origin in t.items():
+            into = out.setdefault(kind, {})
+            for origin, n in by_origin.items():
+                into[origin] = into.get(origin, 0) + n
+    return out
 
 
 POLICIES_OWN = ("LM_1", "LM_2")  # the regions' own optimal policies, by region index
@@ -283,41 +459,105 @@ def _fmt(value: tuple[float, float | None], percent: bool = False) -> str:
     return f"{mean:.2f}" + ("" if np.isnan(half) else f" ± {half:.2f}")
 
 
+def _kinds(crashes: dict) -> list[str]:
+    """One cell per crash kind: the count, and by the other vehicle's origin."""
+    from dle_sumo.env.crashes import KINDS
+
+    cells = []
+    for kind in KINDS:
+        by_origin = crashes.get(kind, {})
+        n = sum(by_origin.values())
+        detail = ", ".join(f"{o} {k}" for o, k in sorted(by_origin.items()))
+        cells.append(f"{n} ({detail})" if n else "0")
+    return cells
+
+
 def markdown(summary: dict) -> str:
+    from dle_sumo.env.crashes import KINDS
+
     cfg = summary["config"]
     head = (
         f"Study: {cfg['seeds']} seed(s) x {cfg['steps']} training steps per run, "
         f"{cfg['test_episodes']} test episodes per policy, region and seed; "
         f"± is the {int(100 * summary['ci_level'])}% confidence half-width over seeds "
-        "(none with one seed).\n"
+        "(none with one seed). Each run is tested with the weights of its best validation "
+        "evaluation; the final weights' scores are in the last two columns.\n"
     )
     if cfg["quick"]:
         head += "QUICK PRESET: tiny budget, one seed - the numbers are noise, not findings.\n"
     lines = [
         head,
         "| pair | policy | trained on | tested on | APR (own-optimal) | APR (GM) | R_c "
-        "| mean reward | params |",
-        "|---|---|---|---|---|---|---|---|---|",
+        "| rear-ends | mean reward | params | final weights: APR (own) | final weights: R_c |",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     for row in summary["rows"]:
+        final = row.get("final")
         lines.append(
             f"| {row['pair']} | {row['policy']} | {row['trained_on']} | {row['tested_on']} "
             f"| {_fmt(row['apr_own'])} | {_fmt(row['apr_gm'])} "
-            f"| {_fmt(row['collision_rate'], percent=True)} | {_fmt(row['mean_reward'])} "
-            f"| {row['params']:,} |"
+            f"| {_fmt(row['collision_rate'], percent=True)} "
+            f"| {_fmt(row['rear_end_rate'], percent=True)} | {_fmt(row['mean_reward'])} "
+            f"| {row['params']:,} | {_fmt(final['apr_own']) if final else ''} "
+            f"| {_fmt(final['collision_rate'], percent=True) if final else ''} |"
         )
     lines += [
         "",
-        "Training curves' end (mean evaluation reward over the policy's training regions): "
-        "the last quarter of the evaluations, and its change from the quarter before.",
+        "Crashes by kind (SUMO's collision records; summed over seeds), with the other "
+        "vehicle's origin: main = entered on the ego's route, joining = from a ramp or side "
+        "road onto it, crossing = never on it.",
         "",
-        "| pair | policy | curve, last quarter | change from the quarter before |",
-        "|---|---|---|---|",
+        "| pair | policy | tested on | episodes | collisions | " + " | ".join(KINDS) + " |",
+        "|---|---|---|---|---|" + "---|" * len(KINDS),
+    ]
+    for row in summary.get("taxonomy", []):
+        total = sum(sum(v.values()) for v in row["crashes"].values())
+        lines.append(
+            f"| {row['pair']} | {row['policy']} | {row['tested_on']} | {row['episodes']} "
+            f"| {total} | " + " | ".join(_kinds(row["crashes"])) + " |"
+        )
+    checks = summary.get("checks", [])
+    if checks:
+        lines += [
+            "",
+            "Safety checks (per seed; the bar for R_c is the safer scripted policy's rate "
+            f"in that region + {100 * SAFETY_MARGIN:.0f} points):",
+            "",
+            "| pair | policy | tested on | check | values per seed | bar | passed |",
+            "|---|---|---|---|---|---|---|",
+        ]
+        groups: dict[tuple, list[dict]] = {}
+        for c in checks:
+            groups.setdefault((c["pair"], c["policy"], c["tested_on"], c["check"]), []).append(c)
+        for (pair, policy, tested, what), found in groups.items():
+            percent = what in ("R_c", "rear-end rate")
+            values = ", ".join(
+                "n/a" if c["value"] is None or c["value"] != c["value"]
+                else (f"{100 * c['value']:.0f}%" if percent else f"{c['value']:.2f}")
+                for c in found
+            )  # fmt: skip
+            bar = found[0]["bar"]
+            bar_text = f"{100 * bar:.0f}%" if percent else f"{bar:.2f}"
+            bound = "<=" if what != "own-region APR" else ">="
+            passed = sum(c["ok"] for c in found)
+            lines.append(
+                f"| {pair} | {policy} | {tested} | {what} | {values} | {bound} {bar_text} "
+                f"| {passed}/{len(found)} |"
+            )
+    lines += [
+        "",
+        "Training curves' end (mean evaluation reward over the policy's training regions, "
+        "on the validation seeds): the last quarter of the evaluations, and its change from "
+        "the quarter before; the step of each seed's best validation evaluation.",
+        "",
+        "| pair | policy | curve, last quarter | change from the quarter before | best at step |",
+        "|---|---|---|---|---|",
     ]
     for row in summary.get("curves", []):
+        best = ", ".join(str(b) for b in row.get("best_steps", []))
         lines.append(
             f"| {row['pair']} | {row['policy']} | {_fmt(row['late_mean'])} "
-            f"| {_fmt(row['late_change'])} |"
+            f"| {_fmt(row['late_change'])} | {best} |"
         )
     return "\n".join(lines) + "\n"
 
@@ -378,7 +618,8 @@ def reproduce(cfg: StudyConfig) -> dict:
         for future in as_completed(futures):
             result = future.result()
             results.append(result)
-            bar.set_postfix_str(f"{result['pair']} {result['policy']} seed {result['seed']}")
+            seed = f" seed {result['seed']}" if "seed" in result else ""
+            bar.set_postfix_str(f"{result['pair']} {result['policy']}{seed}")
             bar.update()
     finally:  # a failed or interrupted run stops the study, not after the whole queue
         pool.shutdown(wait=True, cancel_futures=True)
@@ -396,10 +637,12 @@ def reproduce(cfg: StudyConfig) -> dict:
 def _check_settings(out: Path, cfg: StudyConfig) -> None:
     """An interrupted study resumes only with the settings it was started with."""
     from dle_sumo.agents.config import AgentConfig
+    from dle_sumo.env.config import EnvConfig
 
     settings = out / "study.json"
     mine = {k: v for k, v in asdict(cfg).items() if k not in ("jobs", "pairs", "out")}
     mine["agent_config"] = AgentConfig().to_dict()  # the learners' defaults the runs use
+    mine["env_config"] = json.loads(json.dumps(EnvConfig().to_dict()))  # and the env's
     if settings.is_file():
         try:
             theirs = json.loads(settings.read_text())

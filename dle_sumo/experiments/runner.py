@@ -23,6 +23,7 @@ class EpisodeStats:
     reward: float = 0.0  # the episode's return (undiscounted sum of the raw rewards)
     terms: dict[str, float] = field(default_factory=lambda: dict.fromkeys(REWARD_TERMS, 0.0))
     crashed: bool = False
+    crash: dict | None = None  # the env's crash record (kind, other vehicle, origin)
     mean_speed: float = 0.0  # m/s over the episode's decision steps
     lane_changes: int = 0
     steps: int = 0
@@ -72,6 +73,8 @@ def run_episode(
         for key in REWARD_TERMS:
             stats.terms[key] += float(info.get("rewards", {}).get(key, 0.0))
         stats.crashed |= bool(info.get("crashed", False))
+        if info.get("crash") is not None:
+            stats.crash = info["crash"]
         stats.lane_changes += int(bool(info.get("lane_changed", False)))
         speeds.append(float(info.get("speed", 0.0)))
         if on_step is not None:

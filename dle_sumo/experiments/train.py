@@ -18,6 +18,7 @@ Run directory: config.json, metrics.jsonl (one line per training episode), evals
 from __future__ import annotations
 
 import json
+import math
 import time
 from collections import deque
 from dataclasses import asdict, dataclass, field, fields
@@ -29,7 +30,8 @@ import torch
 from dle_sumo.agents.checkpoint import load, save_atomic
 from dle_sumo.agents.config import AgentConfig
 from dle_sumo.agents.factory import AGENTS, make_agent
-from dle_sumo.env import ENV_ID
+from dle_sumo.env import ENV_ID, spec
+from dle_sumo.env.config import EnvConfig, differences
 from dle_sumo.errors import DLEError
 from dle_sumo.experiments.evaluate import CURVE_SEED_BASE, evaluate_agent
 from dle_sumo.experiments.runner import run_episode
@@ -44,11 +46,15 @@ class TrainConfig:
     seed: int = 0
     eval_every: int = 2_500  # env steps between evaluations (and one at step 0)
     eval_episodes: int = 10  # per region, as the paper's training curves
+    # the test model is the best evaluation's from this share of the run on: earlier
+    # policies, still exploring, can score well on a few validation seeds by luck
+    select_after: float = 0.5
     checkpoint_every: int = 2_500
     device: str = "cpu"
     threads: int = 1  # torch threads: runs go in parallel, one per core
     progress: bool = True  # tqdm bar
     agent_config: AgentConfig = field(default_factory=AgentConfig)
+    env_config: EnvConfig = field(default_factory=EnvConfig)  # the env it trains in
 
     def to_dict(self) -> dict:
         d = asdict(self)
@@ -63,6 +69,11 @@ class TrainConfig:
             raise DLEError(f"config.json: unknown field(s) {', '.join(sorted(unknown))}")
         data["regions"] = tuple(data["regions"])
         data["agent_config"] = AgentConfig.from_dict(data.get("agent_config", {}))
+        if "env_config" not in data:
+            raise DLEError(
+                "config.json: records no env_config (a run of an older dle-sumo); retrain it"
+            )
+        data["env_config"] = EnvConfig.from_dict(data["env_config"], "config.json: env_config")
         return cls(**data)
 
 
@@ -78,16 +89,24 @@ def check_device(device: str) -> str:
     return device
 
 
-def make_env(regions):
+def make_env(regions, config: EnvConfig | None = None):
     """The real env over the given regions (one per process: libsumo's limit)."""
     import gymnasium
 
     import dle_sumo  # noqa: F401  (registers DLESumo-v0)
 
     try:
-        return gymnasium.make(ENV_ID, region=list(regions))
+        return gymnasium.make(ENV_ID, region=list(regions), config=config or EnvConfig())
     except gymnasium.error.Error as exc:
         raise DLEError(f"cannot make env {ENV_ID}: {exc}") from None
+
+
+def check_env_config(env, wanted: EnvConfig, what: str) -> None:
+    """Refuses an env whose settings are not the ones ``what`` was made with."""
+    have = getattr(env.unwrapped, "config", None)
+    if isinstance(have, EnvConfig) and have != wanted:
+        diff = ", ".join(differences(wanted.to_dict(), have.to_dict()))
+        raise DLEError(f"{what} was made with other env settings: {diff}")
 
 
 def episode_seed(seed: int, episode: int) -> int:
@@ -100,9 +119,11 @@ def validate(cfg: TrainConfig) -> None:
         raise DLEError(f"--agent: unknown agent '{cfg.agent}' (choose from {', '.join(AGENTS)})")
     if not cfg.regions:
         raise DLEError("--regions: at least one region is needed")
-    for name in ("steps", "eval_every", "checkpoint_every"):
+    for name in ("steps", "eval_every", "eval_episodes", "checkpoint_every"):
         if getattr(cfg, name) < 1:
             raise DLEError(f"--{name.replace('_', '-')} must be at least 1")
+    if not 0.0 <= cfg.select_after <= 1.0:
+        raise DLEError(f"--select-after must be in [0, 1], got {cfg.select_after}")
     check_device(cfg.device)
 
 
@@ -119,6 +140,7 @@ def train(
     set_threads(cfg.threads)
     out = Path(cfg.out)
     ckpt_path, model_path = out / "checkpoint.pt", out / "model.pt"
+    best_path = out / "best.pt"  # the policy of the best validation evaluation
     metrics_path, evals_path = out / "metrics.jsonl", out / "evals.jsonl"
     if not resume and ckpt_path.exists():
         raise DLEError(f"{out}: already holds a run (use --resume {out} to continue it)")
@@ -153,24 +175,27 @@ def train(
     recent_crashes, recent_rewards = deque(maxlen=100), deque(maxlen=10)
 
     own_env = env is None
-    env = make_env(regions) if own_env else env
+    env = make_env(regions, cfg.env_config) if own_env else env
+    check_env_config(env, cfg.env_config, f"run {out}")
     bar = None
     if cfg.progress:
         from tqdm import tqdm
 
         bar = tqdm(total=cfg.steps, initial=loop["step"], desc=f"{cfg.agent} {'+'.join(regions)}")
 
+    def model_record() -> dict:
+        return {
+            "policy": agent.policy_state_dict(),
+            "agent": cfg.agent,
+            "regions": regions,
+            "agent_config": acfg.to_dict(),
+            "env_config": cfg.env_config.to_dict(),
+            "layout": spec.layout(),
+            "step": loop["step"],
+        }
+
     def checkpoint(done: bool) -> None:
-        save_atomic(
-            {
-                "policy": agent.policy_state_dict(),
-                "agent": cfg.agent,
-                "regions": regions,
-                "agent_config": acfg.to_dict(),
-                "step": loop["step"],
-            },
-            model_path,
-        )
+        save_atomic(model_record(), model_path)
         state = {
             "loop": dict(loop, done=done),
             "numpy_rng": rng.bit_generator.state,
@@ -196,6 +221,11 @@ def train(
         }
         with open(evals_path, "a") as f:
             f.write(json.dumps(line) + "\n")
+        eligible = loop["step"] >= cfg.select_after * cfg.steps
+        if eligible and line["mean_reward"] > loop.get("best_score", -math.inf):
+            # model selection on the validation seeds (disjoint from the test seeds)
+            loop["best_score"], loop["best_step"] = line["mean_reward"], loop["step"]
+            save_atomic(model_record(), best_path)
         if bar is not None:
             bar.write(
                 f"eval @ {loop['step']}: reward {line['mean_reward']:.3f}, "
@@ -308,6 +338,12 @@ def add_arguments(parser) -> None:
     parser.add_argument("--eval-every", type=int, default=TrainConfig.eval_every)
     parser.add_argument("--eval-episodes", type=int, default=TrainConfig.eval_episodes)
     parser.add_argument("--checkpoint-every", type=int, default=TrainConfig.checkpoint_every)
+    parser.add_argument(
+        "--select-after",
+        type=float,
+        default=TrainConfig.select_after,
+        help="share of the run from which evaluations may select the test model",
+    )
     parser.add_argument("--device", default="cpu", help="cpu or cuda[:N]")
     parser.add_argument("--no-progress", action="store_true", help="no tqdm bar")
 
@@ -338,6 +374,7 @@ def main(args) -> int:
         seed=args.seed,
         eval_every=args.eval_every,
         eval_episodes=args.eval_episodes,
+        select_after=args.select_after,
         checkpoint_every=args.checkpoint_every,
         device=args.device,
         progress=not args.no_progress,

@@ -66,6 +66,7 @@ class SumoSession:
         self._state_dir = Path(tempfile.mkdtemp(prefix="dle_sumo_states_"))
         self._states: dict[Path, list[Path]] = {}
         self.region: Region | None = None
+        self.collision = None  # SUMO's record of the ego's last collision
 
     # -- lifecycle -------------------------------------------------------------------
     def _load(self, args: list[str], region: Region) -> None:
@@ -171,13 +172,17 @@ class SumoSession:
         """Runs one decision period; stops early on the ego's collision or arrival.
 
         Returns (collided, arrived). Collisions are checked every SUMO step because
-        SUMO reports only the last step's.
+        SUMO reports only the last step's; the ego's collision record (collider, victim,
+        type, lane, speeds) is kept in ``self.collision``.
         """
         sim = self.sumo.simulation
+        self.collision = None
         steps = int(round(seconds / self.region.step_length))
         for _ in range(steps):
             self.sumo.simulationStep()
             if sim.getCollidingVehiclesNumber() and EGO in sim.getCollidingVehiclesIDList():
+                records = [c for c in sim.getCollisions() if EGO in (c.collider, c.victim)]
+                self.collision = records[0] if records else None
                 return True, False
             if sim.getArrivedNumber() and EGO in sim.getArrivedIDList():
                 return False, True

@@ -1,0 +1,135 @@
+"""The crash taxonomy: SUMO's collision records classified into kinds, with origins."""
+
+import gymnasium as gym
+import libsumo
+
+import dle_sumo
+from dle_sumo.env import crashes, spec
+from dle_sumo.sim.session import EGO
+
+
+def test_classify_orders_the_rules():
+    base = dict(ego="ego", collider="ego", victim="x", sumo_type="collision")
+    assert crashes.classify(**base, ego_changed_lane=False, leader_decisions=5) == "rear_end"
+    assert crashes.classify(**base, ego_changed_lane=False, leader_decisions=1) == "cut_in"
+    assert crashes.classify(**base, ego_changed_lane=False, leader_decisions=0) == "cut_in"
+    assert crashes.classify(**base, ego_changed_lane=True, leader_decisions=5) == "ego_lane_change"
+    behind = dict(base, collider="x", victim="ego")
+    assert crashes.classify(**behind, ego_changed_lane=False, leader_decisions=0) == (
+        "hit_from_behind"
+    )
+    junction = dict(base, sumo_type="junction")
+    assert crashes.classify(**junction, ego_changed_lane=True, leader_decisions=9) == "junction"
+
+
+def test_origin_relative_to_the_ego_route():
+    ego = ["main_in", "main_merge", "main_out"]
+    assert crashes.origin(["main_in", "main_merge"], ego) == "main"
+    assert crashes.origin(["ramp", "main_merge", "main_out"], ego) == "joining"
+    assert crashes.origin(["side1_in", "opp_out"], ego) == "crossing"
+    assert crashes.origin([], ego) == ""
+
+
+def test_tally_counts_kinds_and_origins():
+    c = crashes.Crash("rear_end", "v1", "main", "AB", "collision", "AB_0", 14.0, 12.0)
+    d = dict(c.to_dict(), other_origin="joining")
+    tally = crashes.tally([c, None, d, c])
+    assert tally["rear_end"] == {"main": 2, "joining": 1}
+    assert set(tally) == set(crashes.KINDS) and tally["cut_in"] == {}
+
+
+def test_an_ego_driving_into_a_stopped_car_is_a_rear_end(blocked_region):
+    env = gym.make(dle_sumo.ENV_ID, region=str(blocked_region))
+    try:
+        for seed in range(3):
+            env.reset(seed=seed)
+            info = {}
+            for _ in range(60):
+                _, _, terminated, truncated, info = env.step(spec.FASTER)
+                if terminated or truncated:
+                    break
+            crash = info["crash"]
+            assert crash["kind"] == "rear_end" and crash["other"] == "blocker"
+            assert crash["other_origin"] == "main" and crash["entry_edge"] == "AB"
+            assert crash["sumo_type"] == "collision" and crash["ego_speed"] > crash["other_speed"]
+    finally:
+        env.close()
+
+
+def _left_leader(max_gap: float):
+    for vid, gap in libsumo.vehicle.getNeighbors(EGO, 2):  # mode 2: left leaders
+        if 0.0 <= gap <= max_gap:
+            return vid
+    return None
+
+
+def test_a_car_cutting_in_and_stopping_in_front_is_a_cut_in(road_region):
+    """A scripted cut-in: a car in the left lane just ahead is made to change into the
+    ego's lane and brake hard; the ego, holding its speed, hits it."""
+    env = gym.make(dle_sumo.ENV_ID, region=str(road_region))
+    found = None
+    try:
+        for seed in range(40):
+            env.reset(seed=seed)
+            for _ in range(10):
+                _, _, terminated, truncated, info = env.step(spec.IDLE)
+                if terminated or truncated or info["ego_lane"] != 0:
+                    break
+                other = _left_leader(6.0)
+                if other is None:
+                    continue
+                libsumo.vehicle.setLaneChangeMode(other, 0)
+                libsumo.vehicle.setSpeedMode(other, 0)
+                libsumo.vehicle.changeLane(other, 0, 5.0)
+                libsumo.vehicle.setSpeed(other, 0.0)
+                for _ in range(4):
+                    _, _, terminated, truncated, info = env.step(spec.IDLE)
+                    if terminated or truncated:
+                        break
+                if info.get("crash"):
+                    found = (other, info["crash"])
+                break
+            if found:
+                break
+    finally:
+        env.close()
+    assert found is not None, "no scripted cut-in happened in 40 episodes"
+    other, crash = found
+    assert crash["kind"] == "cut_in" and crash["other"] == other
+    assert crash["other_origin"] == "main"
+
+
+def test_a_car_driving_into_the_ego_is_hit_from_behind(road_region):
+    env = gym.make(dle_sumo.ENV_ID, region=str(road_region))
+    found = None
+    try:
+        for seed in range(40):
+            env.reset(seed=seed)
+            follower = libsumo.vehicle.getFollower(EGO, 60.0)
+            if not follower or not follower[0]:
+                continue
+            libsumo.vehicle.setSpeedMode(follower[0], 0)
+            libsumo.vehicle.setSpeed(follower[0], 20.0)
+            for _ in range(8):
+                _, _, terminated, truncated, info = env.step(spec.SLOWER)
+                if terminated or truncated:
+                    break
+            if info.get("crash"):
+                found = (follower[0], info["crash"])
+                break
+    finally:
+        env.close()
+    assert found is not None
+    other, crash = found
+    assert crash == {**crash, "kind": "hit_from_behind", "other": other}
+
+
+def test_no_crash_no_record(road_region):
+    env = gym.make(dle_sumo.ENV_ID, region=str(road_region))
+    try:
+        _, info = env.reset(seed=0)
+        assert info["crash"] is None
+        _, _, terminated, _, info = env.step(spec.IDLE)
+        assert terminated or info["crash"] is None
+    finally:
+        env.close()
