@@ -1,4 +1,5 @@
-"""Double DQN over the decision-state Q-network: replay, target network, Huber loss.
+"""Double DQN over the decision-state Q-network: replay with n-step returns, a soft-updated
+target network, MSE (or Huber) TD loss.
 
 ``DQNLearner`` owns one network's training (its buffer, target copy and optimiser);
 ``DQNAgent`` is LM: one learner, acting epsilon-greedily, never using local data.
