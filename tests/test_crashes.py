@@ -124,12 +124,13 @@ def test_a_car_driving_into_the_ego_is_hit_from_behind(road_region):
     assert crash == {**crash, "kind": "hit_from_behind", "other": other}
 
 
-def test_no_crash_no_record(road_region):
+def test_a_normal_episode_has_no_crash_record(road_region):
     env = gym.make(dle_sumo.ENV_ID, region=str(road_region))
     try:
         _, info = env.reset(seed=0)
         assert info["crash"] is None
-        _, _, terminated, _, info = env.step(spec.IDLE)
-        assert terminated or info["crash"] is None
+        for _ in range(10):  # slow and in lane: no collision on this light road
+            _, _, terminated, _, info = env.step(spec.SLOWER)
+            assert not terminated and info["crash"] is None and not info["crashed"]
     finally:
         env.close()

@@ -114,6 +114,21 @@ def test_n_step_returns_stop_at_the_episode_end():
     assert one["reward"].tolist() == [1.0, 8.0] and one["discount"].tolist() == [0.5, 0.5]
 
 
+def test_n_step_returns_across_the_ring_end():
+    rng = np.random.default_rng(1)
+    buf = ReplayBuffer(capacity=5)
+    buf.start_episode(random_obs(rng, False))
+    for t in range(7):  # 8 observations into 5 slots: the episode wraps around the ring
+        buf.add(0, float(t + 1), False, random_obs(rng, False))
+    # slots now hold steps 3..6 (rewards 4, 5, 6, 7) and the pending obs at slot 2
+    assert buf.head == 2 and buf.reward[3] == 4.0 and buf.reward[1] == 7.0
+    b = buf.batch(np.array([3, 4, 0, 1]), n_step=3, gamma=0.5)
+    assert b["reward"].tolist() == [4 + 2.5 + 1.5, 5 + 3 + 1.75, 6 + 3.5, 7.0]
+    assert b["discount"].tolist() == [0.125, 0.125, 0.25, 0.5]  # cut at the pending slot
+    expected_boot = buf.observations(np.array([1, 2, 2, 2]))["vehicles"]
+    assert np.array_equal(b["next_obs"]["vehicles"], expected_boot)
+
+
 def test_windows_pad_at_episode_start():
     rng = np.random.default_rng(0)
     buf = ReplayBuffer(capacity=50)

@@ -71,18 +71,40 @@ def test_table_is_written_and_well_formed(study):
     assert set(lm1["final"]) >= {"apr_own", "collision_rate", "rear_end_rate"}
 
 
-def test_safety_checks_hold_the_learners_to_the_scripted_bar(study):
-    cfg, summary = study
-    scripted = summary["scripted"]["merge"]["regions"]
-    checks = [c for c in summary["checks"] if c["check"] == "R_c" and c["tested_on"] == "2"]
-    safest = min(p["collision_rate"] for p in scripted["merge_2"]["policies"].values())
-    assert {c["policy"] for c in checks} == {"LM_2", "GM"}
-    for c in checks:
-        assert c["bar"] == pytest.approx(safest + 0.03)
-        assert c["ok"] == (c["value"] <= c["bar"] + 1e-9)
-    halves = [c for c in summary["checks"] if c["check"] == "APR half-width"]
-    assert {c["policy"] for c in halves} == {"LM_12", "GM", "DLE"}
-    assert not any(c["ok"] for c in halves)  # one seed: no interval, so not passed
+def test_safety_checks_hold_the_learners_to_the_scripted_bar():
+    """Per seed, against the safer scripted policy's rate + 3 points: a constructed table
+    with known answers."""
+    from dle_sumo.experiments.reproduce import safety_checks
+
+    cfg = StudyConfig(pairs=("merge",))
+
+    def row(policy, tested, rc, rear, apr_own, half=0.05):
+        return {"pair": "merge", "policy": policy, "tested_on": tested,
+                "per_seed": {"collision_rate": rc, "rear_end_rate": rear, "apr_own": apr_own},
+                "apr_own": (0.95, half)}  # fmt: skip
+
+    rows = [
+        row("LM_1", "1", [0.0, 0.04], [0.0, 0.0], [1.0, 0.95]),
+        row("LM_2", "2", [0.05, 0.06], [0.01, 0.02], [0.89, 1.0]),
+        row("GM", "1", [0.03, 0.0], [0.0, 0.0], [1.0, 1.0]),
+        row("GM", "2", [0.0, 0.0], [0.0, 0.0], [1.0, 1.0]),
+        *(row(p, "1&2", [0.0, 0.0], [0.0, 0.0], [0.95, 0.91], half)
+          for p, half in (("LM_12", 0.06), ("GM", 0.07), ("DLE", float("nan")))),
+    ]  # fmt: skip
+    scripted = {"merge": {"regions": {
+        "merge_1": {"policies": {"A": {"collision_rate": 0.02}, "B": {"collision_rate": 0.0}}},
+        "merge_2": {"policies": {"A": {"collision_rate": 0.02}, "B": {"collision_rate": 0.04}}},
+    }}}  # fmt: skip
+    got = {(c["policy"], c["tested_on"], c["check"], c["seed"]): c["ok"]
+           for c in safety_checks(cfg, rows, scripted)}  # fmt: skip
+    assert got[("LM_1", "1", "R_c", 0)] and not got[("LM_1", "1", "R_c", 1)]  # bar 0 + 3
+    assert got[("LM_2", "2", "R_c", 0)] and not got[("LM_2", "2", "R_c", 1)]  # bar 2 + 3
+    assert got[("GM", "1", "R_c", 0)] and got[("GM", "1", "R_c", 1)]
+    assert got[("LM_2", "2", "rear-end rate", 0)] and not got[("LM_2", "2", "rear-end rate", 1)]
+    assert not got[("LM_2", "2", "own-region APR", 0)] and got[("LM_2", "2", "own-region APR", 1)]
+    assert got[("LM_12", "1&2", "APR half-width", None)]
+    assert not got[("GM", "1&2", "APR half-width", None)]
+    assert not got[("DLE", "1&2", "APR half-width", None)]  # no interval: not passed
 
 
 def test_runs_are_reused_on_a_second_call(study):

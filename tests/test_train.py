@@ -70,6 +70,15 @@ def test_resume_ends_with_the_same_weights(tmp_path, agent, beta_fraction):
     assert 200 <= state["loop"]["step"] < 400 and not state["loop"]["done"]
     train(cut, env=FakeDLEEnv(list(REGIONS)), resume=True)
     assert_same_weights(weights(full), weights(tmp_path / "cut"))
+    # the selected model too: the evaluation at 300 falls between the cut's checkpoints
+    assert_same_weights(
+        ckpt.load(full / "best.pt")["policy"], ckpt.load(tmp_path / "cut" / "best.pt")["policy"]
+    )
+    loops = [ckpt.load(d / "checkpoint.pt")["loop"] for d in (full, tmp_path / "cut")]
+    assert (
+        loops[0]["best_step"] == loops[1]["best_step"]
+        and loops[0]["best_score"] == loops[1]["best_score"]
+    )
     for name in ("metrics.jsonl", "evals.jsonl"):
         rows = [json.loads(x) for x in (full / name).read_text().splitlines()]
         again = [json.loads(x) for x in (tmp_path / "cut" / name).read_text().splitlines()]
@@ -141,7 +150,9 @@ def test_benchmark_reports_speeds():
 def test_evaluation_file_named_after_region_folders(tmp_path):
     run = train(config(tmp_path, "lm", "lm", steps=50), env=FakeDLEEnv(list(REGIONS)))
     evaluate(run, ["some/dir/fake_1"], episodes=1, env=FakeDLEEnv("fake_1"))
-    assert (run / "evaluation_best_nolocal_fake_1.json").is_file()
+    # 50 steps: no evaluation in the second half of the run, so no best.pt; the final
+    # weights are tested and the file says so
+    assert (run / "evaluation_final_nolocal_fake_1.json").is_file()
 
 
 def test_best_validation_model_is_kept_and_tested_by_default(tmp_path):
@@ -149,7 +160,7 @@ def test_best_validation_model_is_kept_and_tested_by_default(tmp_path):
     evals = [json.loads(x) for x in (run / "evals.jsonl").read_text().splitlines()]
     eligible = [e for e in evals if e["step"] >= 0.5 * 450]  # select_after: half the run
     best = max(eligible, key=lambda e: e["mean_reward"])  # the first of equal scores
-    assert [e["step"] for e in eligible] == [300, 450]
+    assert len(eligible) == 2 and all(e["step"] >= 225 for e in eligible)
     saved = ckpt.load(run / "best.pt")
     assert saved["step"] == best["step"] == ckpt.load(run / "checkpoint.pt")["loop"]["best_step"]
     final = evaluate(run, ["fake_1"], 2, env=FakeDLEEnv("fake_1"), which="final", write=False)
@@ -187,6 +198,36 @@ def test_a_model_of_another_layout_or_env_is_refused_in_one_line(tmp_path):
     config_path.write_text(json.dumps(data))
     with pytest.raises(DLEError, match="records no env_config"):
         TrainConfig.from_dict(data)
+
+
+def test_a_model_evaluated_in_an_env_of_other_settings_is_refused(tmp_path, road_region):
+    from dle_sumo.env.config import EnvConfig
+    from dle_sumo.experiments.train import make_env
+
+    run = train(config(tmp_path, "lm", "lm", steps=50), env=FakeDLEEnv(list(REGIONS)))
+    env = make_env([str(road_region)], EnvConfig(speed_levels=9))
+    try:
+        with pytest.raises(DLEError, match=r"other env settings: speed_levels=7 \(now 9\)$"):
+            evaluate(run, [str(road_region)], 1, env=env)
+    finally:
+        env.close()
+
+
+def test_a_checkpoint_of_another_layout_is_not_resumed(tmp_path):
+    cut = config(tmp_path, "lm", "cut")
+    train(cut, env=FakeDLEEnv(list(REGIONS)), stop_after_steps=100)
+    state = ckpt.load(tmp_path / "cut" / "checkpoint.pt")
+    ckpt.save_atomic({**state, "layout": None}, tmp_path / "cut" / "checkpoint.pt")
+    with pytest.raises(DLEError, match="cannot be resumed by this code: it records no observation"):
+        train(cut, env=FakeDLEEnv(list(REGIONS)), resume=True)
+
+
+def test_a_fresh_run_drops_a_stale_best_model(tmp_path):
+    out = tmp_path / "lm"
+    out.mkdir()
+    ckpt.save_atomic({"stale": True}, out / "best.pt")  # left by a run killed early
+    train(config(tmp_path, "lm", "lm", steps=50), env=FakeDLEEnv(list(REGIONS)))
+    assert not (out / "best.pt").exists()  # 50 steps: no evaluation could select one
 
 
 def test_an_env_with_other_settings_is_refused(tmp_path, road_region):

@@ -10,7 +10,7 @@ paper's [0, 1] reward: docs/learner.md has the measurements behind each.
 
 from __future__ import annotations
 
-from dataclasses import asdict, dataclass, field, fields
+from dataclasses import asdict, dataclass, field
 
 from dle_sumo.errors import DLEError
 from dle_sumo.models.encoders import NetSize
@@ -73,12 +73,9 @@ class AgentConfig:
         return asdict(self)
 
     @classmethod
-    def from_dict(cls, data: dict) -> AgentConfig:
-        known = {f.name for f in fields(cls)}
-        unknown = set(data) - known
-        if unknown:
-            raise DLEError(f"agent config: unknown field(s) {', '.join(sorted(unknown))}")
-        data = dict(data)
-        if "size" in data and isinstance(data["size"], dict):
-            data["size"] = NetSize(**data["size"])
-        return cls(**data)
+    def from_dict(cls, data: dict, where: str = "agent config") -> AgentConfig:
+        """Every field must be there: a config of an older version (without, say,
+        ``n_step``) would otherwise run today's defaults under yesterday's name."""
+        from dle_sumo.env.config import from_plain
+
+        return from_plain(cls, data, where)

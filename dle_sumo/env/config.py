@@ -36,10 +36,10 @@ class EnvConfig:
 
     @classmethod
     def from_dict(cls, data: dict, where: str = "env config") -> EnvConfig:
-        return _build(cls, data, where)
+        return from_plain(cls, data, where)
 
 
-def _build(cls, data, where: str):
+def from_plain(cls, data, where: str):
     """A (nested) frozen dataclass from its asdict() form; unknown or missing fields are
     a one-line error naming them (a config from another version of the code)."""
     if not isinstance(data, dict):
@@ -56,7 +56,7 @@ def _build(cls, data, where: str):
         value = data[name]
         default = f.default_factory() if f.default_factory is not dataclasses.MISSING else None
         if dataclasses.is_dataclass(default):
-            value = _build(type(default), value, f"{where}: {name}")
+            value = from_plain(type(default), value, f"{where}: {name}")
         elif isinstance(value, list):
             value = tuple(value)
         values[name] = value
@@ -64,14 +64,17 @@ def _build(cls, data, where: str):
 
 
 def differences(saved: dict, current: dict, prefix: str = "") -> list[str]:
-    """The dotted names of the settings in which two asdict() forms differ."""
+    """The dotted names of the settings in which two asdict() forms differ (tuples and
+    lists compare equal, as a JSON round trip makes one of the other)."""
     out = []
     for key in sorted(set(saved) | set(current)):
         a, b = saved.get(key), current.get(key)
         if isinstance(a, dict) and isinstance(b, dict):
             out += differences(a, b, f"{prefix}{key}.")
-        elif (list(a) if isinstance(a, tuple | list) else a) != (
-            list(b) if isinstance(b, tuple | list) else b
-        ):
+        elif _plain(a) != _plain(b):
             out.append(f"{prefix}{key}={a!r} (now {b!r})")
     return out
+
+
+def _plain(value):
+    return [_plain(v) for v in value] if isinstance(value, tuple | list) else value

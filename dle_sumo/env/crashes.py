@@ -19,6 +19,13 @@ the moments before it, checked in this order:
 - ``unrecorded``: SUMO flagged the ego as colliding but returned no record naming it
   (not seen so far; counted rather than guessed).
 
+Who hit whom decides between ``rear_end``/``cut_in`` and ``hit_from_behind``; SUMO's own
+collision type (``collision`` for a follower running into its leader, ``side`` for a
+lateral contact during a lane change, ``frontal`` on bidirectional lanes, which the
+shipped nets do not have) is kept beside the kind in ``sumo_type``. A leader that changes
+lanes away and reveals a slower car makes that car a new leader, so running into it
+within ``CUT_IN_DECISIONS`` counts as a cut-in too: the ego had as little time.
+
 The other vehicle's origin comes from its route: ``main`` when it entered on the ego's
 route, ``joining`` when it came from elsewhere onto the ego's route (an on-ramp, a side
 road turning in), ``crossing`` when its route never shares an edge with the ego's

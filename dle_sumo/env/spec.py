@@ -97,6 +97,8 @@ def layout_differences(saved: dict | None) -> str:
     current = layout()
     if not saved:
         return "it records no observation layout (saved by an older dle-sumo)"
+    if not isinstance(saved, dict):
+        return f"its observation layout is not a table ({type(saved).__name__})"
     if saved == current:
         return ""
     diff = [

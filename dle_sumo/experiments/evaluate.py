@@ -1,9 +1,12 @@
 """``dle-sumo evaluate RUN_DIR``: a trained policy's greedy episodes on fixed seeds.
 
 Per region: mean episode reward with a 95% confidence interval (Student t), collision
-rate, mean speed, lane changes per episode; plus the policy's parameter count and its
-decision latency (median and p99 of one greedy decision, observation to action, on this
-machine). Training's periodic evaluation uses the same ``evaluate_agent``.
+rate, rear-end rate and the crashes by kind with the other vehicle's origin
+(``env/crashes.py``), mean speed, lane changes per episode; plus the policy's parameter
+count and its decision latency (median and p99 of one greedy decision, observation to
+action, on this machine). ``--model best`` (default) tests the best validation
+evaluation's weights, ``--model final`` the last ones. Training's periodic evaluation uses
+the same ``evaluate_agent``, on the validation seeds.
 """
 
 from __future__ import annotations
@@ -113,8 +116,9 @@ def load_policy(run_dir: Path, device: str = "cpu", which: str = "best"):
     """The agent of a run directory with the chosen saved policy weights: ``best`` (the
     best validation evaluation; the final weights where a run has none) or ``final``."""
     path = Path(run_dir) / MODELS[which]
-    if which == "best" and not path.is_file():
+    if which == "best" and not path.is_file():  # a run of an older version, or a tiny one
         path = Path(run_dir) / MODELS["final"]
+        which = "final"
     if not path.is_file():
         raise DLEError(f"{path}: no saved model (is {run_dir} a training run directory?)")
     saved = load(path, device, keys=("agent_config", "agent", "regions", "policy", "step"))
@@ -124,10 +128,11 @@ def load_policy(run_dir: Path, device: str = "cpu", which: str = "best"):
     if "env_config" not in saved:
         raise DLEError(f"{path}: records no env settings (saved by an older dle-sumo); retrain")
     saved["env_config"] = EnvConfig.from_dict(saved["env_config"], f"{path}: env_config")
-    cfg = AgentConfig.from_dict(saved["agent_config"])
+    cfg = AgentConfig.from_dict(saved["agent_config"], f"{path}: agent_config")
     agent = make_agent(saved["agent"], cfg, saved["regions"], device)
     agent.load_policy_state_dict(saved["policy"])
     agent.policy.eval()
+    saved["model"] = which  # the weights actually loaded
     return agent, saved
 
 
@@ -165,14 +170,14 @@ def evaluate(
         "agent": saved["agent"],
         "trained_regions": saved["regions"],
         "trained_steps": saved["step"],
-        "model": which,
+        "model": saved["model"],
         "local_data": local,
         "params": agent.n_params(),
         **result,
     }
     if write:
         tags = "+".join(Path(r).name for r in regions)  # a region may be given as a folder
-        name = f"evaluation_{which}_{'local' if local else 'nolocal'}_{tags}.json"
+        name = f"evaluation_{saved['model']}_{'local' if local else 'nolocal'}_{tags}.json"
         (run_dir / name).write_text(json.dumps(result, indent=2))
     return result
 

@@ -92,7 +92,7 @@ def jobs_of(cfg: StudyConfig) -> list[dict]:
                 )
     # the slowest runs (several regions, bigger models) first: better packing on few cores
     jobs = sorted(jobs, key=lambda j: (-len(j["train_regions"]), j["agent"] == "lm"))
-    for pair in cfg.pairs:  # short jobs last
+    for pair in cfg.pairs:  # the scripted policies: no training, 400 episodes a pair
         jobs.append(
             {
                 "kind": "scripted",
@@ -637,7 +637,7 @@ def reproduce(cfg: StudyConfig) -> dict:
 def _check_settings(out: Path, cfg: StudyConfig) -> None:
     """An interrupted study resumes only with the settings it was started with."""
     from dle_sumo.agents.config import AgentConfig
-    from dle_sumo.env.config import EnvConfig
+    from dle_sumo.env.config import EnvConfig, differences
 
     settings = out / "study.json"
     mine = {k: v for k, v in asdict(cfg).items() if k not in ("jobs", "pairs", "out")}
@@ -650,8 +650,8 @@ def _check_settings(out: Path, cfg: StudyConfig) -> None:
             raise DLEError(
                 f"{settings}: malformed ({exc}); delete it or use another --out"
             ) from None
-        if theirs != mine:
-            diff = ", ".join(f"{k}={theirs.get(k)}" for k in mine if theirs.get(k) != mine[k])
+        diff = ", ".join(differences(theirs, mine)) if isinstance(theirs, dict) else "?"
+        if diff:
             raise DLEError(
                 f"{out}: holds a study made with other settings ({diff}); "
                 "use another --out or delete it"

@@ -20,7 +20,7 @@ class EpisodeStats:
     region: str = ""
     local_data: bool = False
     seed: int | None = None
-    reward: float = 0.0  # the episode's return (undiscounted sum of the raw rewards)
+    reward: float = 0.0  # the episode's return (undiscounted sum of the env's rewards)
     terms: dict[str, float] = field(default_factory=lambda: dict.fromkeys(REWARD_TERMS, 0.0))
     crashed: bool = False
     crash: dict | None = None  # the env's crash record (kind, other vehicle, origin)

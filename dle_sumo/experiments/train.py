@@ -11,8 +11,10 @@ replay buffer, the numpy and torch RNG states, counters, the logs' lengths), so 
 run ends with the same weights as an uninterrupted one. The finished run's checkpoint
 drops the replay buffer (its bulk); ``model.pt`` holds the policy.
 
-Run directory: config.json, metrics.jsonl (one line per training episode), evals.jsonl
-(one line per evaluation), checkpoint.pt, model.pt.
+Run directory: config.json (the run's, learner's and env's settings), metrics.jsonl (one
+line per training episode), evals.jsonl (one line per evaluation, on the validation seeds),
+checkpoint.pt, model.pt (the final policy) and best.pt (the policy of the best evaluation
+from ``select_after`` of the run on: the one the study tests).
 """
 
 from __future__ import annotations
@@ -68,7 +70,11 @@ class TrainConfig:
         if unknown:
             raise DLEError(f"config.json: unknown field(s) {', '.join(sorted(unknown))}")
         data["regions"] = tuple(data["regions"])
-        data["agent_config"] = AgentConfig.from_dict(data.get("agent_config", {}))
+        if "agent_config" not in data:
+            raise DLEError("config.json: records no agent_config (a run of an older dle-sumo)")
+        data["agent_config"] = AgentConfig.from_dict(
+            data["agent_config"], "config.json: agent_config"
+        )
         if "env_config" not in data:
             raise DLEError(
                 "config.json: records no env_config (a run of an older dle-sumo); retrain it"
@@ -104,9 +110,10 @@ def make_env(regions, config: EnvConfig | None = None):
 def check_env_config(env, wanted: EnvConfig, what: str) -> None:
     """Refuses an env whose settings are not the ones ``what`` was made with."""
     have = getattr(env.unwrapped, "config", None)
-    if isinstance(have, EnvConfig) and have != wanted:
-        diff = ", ".join(differences(wanted.to_dict(), have.to_dict()))
-        raise DLEError(f"{what} was made with other env settings: {diff}")
+    if isinstance(have, EnvConfig):
+        diff = differences(wanted.to_dict(), have.to_dict())
+        if diff:
+            raise DLEError(f"{what} was made with other env settings: {', '.join(diff)}")
 
 
 def episode_seed(seed: int, episode: int) -> int:
@@ -149,6 +156,7 @@ def train(
         (out / "config.json").write_text(json.dumps(cfg.to_dict(), indent=2))
         for p in (metrics_path, evals_path):
             p.write_text("")
+        best_path.unlink(missing_ok=True)  # left by a run killed before its first checkpoint
 
     acfg = cfg.agent_config
     regions = list(cfg.regions)
@@ -160,6 +168,9 @@ def train(
         if not ckpt_path.is_file():
             raise DLEError(f"{ckpt_path}: no checkpoint to resume from")
         state = load(ckpt_path, cfg.device)
+        problem = spec.layout_differences(state.get("layout"))
+        if problem:
+            raise DLEError(f"{ckpt_path}: cannot be resumed by this code: {problem}")
         loop = state["loop"]
         if loop["done"]:
             return out
@@ -197,6 +208,7 @@ def train(
     def checkpoint(done: bool) -> None:
         save_atomic(model_record(), model_path)
         state = {
+            "layout": spec.layout(),
             "loop": dict(loop, done=done),
             "numpy_rng": rng.bit_generator.state,
             "torch_rng": torch.get_rng_state(),
