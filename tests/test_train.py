@@ -159,7 +159,8 @@ def test_best_validation_model_is_kept_and_tested_by_default(tmp_path):
     run = train(config(tmp_path, "lm", "lm", steps=450), env=FakeDLEEnv(list(REGIONS)))
     evals = [json.loads(x) for x in (run / "evals.jsonl").read_text().splitlines()]
     eligible = [e for e in evals if e["step"] >= 0.5 * 450]  # select_after: half the run
-    best = max(eligible, key=lambda e: e["mean_reward"])  # the first of equal scores
+    # the fewest collisions, then the highest reward; the first of equal scores
+    best = max(eligible, key=lambda e: (-e["collision_rate"], e["mean_reward"]))
     assert len(eligible) == 2 and all(e["step"] >= 225 for e in eligible)
     saved = ckpt.load(run / "best.pt")
     assert saved["step"] == best["step"] == ckpt.load(run / "checkpoint.pt")["loop"]["best_step"]

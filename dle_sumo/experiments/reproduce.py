@@ -150,7 +150,9 @@ def run_job(job: dict) -> dict:
 
         # the policy tested is the one of the best validation evaluation; the final
         # weights are tested beside it, so the selection can be judged
-        tests = {"default": test("best"), "final": test("final")}
+        tests = {"default": test("best")}
+        selected_final = tests["default"]["trained_steps"] == job["steps"]
+        tests["final"] = tests["default"] if selected_final else test("final")
         if job["agent"] == "dle":
             tests["nolocal"] = test("best", local=False)
         if job["policy"] in CASE_POLICIES:

@@ -48,8 +48,8 @@ class TrainConfig:
     seed: int = 0
     eval_every: int = 2_500  # env steps between evaluations (and one at step 0)
     eval_episodes: int = 10  # per region, as the paper's training curves
-    # the test model is the best evaluation's from this share of the run on: earlier
-    # policies, still exploring, can score well on a few validation seeds by luck
+    # the test model is the best evaluation's (fewest collisions, then highest reward) from
+    # this share of the run on: earlier policies can score well on a few seeds by luck
     select_after: float = 0.5
     checkpoint_every: int = 2_500
     device: str = "cpu"
@@ -233,10 +233,12 @@ def train(
         }
         with open(evals_path, "a") as f:
             f.write(json.dumps(line) + "\n")
+        # model selection on the validation seeds (disjoint from the test seeds): a driver
+        # first, so the fewest collisions, then the highest reward
+        score = [-line["collision_rate"], line["mean_reward"]]
         eligible = loop["step"] >= cfg.select_after * cfg.steps
-        if eligible and line["mean_reward"] > loop.get("best_score", -math.inf):
-            # model selection on the validation seeds (disjoint from the test seeds)
-            loop["best_score"], loop["best_step"] = line["mean_reward"], loop["step"]
+        if eligible and score > loop.get("best_score", [-math.inf, -math.inf]):
+            loop["best_score"], loop["best_step"] = score, loop["step"]
             save_atomic(model_record(), best_path)
         if bar is not None:
             bar.write(
