@@ -3,7 +3,17 @@
 Surrounding traffic is SUMO's (IDM, LC2013, junction models from the region's route
 file); the ego obeys only its acceleration limits, so it can collide. One env may hold
 several regions (one libsumo simulation per process): a region is sampled per episode
-unless ``reset(options={"region": ...})`` names one.
+unless ``reset(options={"region": ...})`` names one. A second env in the same process is
+refused until the first is closed; several envs run in subprocesses
+(``gymnasium.vector.AsyncVectorEnv``).
+
+An episode ends (``terminated``) on the ego's collision or arrival, is ``truncated`` at the
+region's horizon, and is truncated too when SUMO takes the ego away: teleported (stuck for
+``--time-to-teleport`` s, or its route position jumped further than its speed allows) or
+removed; ``info["ego_lost"]`` then says which ("teleported" / "removed", else None), and
+the observation is the last one before. Truncated, not terminated: the loss is SUMO's
+doing, not a state of the task, so learners bootstrap from it. ``step`` after the end
+raises a DLEError until ``reset``.
 """
 
 from __future__ import annotations
@@ -23,7 +33,7 @@ from dle_sumo.env.reward import held_up_loss, scalar, speed_term
 from dle_sumo.errors import DLEError
 from dle_sumo.regions import Region, load_region, shipped_region_folders
 from dle_sumo.road.lane_graph import LaneGraph, build_lane_graph
-from dle_sumo.sim.session import EGO, SumoSession, heading_from_sumo_angle
+from dle_sumo.sim.session import EGO, SumoSession, check_free, heading_from_sumo_angle
 
 LEFT_BLINKER, RIGHT_BLINKER = 2, 1  # SUMO signal bits
 LEADER_RANGE = 100.0  # m: the ego's leader is tracked this far ahead (crash taxonomy)
@@ -48,6 +58,7 @@ class DLESumoEnv(gym.Env):
         render_mode: str | None = None,
         config: EnvConfig | None = None,
     ):
+        check_free()  # before the regions' loading: a second env is refused at once
         self.config = config or EnvConfig()
         if region is None:  # the first shipped region, so that a bare make() works
             shipped = shipped_region_folders()
@@ -67,6 +78,7 @@ class DLESumoEnv(gym.Env):
         self.action_space = gym.spaces.Discrete(len(spec.ACTIONS))
         self._session = SumoSession(self.config.sim)
         self._current: _RegionData | None = None
+        self._ended = True  # no episode running: step() is refused until reset()
         self._builders: dict[str, ObservationBuilder] = {}
 
     # -- set-up ----------------------------------------------------------------------
@@ -123,6 +135,7 @@ class DLESumoEnv(gym.Env):
     # -- gymnasium API ---------------------------------------------------------------
     def reset(self, *, seed: int | None = None, options: dict | None = None):
         super().reset(seed=seed)
+        self._ended = True  # until this reset has worked
         options = options or {}
         if "region" in options and options["region"] is not None:
             key = str(options["region"])
@@ -157,38 +170,74 @@ class DLESumoEnv(gym.Env):
             passed=False,
             lane_changed=False,
         )
-        info["crash"] = None
+        info["crash"] = info["ego_lost"] = None
+        self._ended = False
         return self._obs, info
 
     def step(self, action):
         if self._current is None:
             raise DLEError("step() called before reset()")
+        if self._ended:
+            raise DLEError(
+                "step() called after the episode ended (terminated or truncated, or a failed "
+                "reset); call reset() to start a new one"
+            )
         action = int(action)
         if not 0 <= action < len(spec.ACTIONS):
             raise DLEError(f"action must be in 0..{len(spec.ACTIONS) - 1}, got {action}")
         region = self._current.region
-        vehicle = self._session.sumo.vehicle
-        lane_changed = self._apply(action, vehicle)
-        crashed, passed = self._session.advance(region.decision_period)
+        lane_changed, crashed, passed, lost = self._drive(action)
         self._steps += 1
-        crash = self._crash(lane_changed) if crashed else None
-        if not passed:
+        crash = self._crash(lane_changed, lost) if crashed else None
+        seen = not (passed or lost)  # the ego drove to where SUMO has it: observe it
+        if seen:
             self._obs = self._observe()
-        if not (crashed or passed):
+        if seen and not crashed:
             self._track_leader(lane_changed)
-        speed = self._ego.speed  # on arrival: the last state observed before it
+        speed = self._ego.speed  # on arrival or loss: the last state observed before it
         terms = {
             "collision": float(crashed),
             "speed": speed_term(speed, region.speed_limit, self.config.reward),
             "lane_change": float(lane_changed),
-            "politeness": 0.0 if passed else self._politeness(),
+            "politeness": self._politeness() if seen else 0.0,
         }
         reward = scalar(terms, self.config.reward)
         terminated = crashed or passed
-        truncated = not terminated and self._steps >= region.horizon
-        info = self._info(terms, crashed=crashed, passed=passed, lane_changed=lane_changed)
-        info["crash"] = crash
-        return self._obs, float(reward), terminated, truncated, info
+        truncated = not terminated and (lost is not None or self._steps >= region.horizon)
+        info = self._info(terms, crashed, passed, lane_changed, seen)
+        info["crash"], info["ego_lost"] = crash, lost
+        self._ended = terminated or truncated
+        obs = self._obs if seen else {k: v.copy() for k, v in self._obs.items()}  # new data
+        return obs, float(reward), terminated, truncated, info
+
+    def _reach(self) -> float:
+        """Metres the ego can cover in one decision, with a wide margin: a move further
+        than this is no drive."""
+        region = self._current.region
+        return 2.0 * max(region.speed_limit, self._ego.speed) * region.decision_period + 10.0
+
+    def _drive(self, action: int) -> tuple[bool, bool, bool, str | None]:
+        """Applies the action and runs the decision: (lane changed, crashed, arrived, lost)."""
+        if not self._session.ego_present():  # removed between steps (by TraCI)
+            return False, False, False, "removed"
+        lane_changed = self._apply(action, self._session.sumo.vehicle)
+        crashed, arrived = self._session.advance(self._current.region.decision_period)
+        lost = self._lost(arrived)
+        return lane_changed, crashed, arrived and lost is None, lost
+
+    def _lost(self, arrived: bool) -> str | None:
+        """Whether SUMO took the ego away during the decision: a teleport, an arrival
+        far from the route's end (SUMO reports removed vehicles as arrived), the ego gone,
+        or a move further than it can drive (a teleport by other means)."""
+        if self._session.lost:
+            return self._session.lost
+        if arrived:
+            short = self._current.route_length - self._route_pos > self._reach()
+            return "removed" if short else None
+        if not self._session.ego_present():
+            return "removed"
+        moved = self._session.sumo.vehicle.getDistance(EGO) + self._depart - self._route_pos
+        return "teleported" if abs(moved) > self._reach() else None
 
     def _apply(self, action: int, vehicle) -> bool:
         """Sends the meta-action to SUMO; a lane change off the route is a no-op."""
@@ -244,13 +293,13 @@ class DLESumoEnv(gym.Env):
             self._leader, self._leader_decisions = leader, 1 if leader else 0
             self._leader_by_ego = lane_changed
 
-    def _crash(self, lane_changed: bool) -> dict:
+    def _crash(self, lane_changed: bool, lost: str | None) -> dict:
         """The ego's collision classified (``crashes.py``) from SUMO's record."""
         record = self._session.collision
         vehicle = self._session.sumo.vehicle
         route = list(self._current.region.ego.route)
         if record is None:
-            speed = vehicle.getSpeed(EGO)
+            speed = self._ego.speed if lost else vehicle.getSpeed(EGO)
             return crashes.Crash("unrecorded", "", "", "", "", "", speed, 0.0).to_dict()
         ego_is_collider = record.collider == EGO
         other = record.victim if ego_is_collider else record.collider
@@ -314,11 +363,13 @@ class DLESumoEnv(gym.Env):
             [(vehicle.getSpeed(v), vehicle.getAllowedSpeed(v)) for v in sorted(held)]
         )
 
-    def _info(self, terms, crashed: bool, passed: bool, lane_changed: bool) -> dict:
+    def _info(
+        self, terms, crashed: bool, passed: bool, lane_changed: bool, seen: bool = True
+    ) -> dict:
         region = self._current.region
         vehicle = self._session.sumo.vehicle
         ego = self._ego
-        if not passed:
+        if seen:
             self._route_pos = vehicle.getDistance(EGO) + self._depart
         route_pos = self._route_pos
         edge_id, _, index = ego.lane_id.rpartition("_")

@@ -1,9 +1,11 @@
 """The libsumo simulation behind an environment: start, seeded reset, the ego's controls.
 
-libsumo holds one simulation per process, so a process has one ``SumoSession``; it
-switches regions by reloading. Resets are cheap and seeded: each region keeps a pool of
-warmed-up traffic states (SUMO saved states, made once per process), and a reset loads
-one of them with the episode's seed, so the traffic after the reset follows that seed.
+libsumo holds one simulation per process, so a process has one open ``SumoSession`` (a
+second is refused until the first is closed); it switches regions by reloading. Resets are
+cheap and seeded: each region keeps a pool of warmed-up traffic states (SUMO saved states,
+made once per process), and a reset loads one of them with the episode's seed, so the
+traffic after the reset follows that seed. The states' temp folder is named after the
+process and removed on close, collection or exit; those of dead processes are reaped.
 """
 
 from __future__ import annotations
@@ -14,6 +16,7 @@ import os
 import shutil
 import sys
 import tempfile
+import weakref
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -29,6 +32,13 @@ EGO_ROUTE = "ego_route"
 # acceleration limits; it never changes lanes on its own.
 EGO_SPEED_MODE = 0b00110
 EGO_LANE_CHANGE_MODE = 0
+STATE_DIR_PREFIX = "dle_sumo_states_pid"  # + "<pid>_<random>": the process that made it
+
+# The session holding this process's one libsumo simulation, as (pid, weak reference).
+# The module's only mutable state, global because libsumo is: a second session would
+# silently drive the first one's vehicles. The pid frees a forked child (its own process
+# and libsumo); the weak reference frees the slot of a session collected unclosed.
+_holder: tuple[int, weakref.ref] | None = None
 
 
 @dataclass(frozen=True)
@@ -60,13 +70,22 @@ class SumoSession:
     """One running SUMO: owns the libsumo connection and the warm-state files."""
 
     def __init__(self, config: SimConfig | None = None):
+        global _holder
+        check_free()
         self.config = config or SimConfig()
         self.sumo = libsumo
         self._started = False
-        self._state_dir = Path(tempfile.mkdtemp(prefix="dle_sumo_states_"))
+        self.closed = False
+        self._state_dir = _new_state_dir()
+        # removes the warm states when the session is closed, collected, or at exit
+        self._remove_states = weakref.finalize(
+            self, shutil.rmtree, str(self._state_dir), ignore_errors=True
+        )
         self._states: dict[Path, list[Path]] = {}
         self.region: Region | None = None
         self.collision = None  # SUMO's record of the ego's last collision
+        self.lost: str | None = None  # "teleported" when SUMO teleported the ego
+        _holder = (os.getpid(), weakref.ref(self))
 
     # -- lifecycle -------------------------------------------------------------------
     def _load(self, args: list[str], region: Region) -> None:
@@ -95,13 +114,15 @@ class SumoSession:
         self._started = True
 
     def close(self) -> None:
+        """Ends the simulation and frees the process's slot for another session."""
         if self._started:
             try:
                 self.sumo.close()
             except Exception:  # already closed by SUMO itself
                 pass
             self._started = False
-        shutil.rmtree(self._state_dir, ignore_errors=True)
+        self.closed = True
+        self._remove_states()
 
     def _warm_states(self, region: Region) -> list[Path]:
         """The region's pool of warmed-up traffic states, made on first use."""
@@ -122,6 +143,8 @@ class SumoSession:
     # -- episodes --------------------------------------------------------------------
     def reset(self, region: Region, rng: np.random.Generator) -> None:
         """Starts an episode: a warm traffic state, the episode's seed, then the ego."""
+        if self.closed:
+            raise DLEError("this env is closed (close() was called); make a new one")
         states = self._warm_states(region)
         state = states[int(rng.integers(len(states)))]
         seed = int(rng.integers(2**31 - 1))
@@ -173,10 +196,12 @@ class SumoSession:
 
         Returns (collided, arrived). Collisions are checked every SUMO step because
         SUMO reports only the last step's; the ego's collision record (collider, victim,
-        type, lane, speeds) is kept in ``self.collision``.
+        type, lane, speeds) is kept in ``self.collision``. A teleport of the ego (SUMO
+        moves a vehicle stuck for ``--time-to-teleport`` s) stops it too, with
+        ``self.lost = "teleported"``. SUMO reports a removed ego as arrived.
         """
         sim = self.sumo.simulation
-        self.collision = None
+        self.collision = self.lost = None
         steps = int(round(seconds / self.region.step_length))
         for _ in range(steps):
             self.sumo.simulationStep()
@@ -184,9 +209,58 @@ class SumoSession:
                 records = [c for c in sim.getCollisions() if EGO in (c.collider, c.victim)]
                 self.collision = records[0] if records else None
                 return True, False
+            if sim.getStartingTeleportNumber() and EGO in sim.getStartingTeleportIDList():
+                self.lost = "teleported"
+                return False, False
             if sim.getArrivedNumber() and EGO in sim.getArrivedIDList():
                 return False, True
         return False, False
+
+    def ego_present(self) -> bool:
+        return EGO in self.sumo.vehicle.getIDList()
+
+
+def check_free() -> None:
+    """Refuses a second open session in this process (libsumo holds one simulation)."""
+    if _holder is None or _holder[0] != os.getpid():
+        return
+    session = _holder[1]()
+    if session is not None and not session.closed:
+        raise DLEError(
+            "another DLESumoEnv is open in this process, and libsumo holds one simulation "
+            "per process: close() it first, or run several envs in subprocesses "
+            "(gymnasium.vector.AsyncVectorEnv)"
+        )
+
+
+def _new_state_dir() -> Path:
+    """A temp folder for warm states, named after this process, once the folders of
+    dead processes (killed before their cleanup ran) are removed."""
+    reap_state_dirs()
+    return Path(tempfile.mkdtemp(prefix=f"{STATE_DIR_PREFIX}{os.getpid()}_"))
+
+
+def reap_state_dirs(root: Path | None = None) -> list[Path]:
+    """Removes the warm-state folders under ``root`` (the temp dir) whose process is gone."""
+    removed = []
+    for folder in Path(root or tempfile.gettempdir()).glob(f"{STATE_DIR_PREFIX}*_*"):
+        pid = folder.name.removeprefix(STATE_DIR_PREFIX).partition("_")[0]
+        if pid.isdigit() and folder.is_dir() and not _alive(int(pid)):
+            shutil.rmtree(folder, ignore_errors=True)
+            removed.append(folder)
+    return removed
+
+
+def _alive(pid: int) -> bool:
+    if pid == os.getpid():
+        return True
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:  # another user's process
+        return True
+    return True
 
 
 class _Captured:
