@@ -1,28 +1,39 @@
 """Guards at the edges: an episode's end, an ego SUMO takes away, one env per process,
-and the temp folders killed processes leave."""
+logs a resume cannot corrupt, and what killed processes leave (temp files and folders,
+study workers)."""
 
 import contextlib
 import functools
 import gc
+import json
 import os
 import re
+import stat
 import subprocess
 import sys
 import tempfile
+import time
 from pathlib import Path
 
 import gymnasium as gym
 import libsumo
 import numpy as np
 import pytest
+import torch
+from fakes import FakeDLEEnv
 
 import dle_sumo
+from dle_sumo.agents.checkpoint import remove_stale_temps, write_text_atomic
+from dle_sumo.agents.config import AgentConfig
 from dle_sumo.env import spec
 from dle_sumo.env.config import EnvConfig
 from dle_sumo.env.dle_env import DLESumoEnv
 from dle_sumo.errors import DLEError
+from dle_sumo.experiments.train import TrainConfig, train
 from dle_sumo.sim.session import EGO, STATE_DIR_PREFIX, SimConfig, SumoSession, reap_state_dirs
 
+torch.set_num_threads(1)
+REGIONS = ("fake_1", "fake_2")
 ONE_STATE = EnvConfig(sim=SimConfig(warm_states=1))  # quick resets where traffic is moot
 
 
@@ -151,6 +162,98 @@ def test_several_envs_run_in_subprocess_vector_envs(road_region):
         envs.close()
 
 
+# -- logs a resume cannot corrupt -------------------------------------------------------
+def cut_run(tmp_path: Path) -> TrainConfig:
+    """A fake-env run "killed" right after its checkpoint at step 200 of 400."""
+    cfg = TrainConfig(
+        agent="lm", regions=REGIONS, steps=400, out=str(tmp_path / "run"), seed=3,
+        eval_every=150, eval_episodes=2, checkpoint_every=100, progress=False,
+        agent_config=AgentConfig(learning_starts=100, buffer_size=1000, batch_size=16),
+    )  # fmt: skip
+    train(cfg, env=FakeDLEEnv(list(REGIONS)), stop_after_steps=200)
+    return cfg
+
+
+@pytest.mark.parametrize("damage", ["shortened", "nul", "missing"])
+def test_resume_refuses_a_log_that_lost_lines(tmp_path, damage):
+    cfg = cut_run(tmp_path)
+    log = Path(cfg.out) / "metrics.jsonl"
+    data = log.read_bytes()
+    if damage == "shortened":  # its tail was never on disk
+        log.write_bytes(data[: len(data) // 2])
+    elif damage == "nul":  # as the old resume padded a short log
+        log.write_bytes(data[:-20] + b"\0" * 20)
+    else:
+        log.unlink()
+    before = log.read_bytes() if log.exists() else None
+    with pytest.raises(DLEError, match=r"metrics.jsonl: .* cannot resume exactly; delete") as err:
+        train(cfg, env=FakeDLEEnv(list(REGIONS)), resume=True)
+    assert str(cfg.out) in one_line(err)
+    assert (log.read_bytes() if log.exists() else None) == before  # untouched: no NULs
+
+
+def test_resume_cuts_back_what_was_logged_after_the_checkpoint_and_clears_temps(tmp_path):
+    cfg = cut_run(tmp_path)
+    out = Path(cfg.out)
+    with open(out / "metrics.jsonl", "ab") as f:
+        f.write(b'{"step": 2')  # the killed run's last, cut line
+    stale = [out / ".checkpoint.pt.0a1b2c3d.tmp", out / "test.json.tmp"]  # killed writes
+    for path in stale:
+        path.write_bytes(b"half a file")
+    train(cfg, env=FakeDLEEnv(list(REGIONS)), resume=True)
+    rows = [json.loads(line) for line in (out / "metrics.jsonl").read_text().splitlines()]
+    assert rows[-1]["step"] == 400 and not any(path.exists() for path in stale)
+
+
+def test_logs_are_on_disk_before_each_checkpoint(tmp_path, monkeypatch):
+    if not Path("/proc/self/fd").is_dir():
+        pytest.skip("needs /proc to name fsynced files")
+    events: list[tuple[str, str]] = []
+    real_fsync, real_replace = os.fsync, os.replace
+
+    def fsync(fd):
+        events.append(("fsync", Path(os.readlink(f"/proc/self/fd/{fd}")).name))
+        real_fsync(fd)
+
+    def replace(src, dst):
+        events.append(("replace", Path(dst).name))
+        real_replace(src, dst)
+
+    monkeypatch.setattr(os, "fsync", fsync)
+    monkeypatch.setattr(os, "replace", replace)
+    cut_run(tmp_path)
+    synced: set[str] = set()
+    checkpoints = 0
+    for kind, name in events:
+        if kind == "fsync":
+            synced.add(name)
+        elif name == "checkpoint.pt":
+            assert {"metrics.jsonl", "evals.jsonl"} <= synced
+            synced, checkpoints = set(), checkpoints + 1
+    assert checkpoints == 2  # past steps 100 and 200
+
+
+def test_atomic_text_writes_leave_no_temp_and_follow_the_umask(tmp_path):
+    path = tmp_path / "results.json"
+    write_text_atomic(path, '{"a": 1}')
+    write_text_atomic(path, '{"a": 2}')
+    assert json.loads(path.read_text()) == {"a": 2} and os.listdir(tmp_path) == ["results.json"]
+    mask = os.umask(0)
+    os.umask(mask)
+    assert stat.S_IMODE(path.stat().st_mode) == 0o666 & ~mask
+
+
+def test_a_study_folder_is_cleared_of_stale_temps(tmp_path):
+    run = tmp_path / "merge" / "DLE" / "seed_0"
+    run.mkdir(parents=True)
+    stale = [tmp_path / "results.json.tmp", run / ".checkpoint.pt.0a1b2c3d.tmp"]
+    kept = [run / "checkpoint.pt", tmp_path / "study.json"]
+    for path in stale + kept:
+        path.write_bytes(b"x")
+    assert sorted(remove_stale_temps(tmp_path, recursive=True)) == sorted(stale)
+    assert all(path.exists() for path in kept)
+
+
 # -- what killed processes leave --------------------------------------------------------
 SESSION = """
 import os, signal, sys
@@ -188,3 +291,56 @@ def test_warm_state_folders_go_at_exit_and_dead_ones_are_reaped(tmp_path, monkey
     assert session._state_dir.is_dir()
     session.close()
     assert not session._state_dir.exists() and reap_state_dirs(tmp_path) == []
+
+
+POOL = """
+import os, time
+from concurrent.futures import ProcessPoolExecutor
+from multiprocessing import get_context
+from dle_sumo.experiments.reproduce import exit_with_parent
+
+pool = ProcessPoolExecutor(
+    1, mp_context=get_context("spawn"), initializer=exit_with_parent,
+    initargs=(os.getpid(), 0.2),
+)
+print(pool.submit(os.getpid).result(), flush=True)
+time.sleep(600)
+"""
+
+
+def running(pid: int) -> bool:
+    """Alive and not a zombie waiting for its (new) parent to reap it."""
+    try:
+        fields = Path(f"/proc/{pid}/stat").read_text().rpartition(")")[2].split()
+    except FileNotFoundError:
+        return False
+    except OSError:  # no /proc
+        with contextlib.suppress(ProcessLookupError):
+            os.kill(pid, 0)
+            return True
+        return False
+    return fields[0] not in ("Z", "X")
+
+
+def test_a_study_worker_exits_when_its_parent_is_killed(tmp_path):
+    with open(tmp_path / "stderr", "w") as errors:  # the killed pool's complaints
+        parent = subprocess.Popen(
+            [sys.executable, "-c", POOL], stdout=subprocess.PIPE, stderr=errors, text=True
+        )
+    worker = 0
+    try:
+        line = parent.stdout.readline()
+        assert line.strip().isdigit(), (tmp_path / "stderr").read_text()
+        worker = int(line)
+        assert running(worker)
+        parent.kill()  # SIGKILL: no shutdown of the pool
+        parent.wait()
+        deadline = time.monotonic() + 10
+        while running(worker) and time.monotonic() < deadline:
+            time.sleep(0.1)
+        assert not running(worker)
+    finally:
+        parent.kill()
+        parent.stdout.close()
+        if worker and running(worker):
+            os.kill(worker, 9)  # the test's own worker, left by a failure

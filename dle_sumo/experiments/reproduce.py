@@ -18,6 +18,7 @@ import argparse
 import json
 import os
 import shutil
+import threading
 import time
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from dataclasses import asdict, dataclass, replace
@@ -592,9 +593,9 @@ def _json(data) -> str:
 
 
 def _write(path: Path, text: str) -> None:
-    tmp = path.with_suffix(path.suffix + ".tmp")
-    tmp.write_text(text)
-    os.replace(tmp, path)
+    from dle_sumo.agents.checkpoint import write_text_atomic
+
+    write_text_atomic(path, text)
 
 
 def reproduce(cfg: StudyConfig) -> dict:
@@ -602,8 +603,11 @@ def reproduce(cfg: StudyConfig) -> dict:
         from dle_sumo.regions import shipped_pairs
 
         cfg = replace(cfg, pairs=tuple(shipped_pairs()))
+    from dle_sumo.agents.checkpoint import remove_stale_temps
+
     out = Path(cfg.out)
     out.mkdir(parents=True, exist_ok=True)
+    remove_stale_temps(out, recursive=True)  # of writes an earlier, killed study cut short
     _check_settings(out, cfg)
     jobs = jobs_of(cfg)
     workers = cfg.jobs or os.cpu_count() or 1
@@ -612,7 +616,12 @@ def reproduce(cfg: StudyConfig) -> dict:
     from tqdm import tqdm
 
     bar = tqdm(total=len(jobs), desc="study runs", unit="run")
-    pool = ProcessPoolExecutor(max_workers=workers, mp_context=get_context("spawn"))
+    pool = ProcessPoolExecutor(
+        max_workers=workers,
+        mp_context=get_context("spawn"),
+        initializer=exit_with_parent,
+        initargs=(os.getpid(),),
+    )
     try:
         futures = [pool.submit(run_job, job) for job in jobs]
         for future in as_completed(futures):
@@ -632,6 +641,20 @@ def reproduce(cfg: StudyConfig) -> dict:
     _write(out / "results.md", markdown(summary))
     _write(out / "params.json", _json(params_against_regions()))
     return summary
+
+
+def exit_with_parent(parent: int, every: float = 1.0) -> None:
+    """A study worker's initializer: a daemon thread ends the worker once its parent is
+    gone. A killed ``reproduce`` would otherwise leave its workers running the queue, then
+    idling forever (they hold the queue's pipe open themselves, so they never see EOF).
+    The worker's warm-state folder is reaped by the next session (its pid is dead)."""
+
+    def watch() -> None:
+        while os.getppid() == parent:
+            time.sleep(every)
+        os._exit(1)
+
+    threading.Thread(target=watch, name="exit-with-parent", daemon=True).start()
 
 
 def _check_settings(out: Path, cfg: StudyConfig) -> None:

@@ -9,7 +9,9 @@ the first episode boundary past each multiple of ``eval_every`` / ``checkpoint_e
 A checkpoint holds everything the rest of the run depends on (weights, optimisers, the
 replay buffer, the numpy and torch RNG states, counters, the logs' lengths), so a resumed
 run ends with the same weights as an uninterrupted one. The finished run's checkpoint
-drops the replay buffer (its bulk); ``model.pt`` holds the policy.
+drops the replay buffer (its bulk); ``model.pt`` holds the policy. The logs are fsynced
+before each checkpoint, so they are never shorter than it records: resume cuts them back
+to its lengths, and refuses logs that lost lines (as a crash could before this fsync).
 
 Run directory: config.json, metrics.jsonl (one line per training episode), evals.jsonl
 (one line per evaluation), checkpoint.pt, model.pt.
@@ -19,6 +21,7 @@ from __future__ import annotations
 
 import json
 import math
+import os
 import time
 from collections import deque
 from dataclasses import asdict, dataclass, field, fields
@@ -27,7 +30,7 @@ from pathlib import Path
 import numpy as np
 import torch
 
-from dle_sumo.agents.checkpoint import load, save_atomic
+from dle_sumo.agents.checkpoint import load, remove_stale_temps, save_atomic
 from dle_sumo.agents.config import AgentConfig
 from dle_sumo.agents.factory import AGENTS, make_agent
 from dle_sumo.env import ENV_ID, spec
@@ -127,6 +130,34 @@ def validate(cfg: TrainConfig) -> None:
     check_device(cfg.device)
 
 
+def sync(path: Path) -> None:
+    """Puts a log's appended lines on disk (the checkpoint that records its length is)."""
+    with open(path, "rb") as f:
+        os.fsync(f.fileno())
+
+
+def restore_log(path: Path, size: int, out: Path) -> None:
+    """Cuts a log back to the ``size`` bytes a checkpoint recorded (what the killed run
+    logged after it goes). A log that lost some of those bytes, or holds NULs or a cut
+    line in them, cannot be rebuilt: refused, never padded."""
+    data = path.read_bytes() if path.is_file() else b""
+    kept = data[:size]
+    if len(data) < size:
+        damage = f"holds {len(data)} bytes where its checkpoint records {size}"
+    elif b"\0" in kept or (size and not kept.endswith(b"\n")):
+        damage = f"has NUL bytes or a cut line in the {size} bytes its checkpoint records"
+    else:
+        if len(data) > size:
+            with open(path, "r+b") as f:
+                f.truncate(size)
+                os.fsync(f.fileno())
+        return
+    raise DLEError(
+        f"{path}: {damage} (lost in a crash), so the run cannot resume exactly; "
+        f"delete {out} and train it again"
+    )
+
+
 def train(
     cfg: TrainConfig, *, env=None, resume: bool = False, stop_after_steps: int | None = None
 ) -> Path:
@@ -160,6 +191,7 @@ def train(
         if not ckpt_path.is_file():
             raise DLEError(f"{ckpt_path}: no checkpoint to resume from")
         state = load(ckpt_path, cfg.device)
+        remove_stale_temps(out)  # of checkpoint writes a kill cut short
         loop = state["loop"]
         if loop["done"]:
             return out
@@ -170,8 +202,7 @@ def train(
             (metrics_path, state["metrics_bytes"]),
             (evals_path, state["evals_bytes"]),
         ):
-            with open(path, "r+b") as f:  # drop what the killed run logged after it
-                f.truncate(size)
+            restore_log(path, size, out)
     recent_crashes, recent_rewards = deque(maxlen=100), deque(maxlen=10)
 
     own_env = env is None
@@ -196,6 +227,8 @@ def train(
 
     def checkpoint(done: bool) -> None:
         save_atomic(model_record(), model_path)
+        for path in (metrics_path, evals_path):
+            sync(path)
         state = {
             "loop": dict(loop, done=done),
             "numpy_rng": rng.bit_generator.state,
