@@ -293,6 +293,28 @@ def test_warm_state_folders_go_at_exit_and_dead_ones_are_reaped(tmp_path, monkey
     assert not session._state_dir.exists() and reap_state_dirs(tmp_path) == []
 
 
+@pytest.mark.skipif(not hasattr(os, "fork"), reason="needs os.fork")
+def test_a_forked_child_starts_free_and_leaves_its_parents_folder(tmp_path, monkeypatch):
+    monkeypatch.setattr(tempfile, "tempdir", str(tmp_path))
+    session = SumoSession()
+    try:
+        pid = os.fork()
+        if pid == 0:  # the child: a process (and libsumo) of its own
+            code = 1
+            try:
+                session.close()
+                SumoSession().close()
+                code = 0 if session._state_dir.is_dir() else 2
+            finally:
+                os._exit(code)
+        assert os.waitstatus_to_exitcode(os.waitpid(pid, 0)[1]) == 0
+        assert session._state_dir.is_dir()  # the child's close() left it alone
+        with pytest.raises(DLEError, match="one simulation per process"):
+            SumoSession()  # this process's session is still open
+    finally:
+        session.close()
+
+
 POOL = """
 import os, time
 from concurrent.futures import ProcessPoolExecutor

@@ -78,9 +78,7 @@ class SumoSession:
         self.closed = False
         self._state_dir = _new_state_dir()
         # removes the warm states when the session is closed, collected, or at exit
-        self._remove_states = weakref.finalize(
-            self, shutil.rmtree, str(self._state_dir), ignore_errors=True
-        )
+        self._remove_states = weakref.finalize(self, _remove_own_dir, self._state_dir, os.getpid())
         self._states: dict[Path, list[Path]] = {}
         self.region: Region | None = None
         self.collision = None  # SUMO's record of the ego's last collision
@@ -238,6 +236,12 @@ def _new_state_dir() -> Path:
     dead processes (killed before their cleanup ran) are removed."""
     reap_state_dirs()
     return Path(tempfile.mkdtemp(prefix=f"{STATE_DIR_PREFIX}{os.getpid()}_"))
+
+
+def _remove_own_dir(folder: Path, pid: int) -> None:
+    """Removes the folder in the process that made it, not in a forked child exiting."""
+    if os.getpid() == pid:
+        shutil.rmtree(folder, ignore_errors=True)
 
 
 def reap_state_dirs(root: Path | None = None) -> list[Path]:
