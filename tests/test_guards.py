@@ -23,7 +23,7 @@ import torch
 from fakes import FakeDLEEnv
 
 import dle_sumo
-from dle_sumo.agents.checkpoint import remove_stale_temps, write_text_atomic
+from dle_sumo.agents.checkpoint import write_text_atomic
 from dle_sumo.agents.config import AgentConfig
 from dle_sumo.env import spec
 from dle_sumo.env.config import EnvConfig
@@ -197,7 +197,7 @@ def test_resume_cuts_back_what_was_logged_after_the_checkpoint_and_clears_temps(
     out = Path(cfg.out)
     with open(out / "metrics.jsonl", "ab") as f:
         f.write(b'{"step": 2')  # the killed run's last, cut line
-    stale = [out / ".checkpoint.pt.0a1b2c3d.tmp", out / "test.json.tmp"]  # killed writes
+    stale = [out / ".checkpoint.pt.0a1b2c3d.tmp", out / ".model.pt.x_4k9qzt.tmp"]  # killed
     for path in stale:
         path.write_bytes(b"half a file")
     train(cfg, env=FakeDLEEnv(list(REGIONS)), resume=True)
@@ -243,15 +243,24 @@ def test_atomic_text_writes_leave_no_temp_and_follow_the_umask(tmp_path):
     assert stat.S_IMODE(path.stat().st_mode) == 0o666 & ~mask
 
 
-def test_a_study_folder_is_cleared_of_stale_temps(tmp_path):
+def test_a_study_clears_the_stale_temps_of_its_own_files_only(tmp_path):
+    from dle_sumo.experiments.reproduce import StudyConfig, _remove_stale_temps, jobs_of
+
+    cfg = StudyConfig(pairs=("merge",), seeds=1, out=str(tmp_path))
     run = tmp_path / "merge" / "DLE" / "seed_0"
     run.mkdir(parents=True)
-    stale = [tmp_path / "results.json.tmp", run / ".checkpoint.pt.0a1b2c3d.tmp"]
-    kept = [run / "checkpoint.pt", tmp_path / "study.json"]
+    stale = [
+        tmp_path / ".results.json.0a1b2c3d.tmp",
+        tmp_path / "results.json.tmp",  # as older versions named them
+        run / ".checkpoint.pt.k2_x9qzt.tmp",
+        run / "test.json.tmp",
+    ]
+    kept = [run / "checkpoint.pt", tmp_path / "notes.tmp", tmp_path / "merge" / "x" / "a.tmp"]
     for path in stale + kept:
+        path.parent.mkdir(parents=True, exist_ok=True)
         path.write_bytes(b"x")
-    assert sorted(remove_stale_temps(tmp_path, recursive=True)) == sorted(stale)
-    assert all(path.exists() for path in kept)
+    _remove_stale_temps(tmp_path, jobs_of(cfg))
+    assert not any(path.exists() for path in stale) and all(path.exists() for path in kept)
 
 
 # -- what killed processes leave --------------------------------------------------------

@@ -9,6 +9,7 @@ clears them when a run or study resumes.
 from __future__ import annotations
 
 import os
+import re
 import uuid
 from collections.abc import Callable
 from pathlib import Path
@@ -17,6 +18,8 @@ from typing import BinaryIO
 import torch
 
 from dle_sumo.errors import DLEError
+
+_TEMP = re.compile(r"\..+\.[a-z0-9_]{8}\.tmp")  # .NAME.<random>.tmp
 
 
 def save_atomic(obj, path: Path) -> None:
@@ -43,11 +46,14 @@ def _write_atomic(path: Path, write: Callable[[BinaryIO], object]) -> None:
         raise
 
 
-def remove_stale_temps(folder: Path, recursive: bool = False) -> list[Path]:
-    """Deletes the ``*.tmp`` files of atomic writes killed before their rename (and the
-    ``NAME.tmp`` ones of older versions). Only for folders this package writes alone:
-    a run directory or a study folder while no other process works in it."""
-    found = Path(folder).rglob("*.tmp") if recursive else Path(folder).glob("*.tmp")
+def remove_stale_temps(folder: Path, names: tuple[str, ...] = ()) -> list[Path]:
+    """Deletes the temporaries of atomic writes a kill cut short in ``folder``: the
+    ``.NAME.<8 chars>.tmp`` of this module (and of ``tempfile.mkstemp``, as older versions
+    wrote them), and ``NAME.tmp`` for the ``names`` given (an older study's). Only for a
+    folder this package writes alone, with no other process working in it."""
+    folder = Path(folder)
+    found = [p for p in folder.glob(".*.tmp") if _TEMP.fullmatch(p.name)]
+    found += [folder / f"{name}.tmp" for name in names]
     removed = [p for p in found if p.is_file()]
     for path in removed:
         path.unlink(missing_ok=True)

@@ -603,13 +603,11 @@ def reproduce(cfg: StudyConfig) -> dict:
         from dle_sumo.regions import shipped_pairs
 
         cfg = replace(cfg, pairs=tuple(shipped_pairs()))
-    from dle_sumo.agents.checkpoint import remove_stale_temps
-
     out = Path(cfg.out)
     out.mkdir(parents=True, exist_ok=True)
-    remove_stale_temps(out, recursive=True)  # of writes an earlier, killed study cut short
-    _check_settings(out, cfg)
     jobs = jobs_of(cfg)
+    _remove_stale_temps(out, jobs)
+    _check_settings(out, cfg)
     workers = cfg.jobs or os.cpu_count() or 1
     start = time.perf_counter()
     results = []
@@ -641,6 +639,25 @@ def reproduce(cfg: StudyConfig) -> dict:
     _write(out / "results.md", markdown(summary))
     _write(out / "params.json", _json(params_against_regions()))
     return summary
+
+
+# what a study writes atomically (older versions' temporaries were NAME.tmp)
+STUDY_FILES = (
+    "results.json",
+    "results.md",
+    "params.json",
+    "study.json",
+    "test.json",
+    "scripted.json",
+)
+
+
+def _remove_stale_temps(out: Path, jobs: list[dict]) -> None:
+    """The temporaries of writes a killed study cut short, in the folders it writes."""
+    from dle_sumo.agents.checkpoint import remove_stale_temps
+
+    for folder in {out, *(Path(job["dir"]) for job in jobs)}:
+        remove_stale_temps(folder, STUDY_FILES)
 
 
 def exit_with_parent(parent: int, every: float = 1.0) -> None:
