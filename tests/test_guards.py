@@ -139,8 +139,9 @@ def test_a_second_env_is_refused_while_the_first_is_open(road_region):
     finally:
         first.close()
     first.close()  # twice is allowed (Gymnasium's close check)
-    with pytest.raises(DLEError, match="closed"):
-        first.reset(seed=0)
+    for call in (lambda: first.step(spec.IDLE), lambda: first.reset(seed=0)):
+        with pytest.raises(DLEError, match="env is closed"):
+            call()
     dropped = gym.make(dle_sumo.ENV_ID, region=str(road_region), config=ONE_STATE)
     dropped.reset(seed=0)
     del dropped  # collected unclosed: frees the process's slot too

@@ -177,6 +177,7 @@ class DLESumoEnv(gym.Env):
     def step(self, action):
         if self._current is None:
             raise DLEError("step() called before reset()")
+        self._session.check_open()
         if self._ended:
             raise DLEError(
                 "step() called after the episode ended (terminated or truncated, or a failed "

@@ -141,8 +141,7 @@ class SumoSession:
     # -- episodes --------------------------------------------------------------------
     def reset(self, region: Region, rng: np.random.Generator) -> None:
         """Starts an episode: a warm traffic state, the episode's seed, then the ego."""
-        if self.closed:
-            raise DLEError("this env is closed (close() was called); make a new one")
+        self.check_open()
         states = self._warm_states(region)
         state = states[int(rng.integers(len(states)))]
         seed = int(rng.integers(2**31 - 1))
@@ -213,6 +212,10 @@ class SumoSession:
             if sim.getArrivedNumber() and EGO in sim.getArrivedIDList():
                 return False, True
         return False, False
+
+    def check_open(self) -> None:
+        if self.closed:
+            raise DLEError("this env is closed (close() was called); make a new one")
 
     def ego_present(self) -> bool:
         return EGO in self.sumo.vehicle.getIDList()
