@@ -218,6 +218,7 @@ class SumoSession:
             raise DLEError("this env is closed (close() was called); make a new one")
 
     def ego_present(self) -> bool:
+        """The ego is in the network: not arrived, removed, or mid-teleport."""
         return EGO in self.sumo.vehicle.getIDList()
 
 
