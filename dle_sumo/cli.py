@@ -27,8 +27,16 @@ SUBCOMMANDS = {
 }
 
 
+class OneLineParser(argparse.ArgumentParser):
+    """argparse's errors as one line, like a DLEError (its usage block buries the cause)."""
+
+    def error(self, message: str):
+        message = " ".join(message.split())
+        self.exit(2, f"error: {self.prog}: {message} (see {self.prog} --help)\n")
+
+
 def build_parser(argv: list[str]) -> tuple[argparse.ArgumentParser, object | None]:
-    parser = argparse.ArgumentParser(prog="dle-sumo", description=__doc__.splitlines()[0])
+    parser = OneLineParser(prog="dle-sumo", description=__doc__.splitlines()[0])
     sub = parser.add_subparsers(dest="command", required=True)
     chosen = next((a for a in argv if not a.startswith("-")), None)
     module = None

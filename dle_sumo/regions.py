@@ -12,6 +12,7 @@ import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from dle_sumo.checks import number
 from dle_sumo.errors import DLEError
 
 MANIFEST = "region.toml"
@@ -89,6 +90,63 @@ def _pair_of_floats(data: dict, key: str, path: Path, default) -> tuple[float, f
     return float(value[0]), float(value[1])
 
 
+# What the simulation can mean: beyond these a run is NaN, divides by zero or hangs.
+MAX_SPEED_LIMIT = 100.0  # m/s (360 km/h)
+MAX_STEP_LENGTH = 10.0  # s per SUMO step
+MAX_DECISION_PERIOD = 60.0  # s per decision
+MAX_WARMUP = 3600.0  # s simulated before each episode (1e9 hangs the first reset)
+MAX_HORIZON = 100_000  # decisions per episode
+DEPART_SPEED_FACTOR = 1.5  # the ego may enter at up to this times the speed limit
+_PLAIN_NAME = re.compile(r"[A-Za-z0-9_.-]+")
+
+
+def _region_id(data: dict, path: Path) -> str:
+    """The id names folders (warm states, runs): a plain name, so it cannot leave them."""
+    value = _get(data, "id", str, path)
+    if not _PLAIN_NAME.fullmatch(value) or value in (".", "..") or value.startswith("-"):
+        raise DLEError(
+            f"{path}: field 'id' must be a plain name (letters, digits, _ - ., not '.' or "
+            f"'..', not starting with '-'), got {value!r}"
+        )
+    return value
+
+
+def _inside(folder: Path, key: str, name: str, path: Path) -> Path:
+    """A file the manifest names, which must lie in the region folder."""
+    file = (folder / name).resolve()
+    if Path(name).is_absolute() or not file.is_relative_to(folder.resolve()):
+        raise DLEError(f"{path}: field '{key}' = {name!r} must name a file inside {folder}")
+    return folder / name
+
+
+def _window(path: Path, key: str, pair: tuple[float, float], lo=None, hi=None):
+    """A [low, high] window of finite numbers within [lo, hi], low <= high."""
+    for value in pair:
+        number(f"{path}: field '{key}' = {list(pair)}: each value", value, lo, hi)
+    if pair[0] > pair[1]:
+        raise DLEError(f"{path}: field '{key}' = {list(pair)} must be ordered low <= high")
+    return pair
+
+
+def _lanes(ego: dict, path: Path) -> tuple[int, ...]:
+    lanes = ego.get("depart_lanes", [0, 1])
+    ok = isinstance(lanes, list) and bool(lanes)
+    ok = ok and all(isinstance(i, int) and not isinstance(i, bool) and i >= 0 for i in lanes)
+    if not ok or len(set(lanes)) != len(lanes):
+        raise DLEError(
+            f"{path}: field 'ego.depart_lanes' must be a non-empty list of distinct lane "
+            f"indices >= 0, got {lanes!r}"
+        )
+    return tuple(lanes)
+
+
+def _sumo_options(data: dict, path: Path) -> tuple[str, ...]:
+    options = _get(data, "sumo_options", list, path, [])
+    if not all(isinstance(o, str) for o in options):
+        raise DLEError(f"{path}: field 'sumo_options' must be a list of strings, got {options!r}")
+    return tuple(options)
+
+
 def load_region(name_or_path: str | Path) -> Region:
     """Reads and checks a region's manifest; the files it names must exist."""
     folder = resolve_folder(name_or_path)
@@ -99,46 +157,88 @@ def load_region(name_or_path: str | Path) -> Region:
         raise DLEError(f"{path}: manifest not found") from None
     except tomllib.TOMLDecodeError as exc:
         raise DLEError(f"{path}: malformed manifest ({exc})") from None
+    except (OSError, UnicodeDecodeError) as exc:
+        raise DLEError(f"{path}: cannot read manifest ({exc})") from None
     ego = _get(data, "ego", dict, path)
     route = _get(ego, "route", list, path)
-    if not route or not all(isinstance(e, str) for e in route):
+    if not route or not all(isinstance(e, str) and e for e in route):
         raise DLEError(f"{path}: field 'ego.route' must be a non-empty list of edge ids")
-    lanes = ego.get("depart_lanes", [0, 1])
-    if not isinstance(lanes, list) or not all(isinstance(i, int) for i in lanes) or not lanes:
-        raise DLEError(f"{path}: field 'ego.depart_lanes' must be a list of lane indices")
+    speed_limit = number(
+        f"{path}: field 'speed_limit'", _get(data, "speed_limit", float, path),
+        0.0, MAX_SPEED_LIMIT, lo_open=True,
+    )  # fmt: skip
     region = Region(
-        id=_get(data, "id", str, path),
+        id=_region_id(data, path),
         name=_get(data, "name", str, path),
         folder=folder,
         pair=_get(data, "pair", str, path),
-        global_position=_pair_of_floats(data, "global_position", path, None),
-        net_file=folder / _get(data, "net", str, path, "net.net.xml"),
-        route_file=folder / _get(data, "routes", str, path, "routes.rou.xml"),
-        speed_limit=_get(data, "speed_limit", float, path),
-        horizon=_get(data, "horizon", int, path),
+        global_position=_window_free(path, "global_position", data),
+        net_file=_inside(folder, "net", _get(data, "net", str, path, "net.net.xml"), path),
+        route_file=_inside(
+            folder, "routes", _get(data, "routes", str, path, "routes.rou.xml"), path
+        ),
+        speed_limit=speed_limit,
+        horizon=_horizon(data, path),
         decision_period=_get(data, "decision_period", float, path, 1.0),
         step_length=_get(data, "step_length", float, path, 0.1),
-        warmup=_get(data, "warmup", float, path, 60.0),
-        ego=EgoSpec(
-            route=tuple(route),
-            depart_pos=_pair_of_floats(ego, "depart_pos", path, [10.0, 60.0]),
-            depart_lanes=tuple(lanes),
-            depart_speed=_pair_of_floats(ego, "depart_speed", path, [10.0, 14.0]),
-            vtype=_get(ego, "vtype", str, path, "ego"),
-            conflict_zone=_pair_of_floats(ego, "conflict_zone", path, [0.0, 0.0]),
+        warmup=number(
+            f"{path}: field 'warmup'", _get(data, "warmup", float, path, 60.0), 0.0, MAX_WARMUP
         ),
+        ego=_ego(ego, route, speed_limit, path),
         netconvert=_get(data, "netconvert", str, path, ""),
-        sumo_options=tuple(_get(data, "sumo_options", list, path, [])),
+        sumo_options=_sumo_options(data, path),
     )
     for kind, file in (("net", region.net_file), ("routes", region.route_file)):
         if not file.is_file():
             raise DLEError(f"{path}: {kind} file {file} does not exist")
-    if region.horizon <= 0 or region.decision_period <= 0 or region.step_length <= 0:
-        raise DLEError(f"{path}: horizon, decision_period and step_length must be positive")
-    steps = region.decision_period / region.step_length
-    if abs(steps - round(steps)) > 1e-6:
-        raise DLEError(f"{path}: decision_period must be a multiple of step_length")
+    _check_timing(region, path)
     return region
+
+
+def _ego(ego: dict, route: list[str], speed_limit: float, path: Path) -> EgoSpec:
+    """The ego's windows: positions >= 0 (their ends checked against the net by the env),
+    speeds up to DEPART_SPEED_FACTOR times the limit."""
+    pos = _pair_of_floats(ego, "depart_pos", path, [10.0, 60.0])
+    speed = _pair_of_floats(ego, "depart_speed", path, [10.0, 14.0])
+    zone = _pair_of_floats(ego, "conflict_zone", path, [0.0, 0.0])
+    return EgoSpec(
+        route=tuple(route),
+        depart_pos=_window(path, "ego.depart_pos", pos, 0.0),
+        depart_lanes=_lanes(ego, path),
+        depart_speed=_window(
+            path, "ego.depart_speed", speed, 0.0, DEPART_SPEED_FACTOR * speed_limit
+        ),
+        vtype=_get(ego, "vtype", str, path, "ego"),
+        conflict_zone=_window(path, "ego.conflict_zone", zone, 0.0),
+    )
+
+
+def _window_free(path: Path, key: str, data: dict) -> tuple[float, float]:
+    """A pair of finite numbers (coordinates: any sign)."""
+    pair = _pair_of_floats(data, key, path, None)
+    for value in pair:
+        number(f"{path}: field '{key}' = {list(pair)}: each value", value)
+    return pair
+
+
+def _horizon(data: dict, path: Path) -> int:
+    value = _get(data, "horizon", int, path)
+    return int(number(f"{path}: field 'horizon'", value, 1, MAX_HORIZON))
+
+
+def _check_timing(region: Region, path: Path) -> None:
+    """step_length and decision_period positive, finite, the period a whole number of steps."""
+    number(f"{path}: field 'step_length'", region.step_length, 0.0, MAX_STEP_LENGTH, True)
+    number(
+        f"{path}: field 'decision_period'", region.decision_period,
+        0.0, MAX_DECISION_PERIOD, True,
+    )  # fmt: skip
+    steps = region.decision_period / region.step_length
+    if round(steps) < 1 or abs(steps - round(steps)) > 1e-6:
+        raise DLEError(
+            f"{path}: field 'decision_period' = {region.decision_period} must be a whole "
+            f"multiple (>= 1) of step_length = {region.step_length}"
+        )
 
 
 def resolve_folder(name_or_path: str | Path) -> Path:
@@ -163,12 +263,18 @@ def shipped_region_folders() -> list[Path]:
 
 def shipped_regions() -> list[Region]:
     regions = [load_region(folder) for folder in shipped_region_folders()]
+    check_unique_ids(regions)
+    return regions
+
+
+def check_unique_ids(regions: list[Region]) -> None:
+    """Refuses two folders with one id: the later would silently shadow the earlier (the
+    env keys regions, warm states and containers by id)."""
     seen: dict[str, Path] = {}
     for r in regions:
-        if r.id in seen:
+        if r.id in seen and seen[r.id] != r.folder:
             raise DLEError(f"region id '{r.id}' is used by both {seen[r.id]} and {r.folder}")
-        seen[r.id] = r.folder
-    return regions
+        seen.setdefault(r.id, r.folder)
 
 
 def shipped_pairs() -> list[str]:

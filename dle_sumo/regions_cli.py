@@ -6,7 +6,7 @@ import argparse
 import json
 from dataclasses import asdict
 
-from dle_sumo.regions import load_region, shipped_region_folders
+from dle_sumo.regions import check_unique_ids, load_region, shipped_region_folders
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
@@ -16,8 +16,9 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
 
 def main(args: argparse.Namespace) -> int:
     folders = args.folders or shipped_region_folders()
-    for folder in folders:
-        r = load_region(folder)
+    regions = [load_region(folder) for folder in folders]
+    check_unique_ids(regions)
+    for r in regions:
         if args.json:
             print(json.dumps(asdict(r), default=str))
             continue

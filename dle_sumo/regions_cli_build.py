@@ -1,7 +1,9 @@
 """``dle-sumo build-net REGION``: rebuild the net from the folder's plain XML inputs.
 
-The command is the manifest's ``netconvert`` field, run with the netconvert of the
-installed eclipse-sumo wheel, in the region's folder.
+The manifest's ``netconvert`` field is a netconvert command line, parsed without a shell
+and run with the netconvert of the installed eclipse-sumo wheel, in the region's folder.
+A region folder is untrusted input (copying one is how a region is added), so the line
+may run nothing but netconvert and may name no file outside the folder.
 """
 
 from __future__ import annotations
@@ -9,10 +11,57 @@ from __future__ import annotations
 import argparse
 import shlex
 import subprocess
+from pathlib import Path
 
 from dle_sumo.errors import DLEError
-from dle_sumo.regions import load_region
+from dle_sumo.regions import MANIFEST, load_region
 from dle_sumo.sim.binaries import sumo_binary
+
+PROGRAM = "netconvert"
+# options that make netconvert read further options (which could name any file)
+REFUSED = frozenset({"-c", "--configuration-file", "--configuration"})
+TIMEOUT_S = 600
+
+
+def netconvert_words(line: str, folder: Path, manifest: Path) -> list[str]:
+    """The netconvert arguments of a manifest line, every path-like value inside ``folder``."""
+    try:
+        words = shlex.split(line)
+    except ValueError as exc:
+        raise DLEError(f"{manifest}: field 'netconvert' cannot be parsed ({exc})") from None
+    if not words or words[0] != PROGRAM:
+        first = words[0] if words else ""
+        raise DLEError(
+            f"{manifest}: field 'netconvert' must start with '{PROGRAM}' (the only program "
+            f"build-net runs), got {first!r}"
+        )
+    for word in words[1:]:
+        option, eq, value = word.partition("=") if word.startswith("-") else ("", "", word)
+        if option in REFUSED:
+            raise DLEError(
+                f"{manifest}: field 'netconvert' may not use {option} (a configuration file "
+                f"could name files outside {folder}); put the options on the line"
+            )
+        if option and not eq:
+            if "/" in option or "\\" in option:  # a value glued to a short option
+                _check_inside("/", folder, manifest, shown=option)
+            continue  # a bare option name (or a negative number)
+        for part in value.split(","):  # netconvert takes comma-separated file lists
+            _check_inside(part, folder, manifest)
+    return words[1:]
+
+
+def _check_inside(value: str, folder: Path, manifest: Path, shown: str = "") -> None:
+    """Refuses a value that, read as a path, leaves the folder (absolute, '..', symlink)."""
+    if not value:
+        return
+    root = folder.resolve()
+    target = (root / value).resolve()
+    if Path(value).is_absolute() or ".." in Path(value).parts or not target.is_relative_to(root):
+        raise DLEError(
+            f"{manifest}: field 'netconvert' names {shown or value!r}, outside the region folder "
+            f"{folder}; inputs and output must be files inside it"
+        )
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
@@ -21,11 +70,18 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
 
 def main(args: argparse.Namespace) -> int:
     region = load_region(args.region)
+    manifest = region.folder / MANIFEST
     if not region.netconvert:
-        raise DLEError(f"{region.folder / 'region.toml'}: no 'netconvert' field to rebuild from")
-    words = shlex.split(region.netconvert)
-    words[0] = sumo_binary(words[0])
-    done = subprocess.run(words, cwd=region.folder, capture_output=True, text=True)
+        raise DLEError(f"{manifest}: no 'netconvert' field to rebuild from")
+    words = [sumo_binary(PROGRAM), *netconvert_words(region.netconvert, region.folder, manifest)]
+    try:
+        done = subprocess.run(
+            words, cwd=region.folder, capture_output=True, text=True, timeout=TIMEOUT_S
+        )
+    except subprocess.TimeoutExpired:
+        raise DLEError(f"netconvert for {region.folder} ran past {TIMEOUT_S} s") from None
+    except OSError as exc:
+        raise DLEError(f"cannot run {words[0]} for {region.folder}: {exc}") from None
     if done.returncode != 0:
         last = (done.stderr.strip().splitlines() or ["(no message)"])[-1]
         raise DLEError(f"netconvert failed for {region.folder}: {last}")

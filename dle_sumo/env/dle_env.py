@@ -107,6 +107,16 @@ class DLESumoEnv(gym.Env):
         for lane in region.ego.depart_lanes:
             if lane >= net.getEdge(route[0]).getLaneNumber():
                 raise DLEError(f"{manifest}: ego depart lane {lane} does not exist on {route[0]}")
+        first = net.getEdge(route[0]).getLength()
+        for key, (lo, hi), limit, where in (
+            ("depart_pos", region.ego.depart_pos, first, f"the length of edge '{route[0]}'"),
+            ("conflict_zone", region.ego.conflict_zone, length, "the ego route's length"),
+        ):
+            if hi > limit:  # load_region checked finite, >= 0 and ordered
+                raise DLEError(
+                    f"{manifest}: field 'ego.{key}' = {[lo, hi]} must lie in [0, {limit:.2f}] "
+                    f"({where})"
+                )
         return _RegionData(region, graph, allowed, length)
 
     def _local(self, data: _RegionData) -> tuple[np.ndarray, np.ndarray]:

@@ -10,12 +10,14 @@ from __future__ import annotations
 
 import argparse
 import time
+import xml.etree.ElementTree as ET
 from pathlib import Path
 
 import libsumo
 import numpy as np
 from tqdm import tqdm
 
+from dle_sumo.checks import cli_number, describe, in_range, nonneg_int, positive_int, writable_file
 from dle_sumo.errors import DLEError
 from dle_sumo.local.aggregate import Aggregator, Snapshot
 from dle_sumo.local.container import FORMAT, VERSION, Container, node_keys, save_container
@@ -27,6 +29,7 @@ from dle_sumo.sim.session import sumo_args
 DEFAULT_RUNS = 8
 DEFAULT_SECONDS = 900.0
 DEFAULT_SEED = 1
+MAX_SECONDS = 86_400.0  # simulated s per run: a day
 
 
 def _container(region: Region, graph: LaneGraph, agg: Aggregator, source: dict) -> Container:
@@ -76,8 +79,14 @@ def collect_sumo(
 
     Returns the container and timing figures (vehicle-seconds per wall second).
     """
-    if runs < 1 or seconds <= 0 or every < 1:
-        raise DLEError(f"--runs ({runs}) and --every ({every}) must be >= 1, --seconds > 0")
+    if runs < 1 or every < 1 or not in_range(seconds, 0.0, MAX_SECONDS, lo_open=True):
+        raise DLEError(
+            f"--runs ({runs}) and --every ({every}) must be >= 1, --seconds ({seconds}) "
+            f"finite and {describe(0.0, MAX_SECONDS, True)}"
+        )
+    if seed < 0:
+        raise DLEError(f"--seed must be >= 0 (SUMO's seeds are unsigned), got {seed}")
+    check_traffic(region)
     if libsumo.simulation.isLoaded():
         raise DLEError(
             "a libsumo simulation is already running in this process (an env?); libsumo holds "
@@ -125,6 +134,11 @@ def collect_sumo(
                 libsumo.close()
     finally:
         bar.close()
+    if agg.vehicle_seconds == 0:
+        raise DLEError(
+            f"{region.route_file}: no vehicle was on a lane of {region.net_file} in "
+            f"{runs} run(s) of {seconds:g} s; nothing to collect (the container is left as is)"
+        )
     source = {
         "source": "sumo",
         "routes_sha256": region.route_checksum(),
@@ -149,6 +163,27 @@ def collect_sumo(
     return _container(region, graph, agg, source), timing
 
 
+TRAFFIC_TAGS = ("vehicle", "flow", "trip", "personFlow", "person", "container")
+TRAFFIC_OPTIONS = frozenset({"-r", "--route-files", "-a", "--additional-files"})
+
+
+def check_traffic(region: Region) -> None:
+    """Refuses a route file that defines no traffic: collecting it would write an empty
+    container over the region's own. (Traffic from files in sumo_options is not read.)"""
+    if any(o.split("=")[0] in TRAFFIC_OPTIONS for o in region.sumo_options):
+        return  # the post-run check still refuses a run that saw no vehicle
+    try:
+        for _event, elem in ET.iterparse(region.route_file, events=("start",)):
+            if elem.tag in TRAFFIC_TAGS:
+                return
+    except ET.ParseError as exc:
+        raise DLEError(f"{region.route_file}: malformed route file ({exc})") from None
+    raise DLEError(
+        f"{region.route_file}: defines no traffic (no <vehicle>, <flow> or <trip>); "
+        f"nothing to collect, {region.local_data_file.name} is left as is"
+    )
+
+
 def collect_fcd(
     region: Region, paths: list[Path], graph: LaneGraph | None = None, begin: float = 0.0
 ) -> Container:
@@ -166,17 +201,25 @@ def collect_fcd(
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("region", help="region name under networks/ or a region folder")
-    parser.add_argument("--runs", type=int, default=DEFAULT_RUNS, help="seeded runs")
+    parser.add_argument("--runs", type=positive_int, default=DEFAULT_RUNS, help="seeded runs")
     parser.add_argument(
-        "--seconds", type=float, default=DEFAULT_SECONDS, help="simulated s logged per run"
+        "--seconds",
+        type=cli_number(float, 0.0, MAX_SECONDS, lo_open=True),
+        default=DEFAULT_SECONDS,
+        help="simulated s logged per run",
     )
-    parser.add_argument("--seed", type=int, default=DEFAULT_SEED, help="seed of the first run")
-    parser.add_argument("--every", type=int, default=1, help="log every k-th SUMO step")
+    parser.add_argument(
+        "--seed", type=nonneg_int, default=DEFAULT_SEED, help="seed of the first run"
+    )
+    parser.add_argument("--every", type=positive_int, default=1, help="log every k-th SUMO step")
     parser.add_argument(
         "--from-fcd", nargs="+", type=Path, metavar="FILE", help="build from SUMO FCD files"
     )
     parser.add_argument(
-        "--begin", type=float, default=0.0, help="with --from-fcd: skip timesteps before this"
+        "--begin",
+        type=cli_number(float, 0.0),
+        default=0.0,
+        help="with --from-fcd: skip timesteps before this",
     )
     parser.add_argument(
         "--out", type=Path, help="container file (default: the region's local_data.npz)"
@@ -186,7 +229,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def main(args: argparse.Namespace) -> int:
     region = load_region(args.region)
-    out = args.out or region.local_data_file
+    out = writable_file(args.out or region.local_data_file)
     if args.from_fcd:
         container = collect_fcd(region, args.from_fcd, begin=args.begin)
         timing = None

@@ -137,6 +137,7 @@ def save_container(container: Container, path: str | Path) -> Path:
         "valid": container.valid.astype(np.float32),
     }
     arrays.update({name: np.asarray(v, dtype=np.float64) for name, v in container.sums.items()})
+    check_values(path, arrays, "not written")  # never store what loading would refuse
     fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
     try:
         with os.fdopen(fd, "wb") as raw, zipfile.ZipFile(raw, "w", zipfile.ZIP_DEFLATED) as zf:
@@ -186,7 +187,13 @@ def read_container(path: str | Path) -> Container:
             f"{path}: container format version {meta.get('version')!r}, expected {VERSION}; "
             f"{rebuild}"
         )
-    n = len(arrays["node_keys"])
+    keys = arrays["node_keys"]
+    if keys.ndim != 1 or keys.dtype.kind != "U":
+        raise DLEError(
+            f"{path}: array 'node_keys' must be 1-d strings, got {keys.dtype} of shape "
+            f"{keys.shape}; {rebuild}"
+        )
+    n = len(keys)
     bad = [k for k in SUMS if arrays[k].shape != (n,)]
     if arrays["stats"].shape != (n, N_STATS):
         bad.append("stats")
@@ -194,6 +201,7 @@ def read_container(path: str | Path) -> Container:
         bad.append("valid")
     if bad:
         raise DLEError(f"{path}: arrays {', '.join(bad)} do not match {n} nodes; {rebuild}")
+    check_values(path, arrays, rebuild)
     return Container(
         meta=meta,
         node_keys=arrays["node_keys"],
@@ -201,6 +209,70 @@ def read_container(path: str | Path) -> Container:
         stats=arrays["stats"],
         valid=arrays["valid"],
     )
+
+
+# what each raw sum can hold: (lowest value, whether it counts events); gaps and headways
+# may dip below 0 where FCD positions are rounded past a lane's end
+_SUM_RANGE: dict[str, tuple[float | None, bool]] = {
+    "time": (0.0, False), "distance": (0.0, False), "speed_sum": (0.0, False),
+    "speed_sq_sum": (0.0, False), "lat_sum": (None, False), "headway_sum": (None, False),
+    "lc_out_left": (0.0, True), "lc_out_right": (0.0, True), "lc_in": (0.0, True),
+    "gap_count": (0.0, True), "gap_sum": (None, False), "gap_min": (None, False),
+    "entries": (0.0, True), "non_yield": (0.0, True),
+}  # fmt: skip
+_DTYPES = {**dict.fromkeys(SUMS, np.float64), "stats": np.float32, "valid": np.float32}
+
+
+def check_values(path: Path, arrays: dict[str, np.ndarray], rebuild: str) -> None:
+    """Refuses arrays of the wrong dtype, non-finite or out-of-range values, and statistics
+    that do not follow from the stored sums: NaN here would reach the model unseen."""
+    for name, dtype in _DTYPES.items():
+        if arrays[name].dtype != dtype:
+            raise DLEError(
+                f"{path}: array '{name}' has dtype {arrays[name].dtype}, expected "
+                f"{np.dtype(dtype)}; {rebuild}"
+            )
+        if not np.isfinite(arrays[name]).all():
+            i = np.flatnonzero(~np.isfinite(arrays[name]).reshape(len(arrays[name]), -1).all(1))
+            raise DLEError(
+                f"{path}: array '{name}' holds non-finite values (node {int(i[0])}: "
+                f"{arrays[name][i[0]].tolist()!r}); {rebuild}"
+            )
+    for name, (lo, count) in _SUM_RANGE.items():
+        values = arrays[name]
+        bad = np.zeros(len(values), dtype=bool) if lo is None else values < lo
+        if count:
+            bad |= values != np.round(values)
+        if name == "gap_min":
+            bad |= values > GAP_CAP
+        if name == "non_yield":
+            bad |= values > arrays["entries"]
+        if bad.any():
+            i = int(np.flatnonzero(bad)[0])
+            rule = _rule(name, lo, count)
+            raise DLEError(
+                f"{path}: array '{name}' must hold {rule}, node {i} has {float(values[i])!r}; "
+                f"{rebuild}"
+            )
+    stats, valid = derive_stats({k: arrays[k] for k in SUMS})
+    for name, derived in (("valid", valid), ("stats", stats)):
+        stored = arrays[name]
+        close = np.isclose(stored, derived, rtol=1e-4, atol=1e-5)
+        if not close.all():
+            at = tuple(np.argwhere(~close)[0])
+            which = f"'{STAT_NAMES[at[1]]}' of node {at[0]}" if len(at) > 1 else f"node {at[0]}"
+            raise DLEError(
+                f"{path}: array '{name}' is inconsistent with the stored sums ({which} is "
+                f"{float(stored[at])!r}, the sums give {float(derived[at])!r}); {rebuild}"
+            )
+
+
+def _rule(name: str, lo: float | None, count: bool) -> str:
+    if name == "gap_min":
+        return f"values <= {GAP_CAP:g}"
+    if name == "non_yield":
+        return "whole counts >= 0, at most 'entries'"
+    return "whole counts >= 0" if count else f"values >= {lo:g}"
 
 
 def load_container(path: str | Path, region: Region, graph: LaneGraph) -> Container:

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import gzip
 import hashlib
+import math
 import xml.etree.ElementTree as ET
 from collections.abc import Iterator
 from pathlib import Path
@@ -50,10 +51,7 @@ def _timesteps(path: Path) -> Iterator[tuple[float, list[tuple]]]:
                             f"attribute '{missing}' (write FCD with lane, pos, speed, angle)"
                         )
                     rows.append(values)
-                try:
-                    yield float(elem.get("time")), rows
-                except TypeError:
-                    raise DLEError(f"{path}: a <timestep> lacks its 'time'") from None
+                yield _time(elem, path), rows
                 elem.clear()
     except ET.ParseError as exc:
         raise DLEError(f"{path}: malformed FCD XML ({exc})") from None
@@ -63,20 +61,44 @@ def _timesteps(path: Path) -> Iterator[tuple[float, list[tuple]]]:
 
 def _snapshot(dt: float, rows: list[tuple], path: Path, time: float) -> Snapshot:
     try:
-        return Snapshot(
-            dt=dt,
-            ids=[r[0] for r in rows],
-            lanes=[r[1] for r in rows],
-            pos=np.array([float(r[2]) for r in rows]),
-            speed=np.array([float(r[3]) for r in rows]),
-            angle=np.array([float(r[4]) for r in rows]),
-        )
+        pos = np.array([float(r[2]) for r in rows])
+        speed = np.array([float(r[3]) for r in rows])
+        angle = np.array([float(r[4]) for r in rows])
     except ValueError as exc:
         raise DLEError(f"{path}: non-numeric vehicle attribute at time {time} ({exc})") from None
+    for name, values, lo in (("pos", pos, None), ("speed", speed, 0.0), ("angle", angle, None)):
+        bad = ~np.isfinite(values) if lo is None else ~(np.isfinite(values) & (values >= lo))
+        if bad.any():
+            i = int(np.flatnonzero(bad)[0])
+            rule = "finite" if lo is None else f"finite and >= {lo:g}"
+            raise DLEError(
+                f"{path}: vehicle '{rows[i][0]}' at time {time}: attribute '{name}' must be "
+                f"{rule}, got {rows[i][FIELDS.index(name)]!r}"
+            )
+    return Snapshot(
+        dt=dt, ids=[r[0] for r in rows], lanes=[r[1] for r in rows], pos=pos, speed=speed,
+        angle=angle,
+    )  # fmt: skip
+
+
+def _time(elem, path: Path) -> float:
+    """A <timestep>'s time: present and finite (NaN would pass every ordering check)."""
+    text = elem.get("time")
+    if text is None:
+        raise DLEError(f"{path}: a <timestep> lacks its 'time'")
+    try:
+        value = float(text)
+    except ValueError:
+        value = math.nan
+    if not math.isfinite(value):
+        raise DLEError(f"{path}: <timestep time={text!r}>: 'time' must be a finite number")
+    return value
 
 
 def aggregate_fcd(aggregator: Aggregator, paths: list[Path], begin: float = 0.0) -> dict:
     """Feeds FCD files (each one run) into the aggregator; returns what goes into meta."""
+    if not math.isfinite(begin) or begin < 0:
+        raise DLEError(f"--begin must be finite and >= 0, got {begin!r}")
     files = []
     for path in map(Path, paths):
         if not path.is_file():
