@@ -67,8 +67,9 @@ def cli_number(
                 f"must be {'an integer' if kind is int else 'a number'}, got {text!r}"
             ) from None
         if not in_range(float(value), lo, hi, lo_open):
+            what = "an integer" if kind is int else "finite and"
             raise argparse.ArgumentTypeError(
-                f"must be finite and {describe(lo, hi, lo_open)}, got {text!r}"
+                f"must be {what} {describe(lo, hi, lo_open)}, got {text!r}"
             )
         return value
 

@@ -277,6 +277,21 @@ def check_unique_ids(regions: list[Region]) -> None:
         seen.setdefault(r.id, r.folder)
 
 
+def distinct_regions(names: list[str], what: str = "--regions") -> list[Region]:
+    """Loads named regions, refusing one folder named twice (as 'merge_1' and its path) or
+    two folders sharing an id: a GM would count one task twice, the env keep one of them."""
+    regions = [load_region(name) for name in names]
+    seen: dict[Path, str] = {}
+    for name, r in zip(names, regions, strict=True):
+        if r.folder in seen:
+            raise DLEError(
+                f"{what}: '{seen[r.folder]}' and '{name}' are the same region {r.folder}"
+            )
+        seen[r.folder] = name
+    check_unique_ids(regions)
+    return regions
+
+
 def shipped_pairs() -> list[str]:
     """The pairs (``pair`` field) of the shipped regions, sorted."""
     return sorted({r.pair for r in shipped_regions()})

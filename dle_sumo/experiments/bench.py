@@ -14,6 +14,7 @@ import time
 
 import numpy as np
 
+from dle_sumo.checks import nonneg_int, positive_int
 from dle_sumo.errors import DLEError
 from dle_sumo.regions import shipped_regions
 from dle_sumo.sim.session import EGO
@@ -22,8 +23,10 @@ from dle_sumo.sim.session import EGO
 def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("what", choices=["env", "train"], help="what to time")
     p.add_argument("--region", help="one region (default: every shipped region)")
-    p.add_argument("--steps", type=int, default=3000, help="decision steps per measurement")
-    p.add_argument("--seed", type=int, default=0)
+    p.add_argument(
+        "--steps", type=positive_int, default=3000, help="decision steps per measurement"
+    )
+    p.add_argument("--seed", type=nonneg_int, default=0)
     p.add_argument("--agent", default="lm", choices=["lm", "dle", "gm"], help="for 'train'")
 
 

@@ -17,10 +17,12 @@ import numpy as np
 from dle_sumo.agents.checkpoint import load
 from dle_sumo.agents.config import AgentConfig
 from dle_sumo.agents.factory import make_agent
+from dle_sumo.checks import positive_int, region_list, writable_dir
 from dle_sumo.env import crashes, spec
 from dle_sumo.env.config import EnvConfig
 from dle_sumo.errors import DLEError
 from dle_sumo.experiments.runner import run_episode
+from dle_sumo.regions import distinct_regions
 
 EVAL_SEED_BASE = 1_000_000  # final evaluations: seeds 1_000_000 + i, the same for all runs
 CURVE_SEED_BASE = 2_000_000  # training-curve evaluations: 2_000_000 + i
@@ -182,7 +184,7 @@ def add_arguments(parser) -> None:
 
     parser.add_argument("run_dir", type=Path, help="a training run directory")
     parser.add_argument("--regions", required=True, help="comma-separated region names")
-    parser.add_argument("--episodes", type=int, default=100)
+    parser.add_argument("--episodes", type=positive_int, default=100)
     parser.add_argument(
         "--local",
         action=argparse.BooleanOptionalAction,
@@ -201,9 +203,13 @@ def add_arguments(parser) -> None:
 def main(args) -> int:
     from dle_sumo.experiments.train import check_device
 
-    regions = [r for r in args.regions.split(",") if r]
+    regions = region_list(args.regions)
     if args.episodes < 1:
         raise DLEError(f"--episodes must be at least 1, got {args.episodes}")
+    if not args.run_dir.is_dir():
+        raise DLEError(f"{args.run_dir}: not a directory (expected a training run directory)")
+    distinct_regions(regions)  # unknown or repeated regions fail before the policy loads
+    writable_dir(args.run_dir, "run directory")  # the evaluation is written into it
     result = evaluate(
         args.run_dir,
         regions,

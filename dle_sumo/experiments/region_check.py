@@ -32,6 +32,7 @@ from functools import cache
 import libsumo
 import numpy as np
 
+from dle_sumo.checks import nonneg_int, positive_int
 from dle_sumo.env.config import EnvConfig
 from dle_sumo.env.crashes import tally
 from dle_sumo.env.reward import REWARD_MODES, RewardConfig
@@ -258,8 +259,10 @@ def markdown_table(results: list[dict]) -> str:
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--pair", default="all", help="a pair of shipped regions, or all (default)")
-    p.add_argument("--episodes", type=int, default=100, help="episodes per policy and region")
-    p.add_argument("--seed", type=int, default=0, help="first seed; episode k uses seed + k")
+    p.add_argument(
+        "--episodes", type=positive_int, default=100, help="episodes per policy and region"
+    )
+    p.add_argument("--seed", type=nonneg_int, default=0, help="first seed; episode k uses seed + k")
     p.add_argument(
         "--reward",
         choices=REWARD_MODES,

@@ -26,6 +26,7 @@ from pathlib import Path
 
 import numpy as np
 
+from dle_sumo.checks import nonneg_int, positive_int, writable_dir
 from dle_sumo.errors import DLEError
 from dle_sumo.experiments.metrics import apr
 
@@ -662,10 +663,16 @@ def _check_settings(out: Path, cfg: StudyConfig) -> None:
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--pair", default="all", help="a pair of shipped regions, or all (default)")
-    p.add_argument("--seeds", type=int, help=f"training seeds (default {StudyConfig.seeds})")
-    p.add_argument("--steps", type=int, help=f"env steps per run (default {StudyConfig.steps})")
-    p.add_argument("--episodes", type=int, help="test episodes per policy, region and seed")
-    p.add_argument("--jobs", type=int, default=0, help="parallel processes (default: cores)")
+    p.add_argument(
+        "--seeds", type=positive_int, help=f"training seeds (default {StudyConfig.seeds})"
+    )
+    p.add_argument(
+        "--steps", type=positive_int, help=f"env steps per run (default {StudyConfig.steps})"
+    )
+    p.add_argument(
+        "--episodes", type=positive_int, help="test episodes per policy, region and seed"
+    )
+    p.add_argument("--jobs", type=nonneg_int, default=0, help="parallel processes (default: cores)")
     p.add_argument(
         "--out", type=Path, help="results folder (default results/study, or results/quick)"
     )
@@ -688,6 +695,7 @@ def main(args: argparse.Namespace) -> int:
     cfg = replace(cfg, out=str(args.out or ("results/quick" if args.quick else cfg.out)))
     for pair in cfg.pairs:
         pair_regions(pair)  # unknown pairs fail before any work starts
+    writable_dir(cfg.out)  # a file or an unwritable place fails now, not after the runs
     summary = reproduce(cfg)
     print(markdown(summary))
     print(f"wall time {summary['wall_s']:.0f} s on {summary['workers']} processes; "

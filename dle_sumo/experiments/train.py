@@ -30,11 +30,13 @@ import torch
 from dle_sumo.agents.checkpoint import load, save_atomic
 from dle_sumo.agents.config import AgentConfig
 from dle_sumo.agents.factory import AGENTS, make_agent
+from dle_sumo.checks import cli_number, nonneg_int, positive_int, region_list, writable_dir
 from dle_sumo.env import ENV_ID, spec
 from dle_sumo.env.config import EnvConfig, differences
 from dle_sumo.errors import DLEError
 from dle_sumo.experiments.evaluate import CURVE_SEED_BASE, evaluate_agent
 from dle_sumo.experiments.runner import run_episode
+from dle_sumo.regions import distinct_regions
 
 
 @dataclass(frozen=True)
@@ -119,10 +121,15 @@ def validate(cfg: TrainConfig) -> None:
         raise DLEError(f"--agent: unknown agent '{cfg.agent}' (choose from {', '.join(AGENTS)})")
     if not cfg.regions:
         raise DLEError("--regions: at least one region is needed")
+    twice = sorted({r for r in cfg.regions if cfg.regions.count(r) > 1})
+    if twice:
+        raise DLEError(f"--regions: {', '.join(twice)} given more than once")
+    if not isinstance(cfg.seed, int) or cfg.seed < 0:
+        raise DLEError(f"--seed must be an integer >= 0, got {cfg.seed!r}")
     for name in ("steps", "eval_every", "eval_episodes", "checkpoint_every"):
         if getattr(cfg, name) < 1:
             raise DLEError(f"--{name.replace('_', '-')} must be at least 1")
-    if not 0.0 <= cfg.select_after <= 1.0:
+    if not 0.0 <= cfg.select_after <= 1.0:  # NaN fails this too
         raise DLEError(f"--select-after must be in [0, 1], got {cfg.select_after}")
     check_device(cfg.device)
 
@@ -328,56 +335,75 @@ def train(
     return out
 
 
+# options that shape a run: a resumed run takes them from its config.json, so giving one
+# with --resume would be silently ignored
+RUN_OPTIONS = (
+    "agent", "regions", "steps", "seed", "out", "eval_every", "eval_episodes",
+    "checkpoint_every", "select_after", "device",
+)  # fmt: skip
+
+
 def add_arguments(parser) -> None:
+    d = TrainConfig
     parser.add_argument("--agent", choices=sorted(AGENTS), help="dle, lm or gm")
     parser.add_argument("--regions", help="comma-separated region names, e.g. merge_1,merge_2")
-    parser.add_argument("--steps", type=int, help="env steps of training")
-    parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--steps", type=positive_int, help="env steps of training")
+    parser.add_argument("--seed", type=nonneg_int, help=f"default {d.seed}")
     parser.add_argument("--out", type=Path, help="run directory (created)")
     parser.add_argument("--resume", type=Path, metavar="DIR", help="continue the run in DIR")
-    parser.add_argument("--eval-every", type=int, default=TrainConfig.eval_every)
-    parser.add_argument("--eval-episodes", type=int, default=TrainConfig.eval_episodes)
-    parser.add_argument("--checkpoint-every", type=int, default=TrainConfig.checkpoint_every)
+    parser.add_argument("--eval-every", type=positive_int, help=f"default {d.eval_every}")
+    parser.add_argument("--eval-episodes", type=positive_int, help=f"default {d.eval_episodes}")
+    parser.add_argument(
+        "--checkpoint-every", type=positive_int, help=f"default {d.checkpoint_every}"
+    )
     parser.add_argument(
         "--select-after",
-        type=float,
-        default=TrainConfig.select_after,
-        help="share of the run from which evaluations may select the test model",
+        type=cli_number(float, 0.0, 1.0),
+        help="share of the run from which evaluations may select the test model "
+        f"(default {d.select_after})",
     )
-    parser.add_argument("--device", default="cpu", help="cpu or cuda[:N]")
+    parser.add_argument("--device", help="cpu (default) or cuda[:N]")
     parser.add_argument("--no-progress", action="store_true", help="no tqdm bar")
+
+
+def _resume(args) -> int:
+    given = [f"--{n.replace('_', '-')}" for n in RUN_OPTIONS if getattr(args, n) is not None]
+    if given:
+        raise DLEError(
+            f"{', '.join(given)} cannot be used with --resume: a resumed run keeps the settings "
+            f"in {args.resume / 'config.json'} (start a new run to change them)"
+        )
+    path = args.resume / "config.json"
+    if not path.is_file():
+        raise DLEError(f"{path}: not found (is {args.resume} a training run directory?)")
+    writable_dir(args.resume, "--resume")
+    try:
+        cfg = TrainConfig.from_dict(json.loads(path.read_text()))
+    except (json.JSONDecodeError, TypeError, KeyError) as exc:
+        raise DLEError(f"{path}: malformed run config ({exc})") from None
+    cfg = TrainConfig(**{**cfg.__dict__, "out": str(args.resume), "progress": not args.no_progress})
+    train(cfg, resume=True)
+    print(args.resume)
+    return 0
 
 
 def main(args) -> int:
     if args.resume is not None:
-        path = args.resume / "config.json"
-        if not path.is_file():
-            raise DLEError(f"{path}: not found (is {args.resume} a training run directory?)")
-        try:
-            cfg = TrainConfig.from_dict(json.loads(path.read_text()))
-        except (json.JSONDecodeError, TypeError, KeyError) as exc:
-            raise DLEError(f"{path}: malformed run config ({exc})") from None
-        cfg = TrainConfig(
-            **{**cfg.__dict__, "out": str(args.resume), "progress": not args.no_progress}
-        )
-        train(cfg, resume=True)
-        print(args.resume)
-        return 0
+        return _resume(args)
     for name in ("agent", "regions", "steps", "out"):
         if getattr(args, name) is None:
             raise DLEError(f"--{name} is required (or --resume DIR)")
+    names = region_list(args.regions)
+    distinct_regions(names)  # unknown, repeated or id-sharing regions fail before any work
+    writable_dir(args.out)
+    given = {n: getattr(args, n) for n in RUN_OPTIONS if getattr(args, n) is not None}
+    given.pop("agent"), given.pop("regions"), given.pop("out")
     cfg = TrainConfig(
         agent=args.agent,
-        regions=tuple(r for r in args.regions.split(",") if r),
-        steps=args.steps,
+        regions=tuple(names),
         out=str(args.out),
-        seed=args.seed,
-        eval_every=args.eval_every,
-        eval_episodes=args.eval_episodes,
-        select_after=args.select_after,
-        checkpoint_every=args.checkpoint_every,
-        device=args.device,
         progress=not args.no_progress,
+        **given,
     )
     train(cfg)
     print(args.out)

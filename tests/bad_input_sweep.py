@@ -1,0 +1,518 @@
+"""A sweep of bad inputs: each must be refused with one line, no traceback, in time.
+
+Every case breaks one input (a manifest field, a region folder's netconvert line, a route
+or FCD file, a container array, a command-line value) and runs ``dle-sumo ...`` in a
+subprocess (or, where no command reaches the input quickly, the API in this process).
+A case passes when the command exits non-zero with exactly one line on stderr naming the
+problem, no 'Traceback', within the timeout, and any after-check holds (no file written).
+
+Run all cases: ``python tests/bad_input_sweep.py`` (exit 1 if any fails). The pytest
+wrapper (tests/test_bad_input_sweep.py) runs the fast cases by default, the rest as slow.
+"""
+
+from __future__ import annotations
+
+import re
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+import zipfile
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+TESTS = Path(__file__).resolve().parent
+REPO = TESTS.parent
+TIMEOUT_S = 120.0
+FAST_COMMANDS = {"regions", "build-net", "collect"}  # no torch import, under a second each
+
+
+@dataclass(frozen=True)
+class Case:
+    """``make(work)`` breaks the inputs in ``work`` (a fresh copy of the test region at
+    ``work / 'region'``) and returns argv for ``dle-sumo`` or, for an API case, a callable.
+    ``expect``: a regex the message must match; ``after``: a check returning a problem."""
+
+    name: str
+    make: Callable[[Path], list[str] | Callable[[], object]]
+    expect: str
+    after: Callable[[Path], str | None] | None = None
+
+    @property
+    def slow(self) -> bool:
+        """Commands that import torch take seconds each: the default pytest run skips them."""
+        return getattr(self.make, "slow", False)
+
+
+# -- breaking a region folder ----------------------------------------------------------------
+def manifest(folder: Path, key: str, value: str) -> Path:
+    """Sets one manifest field (``ego.x`` for the [ego] table) to a raw TOML value."""
+    path = folder / "region.toml"
+    top, _, ego = path.read_text().partition("[ego]\n")
+    section, name = ("ego", key[4:]) if key.startswith("ego.") else ("top", key)
+    pattern = re.compile(rf"^{re.escape(name)} = .*\n", re.MULTILINE)
+    line = f"{name} = {value}\n"
+    if section == "top":
+        top = line + pattern.sub("", top)
+    else:
+        ego = pattern.sub("", ego) + line
+    path.write_text(f"{top}[ego]\n{ego}")
+    return folder
+
+
+def region_with(key: str, value: str, command: str = "regions"):
+    """A case maker: the region with one manifest field set, run through ``command``."""
+
+    def make(work: Path) -> list[str]:
+        folder = manifest(work / "region", key, value)
+        return [command, str(folder)]
+
+    return make
+
+
+def env_with(key: str, value: str):
+    """An API case: the env loading a region whose field contradicts its net."""
+
+    def make(work: Path):
+        folder = manifest(work / "region", key, value)
+
+        def call():
+            from dle_sumo.env.dle_env import DLESumoEnv
+
+            DLESumoEnv(region=str(folder)).close()
+
+        return call
+
+    return make
+
+
+def netconvert_line(line: str):
+    def make(work: Path) -> list[str]:
+        folder = manifest(work / "region", "netconvert", repr_toml(line))
+        return ["build-net", str(folder)]
+
+    return make
+
+
+def repr_toml(text: str) -> str:
+    return "'" + text + "'" if "'" not in text else '"' + text.replace('"', '\\"') + '"'
+
+
+def nothing_at(*names: str):
+    """An after-check: none of these paths (relative to the work folder) exist."""
+
+    def check(work: Path) -> str | None:
+        made = [n for n in names if (work / n).exists()]
+        return f"created {', '.join(made)}" if made else None
+
+    return check
+
+
+def twin_ids(work: Path) -> list[str]:
+    twin = work / "twin"
+    shutil.copytree(work / "region", twin)
+    return ["regions", str(work / "region"), str(twin)]
+
+
+def symlink_escape(work: Path) -> list[str]:
+    folder = work / "region"
+    (folder / "out.net.xml").symlink_to(work / "escaped.net.xml")
+    line = NETCONVERT.replace("net.net.xml", "out.net.xml")
+    manifest(folder, "netconvert", repr_toml(line))
+    return ["build-net", str(folder)]
+
+
+def no_traffic(work: Path) -> list[str]:
+    folder = work / "region"
+    text = (folder / "routes.rou.xml").read_text()
+    (folder / "routes.rou.xml").write_text(re.sub(r"<flow .*?/>", "", text, flags=re.DOTALL))
+    (folder / "local_data.npz").write_bytes(b"the region's own container")
+    return ["collect", str(folder), "--runs", "1", "--seconds", "5", "--quiet"]
+
+
+def container_kept(work: Path) -> str | None:
+    data = (work / "region" / "local_data.npz").read_bytes()
+    return None if data == b"the region's own container" else "the container was overwritten"
+
+
+def collect_args(*extra: str):
+    def make(work: Path) -> list[str]:
+        return ["collect", str(work / "region"), "--quiet", *extra]
+
+    return make
+
+
+def collect_out(kind: str):
+    def make(work: Path) -> list[str]:
+        (work / "afile").write_text("x")
+        out = {"dir": work, "under_file": work / "afile" / "c.npz"}[kind]
+        return ["collect", str(work / "region"), "--runs", "1", "--seconds", "5", "--out", str(out)]
+
+    return make
+
+
+# -- FCD files -------------------------------------------------------------------------------
+FCD = (
+    '<fcd-export><timestep time="{time}"><vehicle id="v1" x="0" y="0" angle="90" '
+    'speed="{speed}" pos="{pos}" lane="AB_0"/></timestep>'
+    '<timestep time="1.0"><vehicle id="v1" x="0" y="0" angle="90" speed="5" pos="15" '
+    'lane="AB_0"/></timestep></fcd-export>'
+)
+
+
+def fcd_with(time: str = "0.0", speed: str = "5", pos: str = "10"):
+    def make(work: Path) -> list[str]:
+        fcd = work / "bad.fcd.xml"
+        fcd.write_text(FCD.format(time=time, speed=speed, pos=pos))
+        out = work / "out.npz"
+        return ["collect", str(work / "region"), "--from-fcd", str(fcd), "--out", str(out)]
+
+    return make
+
+
+# -- container arrays ------------------------------------------------------------------------
+def container_with(change: Callable[[dict[str, np.ndarray]], None]):
+    """An API case: a container saved from the test region's sums, then one array changed
+    in the zip, read back."""
+
+    def make(work: Path):
+        path = work / "local_data.npz"
+        _write_container(work / "region", path, change)
+
+        def call():
+            from dle_sumo.local.container import read_container
+
+            read_container(path)
+
+        return call
+
+    return make
+
+
+def _write_container(folder: Path, path: Path, change) -> None:
+    import io
+
+    from dle_sumo.local.aggregate import SUMS
+    from dle_sumo.local.collect import FORMAT, VERSION
+    from dle_sumo.local.container import Container, node_keys, save_container
+    from dle_sumo.regions import load_region
+    from dle_sumo.road.lane_graph import build_lane_graph
+
+    graph = build_lane_graph(load_region(folder).net_file)
+    n = graph.n_nodes
+    rng = np.random.default_rng(0)
+    sums = {name: np.zeros(n) for name in SUMS}
+    sums["time"][:] = rng.uniform(0, 50, n)
+    sums["distance"][:] = sums["time"] * 10
+    sums["speed_sum"][:] = sums["time"] * 10
+    sums["speed_sq_sum"][:] = sums["time"] * 120
+    sums["gap_min"][:] = 10.0
+    meta = {"format": FORMAT, "version": VERSION, "region": "test_road", "n_nodes": n}
+    save_container(Container(meta=meta, node_keys=node_keys(graph), sums=sums), path)
+    with np.load(path) as data:
+        arrays = {k: data[k] for k in data.files}
+    change(arrays)
+    with zipfile.ZipFile(path, "w") as zf:
+        for name, value in arrays.items():
+            buf = io.BytesIO()
+            np.lib.format.write_array(buf, np.asarray(value), allow_pickle=False)
+            zf.writestr(f"{name}.npy", buf.getvalue())
+
+
+def _set(name: str, index, value):
+    def change(arrays):
+        arrays[name] = arrays[name].copy()
+        arrays[name][index] = value
+
+    return change
+
+
+def _cast(name: str, dtype):
+    def change(arrays):
+        arrays[name] = arrays[name].astype(dtype)
+
+    return change
+
+
+# -- command-line values ---------------------------------------------------------------------
+def cli(*argv: str):
+    """A command line; ``{work}`` and ``{file}`` (an existing file) are filled in."""
+
+    def make(work: Path) -> list[str]:
+        (work / "afile").write_text("x")
+        (work / "run").mkdir(exist_ok=True)
+        fill = {"work": str(work), "file": str(work / "afile"), "run": str(work / "run")}
+        return [a.format(**fill) for a in argv]
+
+    make.slow = argv[0] not in FAST_COMMANDS
+    return make
+
+
+TRAIN = ("train", "--agent", "lm", "--regions", "merge_1", "--steps", "10")
+NETCONVERT = (
+    "netconvert --node-files plain.nod.xml --edge-files plain.edg.xml "
+    "--output-file net.net.xml --no-turnarounds true"
+)
+MERGE_1 = str(REPO / "networks" / "merge_1")
+
+CASES: list[Case] = [
+    # manifest numbers: type, finiteness, range
+    Case("speed_limit nan", region_with("speed_limit", "nan"), r"'speed_limit'.*nan"),
+    Case("speed_limit inf", region_with("speed_limit", "inf"), r"'speed_limit'.*inf"),
+    Case("speed_limit 0", region_with("speed_limit", "0.0"), r"'speed_limit'.*\(0, 100\]"),
+    Case("speed_limit negative", region_with("speed_limit", "-5.0"), r"'speed_limit'"),
+    Case("speed_limit huge", region_with("speed_limit", "1e6"), r"'speed_limit'"),
+    Case("decision_period nan", region_with("decision_period", "nan"), r"'decision_period'"),
+    Case("decision_period 0", region_with("decision_period", "0.0"), r"'decision_period'"),
+    Case("decision_period not a multiple", region_with("decision_period", "0.15"), r"multiple"),
+    Case("step_length nan", region_with("step_length", "nan"), r"'step_length'"),
+    Case("step_length negative", region_with("step_length", "-0.1"), r"'step_length'"),
+    Case("warmup 1e9", region_with("warmup", "1e9"), r"'warmup'.*\[0, 3600\]"),
+    Case("warmup negative", region_with("warmup", "-1.0"), r"'warmup'"),
+    Case("warmup nan", region_with("warmup", "nan"), r"'warmup'"),
+    Case("horizon 0", region_with("horizon", "0"), r"'horizon'"),
+    Case("horizon negative", region_with("horizon", "-3"), r"'horizon'"),
+    Case("horizon float", region_with("horizon", "4.5"), r"'horizon' must be int"),
+    Case("depart_speed nan", region_with("ego.depart_speed", "[nan, 12.0]"), r"depart_speed"),
+    Case("depart_speed above limit", region_with("ego.depart_speed", "[8.0, 100.0]"), r"25"),
+    Case("depart_speed unordered", region_with("ego.depart_speed", "[12.0, 8.0]"), r"ordered"),
+    Case("depart_pos negative", region_with("ego.depart_pos", "[-5.0, 40.0]"), r"depart_pos"),
+    Case("depart_pos unordered", region_with("ego.depart_pos", "[40.0, 5.0]"), r"ordered"),
+    Case("depart_pos inf", region_with("ego.depart_pos", "[inf, inf]"), r"depart_pos.*inf"),
+    Case("depart_lanes negative", region_with("ego.depart_lanes", "[-1]"), r"depart_lanes"),
+    Case("depart_lanes twice", region_with("ego.depart_lanes", "[0, 0]"), r"distinct"),
+    Case("depart_lanes bool", region_with("ego.depart_lanes", "[true]"), r"depart_lanes"),
+    Case("conflict_zone unordered", region_with("ego.conflict_zone", "[500.0, 1.0]"), "ordered"),
+    Case("global_position nan", region_with("global_position", "[nan, 0.0]"), "global_pos"),
+    Case("global_position inf", region_with("global_position", "[0.0, -inf]"), "global_pos"),
+    Case("sumo_options not strings", region_with("sumo_options", "[1, 2]"), "sumo_options"),
+    Case("ego route empty", region_with("ego.route", "[]"), "ego.route"),
+    # region folder sandbox: id, files named by the manifest, duplicate ids
+    Case("id with ..", region_with("id", '"../../x"'), r"'id' must be a plain name"),
+    Case("id with a slash", region_with("id", '"a/b"'), r"'id'"),
+    Case("id ..", region_with("id", '".."'), r"'id'"),
+    Case("id empty", region_with("id", '""'), r"'id'"),
+    Case("net outside", region_with("net", '"/etc/hosts"'), r"'net'.*inside"),
+    Case("routes outside", region_with("routes", '"../routes.rou.xml"'), r"'routes'.*inside"),
+    Case("two folders, one id", twin_ids, r"region id 'test_road' is used by both"),
+    # manifest against the net (the env's _load)
+    Case("depart_pos past the edge", env_with("ego.depart_pos", "[5.0, 5000.0]"), "length"),
+    Case("conflict_zone past route", env_with("ego.conflict_zone", "[0.0, 1e5]"), "route"),
+    Case("depart lane not on edge", env_with("ego.depart_lanes", "[0, 5]"), "lane 5"),
+    # build-net runs only netconvert, inside the folder
+    Case(
+        "build-net other program",
+        netconvert_line("touch somefile"),
+        r"must start with",
+        nothing_at("region/somefile"),
+    ),  # fmt: skip
+    Case("build-net shell", netconvert_line("sh -c 'touch x'"), r"must start with 'netconvert'"),
+    Case(
+        "build-net absolute out",
+        netconvert_line(NETCONVERT.replace("net.net.xml", "/tmp/dle_sweep_x.net.xml")),
+        r"outside the region folder",
+    ),  # fmt: skip
+    Case(
+        "build-net .. out",
+        netconvert_line(NETCONVERT.replace("net.net.xml", "../escape.net.xml")),
+        r"outside",
+        nothing_at("escape.net.xml"),
+    ),  # fmt: skip
+    Case("build-net = form", netconvert_line("netconvert --node-files=../x.nod.xml"), "outside"),
+    Case(
+        "build-net file list",
+        netconvert_line("netconvert --node-files plain.nod.xml,/etc/passwd"),
+        "outside",
+    ),
+    Case("build-net config file", netconvert_line("netconvert -c conf.netccfg"), r"-c"),
+    Case("build-net unparsable", netconvert_line('netconvert "open'), r"cannot be parsed"),
+    Case("build-net symlink out", symlink_escape, "outside", nothing_at("escaped.net.xml")),
+    # collect: route files without traffic, values, output paths
+    Case("collect no traffic", no_traffic, r"defines no traffic", container_kept),
+    Case("collect seconds nan", collect_args("--seconds", "nan"), r"--seconds.*nan"),
+    Case("collect seconds inf", collect_args("--seconds", "inf"), r"--seconds.*inf"),
+    Case("collect seconds negative", collect_args("--seconds", "-1"), r"--seconds"),
+    Case("collect runs 0", collect_args("--runs", "0"), r"--runs"),
+    Case("collect every 0", collect_args("--every", "0"), r"--every"),
+    Case("collect seed -1", collect_args("--seed", "-1"), r"--seed"),
+    Case("collect begin nan", collect_args("--from-fcd", "x.xml", "--begin", "nan"), "--begin"),
+    Case("collect out a dir", collect_out("dir"), r"is a directory"),
+    Case("collect out under a file", collect_out("under_file"), r"is a file"),
+    # FCD values
+    Case("fcd speed nan", fcd_with(speed="nan"), r"vehicle 'v1'.*'speed'.*nan"),
+    Case("fcd speed inf", fcd_with(speed="inf"), r"'speed'.*inf"),
+    Case("fcd speed negative", fcd_with(speed="-3"), r"'speed'.*>= 0"),
+    Case("fcd pos nan", fcd_with(pos="nan"), r"'pos'"),
+    Case("fcd time nan", fcd_with(time="nan"), r"'time'"),
+    # container arrays
+    Case("container nan time", container_with(_set("time", 0, np.nan)), r"'time'.*non-finite"),
+    Case("container inf stats", container_with(_set("stats", (0, 1), np.inf)), r"'stats'"),
+    Case("container float32 sums", container_with(_cast("distance", np.float32)), "dtype"),
+    Case("container int64 valid", container_with(_cast("valid", np.int64)), r"'valid'.*dtype"),
+    Case("container negative count", container_with(_set("lc_in", 0, -1.0)), r"'lc_in'"),
+    Case("container fractional count", container_with(_set("entries", 0, 0.5)), "'entries'"),
+    Case("container non_yield > entries", container_with(_set("non_yield", 0, 3.0)), "at most"),
+    Case("container stats vs sums", container_with(_set("stats", (0, 1), 99.0)), "inconsistent"),
+    Case("container valid vs sums", container_with(_set("valid", 0, 0.5)), r"'valid'.*incons"),
+    # command-line values (refused before any work)
+    Case("train seed -1", cli(*TRAIN, "--seed", "-1", "--out", "{work}/r"), r"--seed"),
+    Case(
+        "train eval-episodes 0",
+        cli(*TRAIN, "--eval-episodes", "0", "--out", "{work}/r"),
+        r"--eval-episodes",
+    ),  # fmt: skip
+    Case(
+        "train steps 0",
+        cli("train", "--agent", "lm", "--regions", "merge_1", "--steps", "0", "--out", "{work}/r"),
+        r"--steps",
+    ),  # fmt: skip
+    Case(
+        "train select-after nan",
+        cli(*TRAIN, "--select-after", "nan", "--out", "{work}/r"),
+        r"--select-after",
+    ),  # fmt: skip
+    Case(
+        "train gm duplicate regions",
+        cli(
+            "train",
+            "--agent",
+            "gm",
+            "--regions",
+            "merge_1,merge_2,merge_1",
+            "--steps",
+            "10",
+            "--out",
+            "{work}/r",
+        ),
+        r"more than once",
+    ),  # fmt: skip
+    Case(
+        "train gm same region twice",
+        cli(
+            "train",
+            "--agent",
+            "gm",
+            "--regions",
+            f"merge_1,{MERGE_1}",
+            "--steps",
+            "10",
+            "--out",
+            "{work}/r",
+        ),
+        r"same region",
+    ),  # fmt: skip
+    Case(
+        "train resume with steps",
+        cli("train", "--resume", "{run}", "--steps", "5"),
+        r"--steps cannot be used with --resume",
+    ),  # fmt: skip
+    Case("train out a file", cli(*TRAIN, "--out", "{file}"), r"is a file"),
+    Case("train out under a file", cli(*TRAIN, "--out", "{file}/sub"), r"is a file"),
+    Case(
+        "evaluate episodes 0",
+        cli("evaluate", "{run}", "--regions", "merge_1", "--episodes", "0"),
+        r"--episodes",
+    ),  # fmt: skip
+    Case(
+        "evaluate duplicate regions",
+        cli("evaluate", "{run}", "--regions", "merge_1,merge_1"),
+        r"more than once",
+    ),  # fmt: skip
+    Case(
+        "evaluate run dir a file",
+        cli("evaluate", "{file}", "--regions", "merge_1"),
+        r"not a directory",
+    ),  # fmt: skip
+    Case("reproduce jobs -1", cli("reproduce", "--jobs", "-1"), r"--jobs"),
+    Case("reproduce seeds 0", cli("reproduce", "--seeds", "0"), r"--seeds"),
+    Case("reproduce out a file", cli("reproduce", "--quick", "--out", "{file}"), r"is a file"),
+    Case("bench steps 0", cli("bench", "env", "--steps", "0"), r"--steps"),
+    Case("check-regions seed -1", cli("check-regions", "--seed", "-1"), r"--seed"),
+    Case("regions unknown option", cli("regions", "--bogus"), r"unrecognized arguments"),
+]
+
+
+# -- running ---------------------------------------------------------------------------------
+def build_base(folder: Path) -> Path:
+    """The test region of tests/conftest.py, built once with netconvert."""
+    sys.path.insert(0, str(TESTS))
+    from conftest import make_region
+
+    return make_region(folder / "test_road")
+
+
+def run_case(case: Case, base: Path, scratch: Path) -> str | None:
+    """None if the case is refused as it should be, else what went wrong."""
+    work = Path(tempfile.mkdtemp(prefix="case_", dir=scratch))
+    shutil.copytree(base, work / "region", symlinks=True)
+    made = case.make(work)
+    start = time.perf_counter()
+    if callable(made):
+        problem = _api(made, case.expect)
+    else:
+        problem = _cli(made, case.expect, work)
+    if problem is None and time.perf_counter() - start > TIMEOUT_S:
+        problem = f"took {time.perf_counter() - start:.0f} s"
+    if problem is None and case.after is not None:
+        problem = case.after(work)
+    return problem
+
+
+def _api(call: Callable[[], object], expect: str) -> str | None:
+    from dle_sumo.errors import DLEError
+
+    try:
+        call()
+    except DLEError as exc:
+        return _message(str(exc), expect)
+    except Exception as exc:  # noqa: BLE001  (the point: anything else is a finding)
+        return f"raised {type(exc).__name__}: {exc}"
+    return "accepted silently"
+
+
+def _cli(argv: list[str], expect: str, work: Path) -> str | None:
+    command = [sys.executable, "-m", "dle_sumo.cli", *argv]
+    try:
+        done = subprocess.run(command, capture_output=True, text=True, timeout=TIMEOUT_S, cwd=work)
+    except subprocess.TimeoutExpired:
+        return f"hung (> {TIMEOUT_S:.0f} s)"
+    if done.returncode == 0:
+        return "accepted silently (exit 0)"
+    if "Traceback" in done.stderr:
+        return "traceback: " + done.stderr.strip().splitlines()[-1]
+    lines = done.stderr.strip().splitlines()
+    if len(lines) != 1:
+        return f"{len(lines)} lines on stderr: {done.stderr.strip()[:300]!r}"
+    return _message(lines[0], expect)
+
+
+def _message(message: str, expect: str) -> str | None:
+    if "\n" in message:
+        return f"a message of several lines: {message!r}"
+    if not re.search(expect, message):
+        return f"message does not match {expect!r}: {message}"
+    return None
+
+
+def main() -> int:
+    failed = 0
+    with tempfile.TemporaryDirectory(prefix="dle_sweep_") as tmp:
+        scratch = Path(tmp)
+        base = build_base(scratch / "base")
+        for case in CASES:
+            start = time.perf_counter()
+            problem = run_case(case, base, scratch)
+            status = "ok  " if problem is None else "FAIL"
+            failed += problem is not None
+            took = time.perf_counter() - start
+            print(f"{status} {took:5.1f}s  {case.name}" + (f": {problem}" if problem else ""))
+    print(f"{len(CASES) - failed}/{len(CASES)} bad inputs refused cleanly")
+    return 1 if failed else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
