@@ -100,12 +100,13 @@ DEPART_SPEED_FACTOR = 1.5  # the ego may enter at up to this times the speed lim
 _PLAIN_NAME = re.compile(r"[A-Za-z0-9_.-]+")
 
 
-def _region_id(data: dict, path: Path) -> str:
-    """The id names folders (warm states, runs): a plain name, so it cannot leave them."""
-    value = _get(data, "id", str, path)
+def _plain_name(data: dict, key: str, path: Path) -> str:
+    """``id`` and ``pair`` name folders (warm states, study results): a plain name, so a
+    copied region folder cannot make anything write outside them."""
+    value = _get(data, key, str, path)
     if not _PLAIN_NAME.fullmatch(value) or value in (".", "..") or value.startswith("-"):
         raise DLEError(
-            f"{path}: field 'id' must be a plain name (letters, digits, _ - ., not '.' or "
+            f"{path}: field '{key}' must be a plain name (letters, digits, _ - ., not '.' or "
             f"'..', not starting with '-'), got {value!r}"
         )
     return value
@@ -140,10 +141,25 @@ def _lanes(ego: dict, path: Path) -> tuple[int, ...]:
     return tuple(lanes)
 
 
+# SUMO options that write files (relative to the process's folder, not the region's) or
+# read a configuration that could: a region folder may not make SUMO write anywhere
+_WRITING_OPTION = re.compile(
+    r"^--?([\w.-]*-output|(error-|message-)?log|output-prefix|save-[\w.-]+"
+    r"|configuration-file)$|^-[clC]$"
+)
+
+
 def _sumo_options(data: dict, path: Path) -> tuple[str, ...]:
     options = _get(data, "sumo_options", list, path, [])
     if not all(isinstance(o, str) for o in options):
         raise DLEError(f"{path}: field 'sumo_options' must be a list of strings, got {options!r}")
+    for option in options:
+        name = option.split("=", 1)[0]
+        if _WRITING_OPTION.match(name):
+            raise DLEError(
+                f"{path}: field 'sumo_options' may not hold {name} (SUMO options that write "
+                f"files or read a configuration are not allowed in a region folder)"
+            )
     return tuple(options)
 
 
@@ -168,10 +184,10 @@ def load_region(name_or_path: str | Path) -> Region:
         0.0, MAX_SPEED_LIMIT, lo_open=True,
     )  # fmt: skip
     region = Region(
-        id=_region_id(data, path),
+        id=_plain_name(data, "id", path),
         name=_get(data, "name", str, path),
         folder=folder,
-        pair=_get(data, "pair", str, path),
+        pair=_plain_name(data, "pair", path),
         global_position=_window_free(path, "global_position", data),
         net_file=_inside(folder, "net", _get(data, "net", str, path, "net.net.xml"), path),
         route_file=_inside(

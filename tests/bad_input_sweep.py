@@ -299,6 +299,13 @@ CASES: list[Case] = [
     Case("net outside", region_with("net", '"/etc/hosts"'), r"'net'.*inside"),
     Case("routes outside", region_with("routes", '"../routes.rou.xml"'), r"'routes'.*inside"),
     Case("two folders, one id", twin_ids, r"region id 'test_road' is used by both"),
+    Case("pair with ..", region_with("pair", '"../up"'), r"'pair' must be a plain name"),
+    Case(
+        "sumo_options write a file",
+        region_with("sumo_options", '["--fcd-output", "/tmp/f"]'),
+        r"may not hold --fcd-output",
+    ),  # fmt: skip
+    Case("sumo_options config file", region_with("sumo_options", '["-c", "x.sumocfg"]'), "-c"),
     # manifest against the net (the env's _load)
     Case("depart_pos past the edge", env_with("ego.depart_pos", "[5.0, 5000.0]"), "length"),
     Case("conflict_zone past route", env_with("ego.conflict_zone", "[0.0, 1e5]"), "route"),
@@ -340,6 +347,12 @@ CASES: list[Case] = [
     Case("collect every 0", collect_args("--every", "0"), r"--every"),
     Case("collect seed -1", collect_args("--seed", "-1"), r"--seed"),
     Case("collect begin nan", collect_args("--from-fcd", "x.xml", "--begin", "nan"), "--begin"),
+    Case(
+        "collect runs with fcd",
+        collect_args("--from-fcd", "x.xml", "--runs", "3"),
+        r"--runs cannot be used with --from-fcd",
+    ),  # fmt: skip
+    Case("collect begin without fcd", collect_args("--begin", "5"), r"--begin applies only"),
     Case("collect out a dir", collect_out("dir"), r"is a directory"),
     Case("collect out under a file", collect_out("under_file"), r"is a file"),
     # FCD values

@@ -199,27 +199,33 @@ def collect_fcd(
     return _container(region, graph, agg, source)
 
 
+SUMO_RUN_OPTIONS = {
+    "runs": DEFAULT_RUNS,
+    "seconds": DEFAULT_SECONDS,
+    "seed": DEFAULT_SEED,
+    "every": 1,
+}
+
+
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("region", help="region name under networks/ or a region folder")
-    parser.add_argument("--runs", type=positive_int, default=DEFAULT_RUNS, help="seeded runs")
+    parser.add_argument("--runs", type=positive_int, help=f"seeded runs (default {DEFAULT_RUNS})")
     parser.add_argument(
         "--seconds",
         type=cli_number(float, 0.0, MAX_SECONDS, lo_open=True),
-        default=DEFAULT_SECONDS,
-        help="simulated s logged per run",
+        help=f"simulated s logged per run (default {DEFAULT_SECONDS:g})",
     )
     parser.add_argument(
-        "--seed", type=nonneg_int, default=DEFAULT_SEED, help="seed of the first run"
+        "--seed", type=nonneg_int, help=f"seed of the first run (default {DEFAULT_SEED})"
     )
-    parser.add_argument("--every", type=positive_int, default=1, help="log every k-th SUMO step")
+    parser.add_argument("--every", type=positive_int, help="log every k-th SUMO step (default 1)")
     parser.add_argument(
         "--from-fcd", nargs="+", type=Path, metavar="FILE", help="build from SUMO FCD files"
     )
     parser.add_argument(
         "--begin",
         type=cli_number(float, 0.0),
-        default=0.0,
-        help="with --from-fcd: skip timesteps before this",
+        help="with --from-fcd: skip timesteps before this (default 0)",
     )
     parser.add_argument(
         "--out", type=Path, help="container file (default: the region's local_data.npz)"
@@ -227,21 +233,29 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--quiet", action="store_true", help="no progress bar")
 
 
+def _source_options(args: argparse.Namespace) -> dict:
+    """The options of the chosen source, refusing those of the other (silently ignored)."""
+    if args.from_fcd:
+        given = [f"--{n}" for n in SUMO_RUN_OPTIONS if getattr(args, n) is not None]
+        if given:
+            raise DLEError(f"{', '.join(given)} cannot be used with --from-fcd (no SUMO runs)")
+        return {"begin": 0.0 if args.begin is None else args.begin}
+    if args.begin is not None:
+        raise DLEError("--begin applies only with --from-fcd")
+    return {
+        n: d if getattr(args, n) is None else getattr(args, n) for n, d in SUMO_RUN_OPTIONS.items()
+    }
+
+
 def main(args: argparse.Namespace) -> int:
     region = load_region(args.region)
     out = writable_file(args.out or region.local_data_file)
+    options = _source_options(args)
     if args.from_fcd:
-        container = collect_fcd(region, args.from_fcd, begin=args.begin)
+        container = collect_fcd(region, args.from_fcd, **options)
         timing = None
     else:
-        container, timing = collect_sumo(
-            region,
-            runs=args.runs,
-            seconds=args.seconds,
-            seed=args.seed,
-            every=args.every,
-            progress=not args.quiet,
-        )
+        container, timing = collect_sumo(region, progress=not args.quiet, **options)
     save_container(container, out)
     valid = int(container.valid.sum())
     line = (
