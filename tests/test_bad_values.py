@@ -267,3 +267,17 @@ def test_train_api_refuses_duplicate_regions_and_negative_seeds(tmp_path):
         validate(TrainConfig("gm", ("merge_1", "merge_1"), 10, str(tmp_path)))
     with pytest.raises(DLEError, match="--seed must be an integer >= 0"):
         validate(TrainConfig("lm", ("merge_1",), 10, str(tmp_path), seed=-1))
+
+
+def test_aggregator_refuses_nan_snapshots(road_region):
+    from dle_sumo.local.aggregate import Aggregator, Snapshot
+    from dle_sumo.road.lane_graph import build_lane_graph
+
+    region = load_region(road_region)
+    agg = Aggregator(region.net_file, build_lane_graph(region.net_file))
+    good = dict(ids=["a"], lanes=["AB_0"], pos=np.array([5.0]), angle=np.array([90.0]))
+    agg.add(Snapshot(dt=0.1, speed=np.array([3.0]), **good))
+    with pytest.raises(DLEError, match=r"vehicle 'a': speed must be finite and >= 0, got nan"):
+        agg.add(Snapshot(dt=0.1, speed=np.array([np.nan]), **good))
+    with pytest.raises(DLEError, match="time step must be finite and > 0"):
+        agg.add(Snapshot(dt=math.inf, speed=np.array([3.0]), **good))

@@ -26,6 +26,7 @@ from dataclasses import dataclass
 import numpy as np
 import sumolib
 
+from dle_sumo.errors import DLEError
 from dle_sumo.road.lane_graph import LaneGraph
 
 GAP_CAP = 10.0  # s: gaps and headways are capped here (also where nobody is in sight)
@@ -63,6 +64,27 @@ class Snapshot:
     pos: np.ndarray
     speed: np.ndarray
     angle: np.ndarray  # SUMO degrees, clockwise from north
+
+
+def first_bad_value(pos, speed, angle) -> tuple[str, int, str] | None:
+    """(attribute, vehicle index, rule) of the first position or angle that is not finite
+    or speed not finite and >= 0; None when all hold. NaN would spread over every sum."""
+    for name, values, lo in (("pos", pos, None), ("speed", speed, 0.0), ("angle", angle, None)):
+        bad = ~np.isfinite(values) if lo is None else ~(np.isfinite(values) & (values >= lo))
+        if bad.any():
+            return name, int(np.flatnonzero(bad)[0]), "finite" if lo is None else "finite and >= 0"
+    return None
+
+
+def _check_snapshot(dt: float, ids, pos, speed, angle) -> None:
+    """A backstop for any source of snapshots (FCD files are checked with their lines)."""
+    if not (math.isfinite(dt) and dt > 0):
+        raise DLEError(f"snapshot time step must be finite and > 0, got {dt!r}")
+    bad = first_bad_value(pos, speed, angle)
+    if bad:
+        name, i, rule = bad
+        value = {"pos": pos, "speed": speed, "angle": angle}[name][i]
+        raise DLEError(f"vehicle '{ids[i]}': {name} must be {rule}, got {float(value)!r}")
 
 
 class _NetTables:
@@ -150,6 +172,7 @@ class Aggregator:
         if not len(lane):
             self._state = {}
             return
+        _check_snapshot(snap.dt, ids, pos, speed, angle)
         dt = snap.dt
         k = np.floor(pos / g.lane_spacing[lane] + 0.5).astype(np.int64)
         node = g.lane_first[lane] + np.clip(k, 0, g.lane_count[lane] - 1)

@@ -17,7 +17,7 @@ from pathlib import Path
 import numpy as np
 
 from dle_sumo.errors import DLEError
-from dle_sumo.local.aggregate import Aggregator, Snapshot
+from dle_sumo.local.aggregate import Aggregator, Snapshot, first_bad_value
 
 FIELDS = ("id", "lane", "pos", "speed", "angle")
 
@@ -66,15 +66,13 @@ def _snapshot(dt: float, rows: list[tuple], path: Path, time: float) -> Snapshot
         angle = np.array([float(r[4]) for r in rows])
     except ValueError as exc:
         raise DLEError(f"{path}: non-numeric vehicle attribute at time {time} ({exc})") from None
-    for name, values, lo in (("pos", pos, None), ("speed", speed, 0.0), ("angle", angle, None)):
-        bad = ~np.isfinite(values) if lo is None else ~(np.isfinite(values) & (values >= lo))
-        if bad.any():
-            i = int(np.flatnonzero(bad)[0])
-            rule = "finite" if lo is None else f"finite and >= {lo:g}"
-            raise DLEError(
-                f"{path}: vehicle '{rows[i][0]}' at time {time}: attribute '{name}' must be "
-                f"{rule}, got {rows[i][FIELDS.index(name)]!r}"
-            )
+    bad = first_bad_value(pos, speed, angle)
+    if bad:
+        name, i, rule = bad
+        raise DLEError(
+            f"{path}: vehicle '{rows[i][0]}' at time {time}: attribute '{name}' must be "
+            f"{rule}, got {rows[i][FIELDS.index(name)]!r}"
+        )
     return Snapshot(
         dt=dt, ids=[r[0] for r in rows], lanes=[r[1] for r in rows], pos=pos, speed=speed,
         angle=angle,
