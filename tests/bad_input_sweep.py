@@ -118,6 +118,18 @@ def twin_ids(work: Path) -> list[str]:
     return ["regions", str(work / "region"), str(twin)]
 
 
+def twin_ids_in_env(work: Path):
+    twin = work / "twin"
+    shutil.copytree(work / "region", twin)
+
+    def call():
+        from dle_sumo.env.dle_env import DLESumoEnv
+
+        DLESumoEnv(region=[str(work / "region"), str(twin)]).close()
+
+    return call
+
+
 def symlink_escape(work: Path) -> list[str]:
     folder = work / "region"
     (folder / "out.net.xml").symlink_to(work / "escaped.net.xml")
@@ -299,6 +311,7 @@ CASES: list[Case] = [
     Case("net outside", region_with("net", '"/etc/hosts"'), r"'net'.*inside"),
     Case("routes outside", region_with("routes", '"../routes.rou.xml"'), r"'routes'.*inside"),
     Case("two folders, one id", twin_ids, r"region id 'test_road' is used by both"),
+    Case("two folders, one id, one env", twin_ids_in_env, r"'test_road' is used by both"),
     Case("pair with ..", region_with("pair", '"../up"'), r"'pair' must be a plain name"),
     Case(
         "sumo_options write a file",

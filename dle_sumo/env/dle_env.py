@@ -72,6 +72,9 @@ class DLESumoEnv(gym.Env):
     # -- set-up ----------------------------------------------------------------------
     def _load(self, name) -> _RegionData:
         region = load_region(name)
+        first = self.__dict__.setdefault("_folders", {}).setdefault(region.id, region.folder)
+        if first != region.folder:  # one id, two folders: the later would shadow the first
+            raise DLEError(f"region id '{region.id}' is used by both {first} and {region.folder}")
         graph = build_lane_graph(region.net_file)
         net = sumolib.net.readNet(str(region.net_file))
         manifest = region.folder / "region.toml"
