@@ -281,3 +281,26 @@ def test_aggregator_refuses_nan_snapshots(road_region):
         agg.add(Snapshot(dt=0.1, speed=np.array([np.nan]), **good))
     with pytest.raises(DLEError, match="time step must be finite and > 0"):
         agg.add(Snapshot(dt=math.inf, speed=np.array([3.0]), **good))
+
+
+@pytest.mark.parametrize(
+    ("argv", "part"),
+    [
+        (["reproduce", "--quick", "--out", "{file}"], "is a file"),
+        (["evaluate", "{work}", "--regions", "merge_1,merge_1"], "given more than once"),
+        (["evaluate", "{file}", "--regions", "merge_1"], "not a directory"),
+        (["collect", "merge_1", "--from-fcd", "x.xml", "--seconds", "5"], "--seconds cannot"),
+        (
+            ["train", "--agent", "gm", "--regions", "merge_1", "--steps", "5", "--out", "{file}/x"],
+            "is a file, so no directory",
+        ),  # fmt: skip
+    ],
+)
+def test_output_paths_and_values_are_checked_before_work(tmp_path, capsys, argv, part):
+    afile = tmp_path / "afile"
+    afile.write_text("x")
+    fill = {"file": str(afile), "work": str(tmp_path)}
+    assert cli.main([a.format(**fill) for a in argv]) == 2
+    err = capsys.readouterr().err.strip()
+    assert "\n" not in err and part in err, err
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["afile"]  # nothing made
