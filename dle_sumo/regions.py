@@ -92,7 +92,7 @@ def _pair_of_floats(data: dict, key: str, path: Path, default) -> tuple[float, f
 
 # What the simulation can mean: beyond these a run is NaN, divides by zero or hangs.
 MAX_SPEED_LIMIT = 100.0  # m/s (360 km/h)
-MAX_STEP_LENGTH = 10.0  # s per SUMO step
+MIN_STEP_LENGTH, MAX_STEP_LENGTH = 0.001, 10.0  # s per SUMO step (SUMO's resolution is 1 ms)
 MAX_DECISION_PERIOD = 60.0  # s per decision
 MAX_WARMUP = 3600.0  # s simulated before each episode (1e9 hangs the first reset)
 MAX_HORIZON = 100_000  # decisions per episode
@@ -244,7 +244,7 @@ def _horizon(data: dict, path: Path) -> int:
 
 def _check_timing(region: Region, path: Path) -> None:
     """step_length and decision_period positive, finite, the period a whole number of steps."""
-    number(f"{path}: field 'step_length'", region.step_length, 0.0, MAX_STEP_LENGTH, True)
+    number(f"{path}: field 'step_length'", region.step_length, MIN_STEP_LENGTH, MAX_STEP_LENGTH)
     number(
         f"{path}: field 'decision_period'", region.decision_period,
         0.0, MAX_DECISION_PERIOD, True,

@@ -283,6 +283,7 @@ CASES: list[Case] = [
     Case("decision_period not a multiple", region_with("decision_period", "0.15"), r"multiple"),
     Case("step_length nan", region_with("step_length", "nan"), r"'step_length'"),
     Case("step_length negative", region_with("step_length", "-0.1"), r"'step_length'"),
+    Case("step_length 1e-300", region_with("step_length", "1e-300"), r"\[0.001, 10\]"),
     Case("warmup 1e9", region_with("warmup", "1e9"), r"'warmup'.*\[0, 3600\]"),
     Case("warmup negative", region_with("warmup", "-1.0"), r"'warmup'"),
     Case("warmup nan", region_with("warmup", "nan"), r"'warmup'"),
