@@ -368,6 +368,7 @@ CASES: list[Case] = [
     ),  # fmt: skip
     Case("collect begin without fcd", collect_args("--begin", "5"), r"--begin applies only"),
     Case("collect out a dir", collect_out("dir"), r"is a directory"),
+    Case("collect out unwritable", collect_args("--out", "/proc/dle_sweep.npz"), "cannot write"),
     Case("collect out under a file", collect_out("under_file"), r"is a file"),
     # FCD values
     Case("fcd speed nan", fcd_with(speed="nan"), r"vehicle 'v1'.*'speed'.*nan"),
@@ -438,6 +439,7 @@ CASES: list[Case] = [
         r"--steps cannot be used with --resume",
     ),  # fmt: skip
     Case("train out a file", cli(*TRAIN, "--out", "{file}"), r"is a file"),
+    Case("train out unwritable", cli(*TRAIN, "--out", "/proc/dle_sweep_run"), r"cannot write"),
     Case("train out under a file", cli(*TRAIN, "--out", "{file}/sub"), r"is a file"),
     Case(
         "evaluate episodes 0",
