@@ -84,6 +84,9 @@ class DLESumoEnv(gym.Env):
     # -- set-up ----------------------------------------------------------------------
     def _load(self, name) -> _RegionData:
         region = load_region(name)
+        first = self.__dict__.setdefault("_folders", {}).setdefault(region.id, region.folder)
+        if first != region.folder:  # one id, two folders: the later would shadow the first
+            raise DLEError(f"region id '{region.id}' is used by both {first} and {region.folder}")
         graph = build_lane_graph(region.net_file)
         net = sumolib.net.readNet(str(region.net_file))
         manifest = region.folder / "region.toml"
@@ -119,6 +122,16 @@ class DLESumoEnv(gym.Env):
         for lane in region.ego.depart_lanes:
             if lane >= net.getEdge(route[0]).getLaneNumber():
                 raise DLEError(f"{manifest}: ego depart lane {lane} does not exist on {route[0]}")
+        first = net.getEdge(route[0]).getLength()
+        for key, (lo, hi), limit, where in (
+            ("depart_pos", region.ego.depart_pos, first, f"the length of edge '{route[0]}'"),
+            ("conflict_zone", region.ego.conflict_zone, length, "the ego route's length"),
+        ):
+            if hi > limit:  # load_region checked finite, >= 0 and ordered
+                raise DLEError(
+                    f"{manifest}: field 'ego.{key}' = {[lo, hi]} must lie in [0, {limit:.2f}] "
+                    f"({where})"
+                )
         return _RegionData(region, graph, allowed, length)
 
     def _local(self, data: _RegionData) -> tuple[np.ndarray, np.ndarray]:

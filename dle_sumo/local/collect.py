@@ -10,12 +10,14 @@ from __future__ import annotations
 
 import argparse
 import time
+import xml.etree.ElementTree as ET
 from pathlib import Path
 
 import libsumo
 import numpy as np
 from tqdm import tqdm
 
+from dle_sumo.checks import cli_number, describe, in_range, nonneg_int, positive_int, writable_file
 from dle_sumo.errors import DLEError
 from dle_sumo.local.aggregate import Aggregator, Snapshot
 from dle_sumo.local.container import FORMAT, VERSION, Container, node_keys, save_container
@@ -27,6 +29,7 @@ from dle_sumo.sim.session import sumo_args
 DEFAULT_RUNS = 8
 DEFAULT_SECONDS = 900.0
 DEFAULT_SEED = 1
+MAX_SECONDS = 86_400.0  # simulated s per run: a day
 
 
 def _container(region: Region, graph: LaneGraph, agg: Aggregator, source: dict) -> Container:
@@ -76,8 +79,14 @@ def collect_sumo(
 
     Returns the container and timing figures (vehicle-seconds per wall second).
     """
-    if runs < 1 or seconds <= 0 or every < 1:
-        raise DLEError(f"--runs ({runs}) and --every ({every}) must be >= 1, --seconds > 0")
+    if runs < 1 or every < 1 or not in_range(seconds, 0.0, MAX_SECONDS, lo_open=True):
+        raise DLEError(
+            f"--runs ({runs}) and --every ({every}) must be >= 1, --seconds ({seconds}) "
+            f"finite and {describe(0.0, MAX_SECONDS, True)}"
+        )
+    if seed < 0:
+        raise DLEError(f"--seed must be >= 0 (SUMO's seeds are unsigned), got {seed}")
+    check_traffic(region)
     if libsumo.simulation.isLoaded():
         raise DLEError(
             "a libsumo simulation is already running in this process (an env?); libsumo holds "
@@ -125,6 +134,11 @@ def collect_sumo(
                 libsumo.close()
     finally:
         bar.close()
+    if agg.vehicle_seconds == 0:
+        raise DLEError(
+            f"{region.route_file}: no vehicle was on a lane of {region.net_file} in "
+            f"{runs} run(s) of {seconds:g} s; nothing to collect (the container is left as is)"
+        )
     source = {
         "source": "sumo",
         "routes_sha256": region.route_checksum(),
@@ -149,6 +163,27 @@ def collect_sumo(
     return _container(region, graph, agg, source), timing
 
 
+TRAFFIC_TAGS = ("vehicle", "flow", "trip", "personFlow", "person", "container")
+TRAFFIC_OPTIONS = frozenset({"-r", "--route-files", "-a", "--additional-files"})
+
+
+def check_traffic(region: Region) -> None:
+    """Refuses a route file that defines no traffic: collecting it would write an empty
+    container over the region's own. (Traffic from files in sumo_options is not read.)"""
+    if any(o.split("=")[0] in TRAFFIC_OPTIONS for o in region.sumo_options):
+        return  # the post-run check still refuses a run that saw no vehicle
+    try:
+        for _event, elem in ET.iterparse(region.route_file, events=("start",)):
+            if elem.tag in TRAFFIC_TAGS:
+                return
+    except ET.ParseError as exc:
+        raise DLEError(f"{region.route_file}: malformed route file ({exc})") from None
+    raise DLEError(
+        f"{region.route_file}: defines no traffic (no <vehicle>, <flow> or <trip>); "
+        f"nothing to collect, {region.local_data_file.name} is left as is"
+    )
+
+
 def collect_fcd(
     region: Region, paths: list[Path], graph: LaneGraph | None = None, begin: float = 0.0
 ) -> Container:
@@ -164,19 +199,33 @@ def collect_fcd(
     return _container(region, graph, agg, source)
 
 
+SUMO_RUN_OPTIONS = {
+    "runs": DEFAULT_RUNS,
+    "seconds": DEFAULT_SECONDS,
+    "seed": DEFAULT_SEED,
+    "every": 1,
+}
+
+
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("region", help="region name under networks/ or a region folder")
-    parser.add_argument("--runs", type=int, default=DEFAULT_RUNS, help="seeded runs")
+    parser.add_argument("--runs", type=positive_int, help=f"seeded runs (default {DEFAULT_RUNS})")
     parser.add_argument(
-        "--seconds", type=float, default=DEFAULT_SECONDS, help="simulated s logged per run"
+        "--seconds",
+        type=cli_number(float, 0.0, MAX_SECONDS, lo_open=True),
+        help=f"simulated s logged per run (default {DEFAULT_SECONDS:g})",
     )
-    parser.add_argument("--seed", type=int, default=DEFAULT_SEED, help="seed of the first run")
-    parser.add_argument("--every", type=int, default=1, help="log every k-th SUMO step")
+    parser.add_argument(
+        "--seed", type=nonneg_int, help=f"seed of the first run (default {DEFAULT_SEED})"
+    )
+    parser.add_argument("--every", type=positive_int, help="log every k-th SUMO step (default 1)")
     parser.add_argument(
         "--from-fcd", nargs="+", type=Path, metavar="FILE", help="build from SUMO FCD files"
     )
     parser.add_argument(
-        "--begin", type=float, default=0.0, help="with --from-fcd: skip timesteps before this"
+        "--begin",
+        type=cli_number(float, 0.0),
+        help="with --from-fcd: skip timesteps before this (default 0)",
     )
     parser.add_argument(
         "--out", type=Path, help="container file (default: the region's local_data.npz)"
@@ -184,21 +233,29 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--quiet", action="store_true", help="no progress bar")
 
 
+def _source_options(args: argparse.Namespace) -> dict:
+    """The options of the chosen source, refusing those of the other (silently ignored)."""
+    if args.from_fcd:
+        given = [f"--{n}" for n in SUMO_RUN_OPTIONS if getattr(args, n) is not None]
+        if given:
+            raise DLEError(f"{', '.join(given)} cannot be used with --from-fcd (no SUMO runs)")
+        return {"begin": 0.0 if args.begin is None else args.begin}
+    if args.begin is not None:
+        raise DLEError("--begin applies only with --from-fcd")
+    return {
+        n: d if getattr(args, n) is None else getattr(args, n) for n, d in SUMO_RUN_OPTIONS.items()
+    }
+
+
 def main(args: argparse.Namespace) -> int:
     region = load_region(args.region)
-    out = args.out or region.local_data_file
+    out = writable_file(args.out or region.local_data_file)
+    options = _source_options(args)
     if args.from_fcd:
-        container = collect_fcd(region, args.from_fcd, begin=args.begin)
+        container = collect_fcd(region, args.from_fcd, **options)
         timing = None
     else:
-        container, timing = collect_sumo(
-            region,
-            runs=args.runs,
-            seconds=args.seconds,
-            seed=args.seed,
-            every=args.every,
-            progress=not args.quiet,
-        )
+        container, timing = collect_sumo(region, progress=not args.quiet, **options)
     save_container(container, out)
     valid = int(container.valid.sum())
     line = (
