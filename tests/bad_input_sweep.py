@@ -264,6 +264,40 @@ def cli(*argv: str):
     return make
 
 
+def run_dir_with(files: dict[str, Callable[[Path], None]], *argv: str):
+    """A run directory ``{run}`` whose files are written by ``files`` (name -> writer),
+    run through a command line. A valid config.json is written first unless replaced."""
+
+    def make(work: Path) -> list[str]:
+        import json
+
+        from dle_sumo.experiments.train import TrainConfig
+
+        args = cli(*argv)(work)
+        run = work / "run"
+        config = TrainConfig(agent="lm", regions=("merge_1",), steps=10, out=str(run))
+        (run / "config.json").write_text(json.dumps(config.to_dict()))
+        for name, write in files.items():
+            write(run / name)
+        return args
+
+    make.slow = True
+    return make
+
+
+def _text(text: str):
+    return lambda path: path.write_text(text)
+
+
+def _torch(obj):
+    def write(path: Path) -> None:
+        import torch
+
+        torch.save(obj, path)
+
+    return write
+
+
 TRAIN = ("train", "--agent", "lm", "--regions", "merge_1", "--steps", "10")
 NETCONVERT = (
     "netconvert --node-files plain.nod.xml --edge-files plain.edg.xml "
@@ -462,6 +496,52 @@ CASES: list[Case] = [
     Case("bench steps 0", cli("bench", "env", "--steps", "0"), r"--steps"),
     Case("check-regions seed -1", cli("check-regions", "--seed", "-1"), r"--seed"),
     Case("regions unknown option", cli("regions", "--bogus"), r"unrecognized arguments"),
+    # run directories of the wrong shape
+    Case(
+        "resume config.json a list",
+        run_dir_with({"config.json": _text("[]")}, "train", "--resume", "{run}"),
+        r"config.json",
+    ),  # fmt: skip
+    Case(
+        "resume config.json without env_config",
+        run_dir_with(
+            {
+                "config.json": _text(
+                    '{"agent": "lm", "regions": ["merge_1"], '
+                    '"steps": 10, "out": "x", "agent_config": {}}'
+                )
+            },
+            "train",
+            "--resume",
+            "{run}",
+        ),
+        r"config.json",
+    ),  # fmt: skip
+    Case(
+        "resume checkpoint.pt garbage",
+        run_dir_with({"checkpoint.pt": _text("garbage")}, "train", "--resume", "{run}"),
+        r"checkpoint.pt: not a readable checkpoint",
+    ),  # fmt: skip
+    Case(
+        "resume checkpoint.pt without its loop",
+        run_dir_with(
+            {"checkpoint.pt": _torch({"layout": None, "numpy_rng": 0})},
+            "train",
+            "--resume",
+            "{run}",
+        ),
+        r"checkpoint.pt: not a dle-sumo checkpoint",
+    ),  # fmt: skip
+    Case(
+        "evaluate model.pt garbage",
+        run_dir_with({"model.pt": _text("garbage")}, "evaluate", "{run}", "--regions", "merge_1"),
+        r"model.pt: not a readable checkpoint",
+    ),  # fmt: skip
+    Case(
+        "evaluate model.pt a list",
+        run_dir_with({"model.pt": _torch([1, 2])}, "evaluate", "{run}", "--regions", "merge_1"),
+        r"model.pt: not a dle-sumo checkpoint",
+    ),  # fmt: skip
 ]
 
 

@@ -88,6 +88,10 @@ class TrainConfig:
         return cls(**data)
 
 
+CHECKPOINT_KEYS = ("loop", "numpy_rng", "torch_rng", "metrics_bytes", "evals_bytes")
+LOOP_KEYS = {"step", "episode", "updates", "collisions", "done", "next_eval", "next_ckpt"}
+
+
 def set_threads(n: int) -> None:
     torch.set_num_threads(max(1, n))
 
@@ -205,14 +209,18 @@ def train(
     if resume:
         if not ckpt_path.is_file():
             raise DLEError(f"{ckpt_path}: no checkpoint to resume from")
-        state = load(ckpt_path, cfg.device)
+        state = load(ckpt_path, cfg.device, keys=CHECKPOINT_KEYS)
         problem = spec.layout_differences(state.get("layout"))
         if problem:
             raise DLEError(f"{ckpt_path}: cannot be resumed by this code: {problem}")
         remove_stale_temps(out)  # of checkpoint writes a kill cut short
         loop = state["loop"]
+        if not isinstance(loop, dict) or not LOOP_KEYS <= set(loop):
+            raise DLEError(f"{ckpt_path}: not a dle-sumo checkpoint (its loop state is malformed)")
         if loop["done"]:
             return out
+        if "agent" not in state:
+            raise DLEError(f"{ckpt_path}: not a dle-sumo checkpoint (missing agent)")
         agent.load_state_dict(state["agent"])
         rng.bit_generator.state = state["numpy_rng"]
         torch.set_rng_state(state["torch_rng"])
