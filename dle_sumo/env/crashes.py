@@ -91,6 +91,15 @@ def classify(
     return "cut_in"
 
 
+def share(crashes: list[Crash | dict | None], kind: str) -> float:
+    """The share of episodes (one record or None each) whose crash was of ``kind``."""
+    if not crashes:
+        return float("nan")
+    hits = [c is not None and (c if isinstance(c, dict) else c.to_dict())["kind"] == kind
+            for c in crashes]  # fmt: skip
+    return sum(hits) / len(hits)
+
+
 def tally(crashes: list[Crash | dict | None]) -> dict[str, dict[str, int]]:
     """Counts by kind and, within each kind, by the other vehicle's origin."""
     out: dict[str, dict[str, int]] = {kind: {} for kind in KINDS}

@@ -29,7 +29,7 @@ import sumolib
 from dle_sumo.env import crashes, spec
 from dle_sumo.env.config import EnvConfig
 from dle_sumo.env.observation import ObservationBuilder, VehicleState
-from dle_sumo.env.reward import held_up_loss, scalar, speed_term
+from dle_sumo.env.reward import TERMS, held_up_loss, scalar, speed_term
 from dle_sumo.errors import DLEError
 from dle_sumo.regions import Region, load_region, shipped_region_folders
 from dle_sumo.road.lane_graph import LaneGraph, build_lane_graph
@@ -68,6 +68,7 @@ class DLESumoEnv(gym.Env):
         names = region if isinstance(region, list | tuple) else [region]
         if not names:
             raise DLEError("no region given")
+        self._folders: dict[str, Path] = {}  # region id -> its folder: one id, one folder
         self._regions = [self._load(name) for name in names]
         self._by_id = {d.region.id: d for d in self._regions}
         self.local_data = bool(local_data)
@@ -84,7 +85,7 @@ class DLESumoEnv(gym.Env):
     # -- set-up ----------------------------------------------------------------------
     def _load(self, name) -> _RegionData:
         region = load_region(name)
-        first = self.__dict__.setdefault("_folders", {}).setdefault(region.id, region.folder)
+        first = self._folders.setdefault(region.id, region.folder)
         if first != region.folder:  # one id, two folders: the later would shadow the first
             raise DLEError(f"region id '{region.id}' is used by both {first} and {region.folder}")
         graph = build_lane_graph(region.net_file)
@@ -178,7 +179,7 @@ class DLESumoEnv(gym.Env):
         self._leader, self._leader_decisions, self._leader_by_ego = "", 0, False
         self._track_leader(lane_changed=False)
         info = self._info(
-            {"collision": 0.0, "speed": 0.0, "lane_change": 0.0, "politeness": 0.0},
+            dict.fromkeys(TERMS, 0.0),
             crashed=False,
             passed=False,
             lane_changed=False,

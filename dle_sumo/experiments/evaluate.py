@@ -95,9 +95,7 @@ def evaluate_agent(env, agent, regions, episodes, local, seed_base, level=0.95) 
             "ci_half_width": half,
             "collision_rate": float(np.mean([r.crashed for r in runs])),
             "crashes": crashes.tally([r.crash for r in runs]),
-            "rear_end_rate": float(
-                np.mean([bool(r.crash) and r.crash["kind"] == "rear_end" for r in runs])
-            ),
+            "rear_end_rate": crashes.share([r.crash for r in runs], "rear_end"),
             "mean_speed": float(np.mean([r.mean_speed for r in runs])),
             "lane_changes_per_episode": float(np.mean([r.lane_changes for r in runs])),
             "mean_steps": float(np.mean([r.steps for r in runs])),
@@ -209,8 +207,6 @@ def main(args) -> int:
     from dle_sumo.experiments.train import check_device
 
     regions = region_list(args.regions)
-    if args.episodes < 1:
-        raise DLEError(f"--episodes must be at least 1, got {args.episodes}")
     if not args.run_dir.is_dir():
         raise DLEError(f"{args.run_dir}: not a directory (expected a training run directory)")
     distinct_regions(regions)  # unknown or repeated regions fail before the policy loads

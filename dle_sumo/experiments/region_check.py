@@ -34,7 +34,7 @@ import numpy as np
 
 from dle_sumo.checks import nonneg_int, positive_int
 from dle_sumo.env.config import EnvConfig
-from dle_sumo.env.crashes import tally
+from dle_sumo.env.crashes import share, tally
 from dle_sumo.env.reward import REWARD_MODES, RewardConfig
 from dle_sumo.env.spec import FASTER, IDLE, LANE_LEFT, SLOWER
 from dle_sumo.errors import DLEError
@@ -150,9 +150,7 @@ class PolicyResult:
             "mean_return": float(self.returns.mean()),
             "se_return": float(self.returns.std(ddof=1) / math.sqrt(n)) if n > 1 else 0.0,
             "collision_rate": float(self.crashed.mean()),
-            "rear_end_rate": float(
-                np.mean([bool(c) and c["kind"] == "rear_end" for c in self.crashes])
-            ),
+            "rear_end_rate": share(self.crashes, "rear_end"),
             "crashes": tally(self.crashes),
             "cutins_per_episode": float(self.cutins.mean()),
             "mean_steps": float(self.steps.mean()),

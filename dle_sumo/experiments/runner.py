@@ -12,7 +12,7 @@ from dataclasses import asdict, dataclass, field
 
 import numpy as np
 
-REWARD_TERMS = ("collision", "speed", "lane_change", "politeness")
+from dle_sumo.env.reward import TERMS as REWARD_TERMS  # the reward's own list
 
 
 @dataclass
