@@ -13,9 +13,9 @@ import sys
 import numpy as np
 from _common import POLICY_COLOURS, plt, results_dir, run_dirs, save
 
-from dle_sumo.env.spec import ACTIONS
 from dle_sumo.regions import load_region
 from dle_sumo.road.lane_graph import build_lane_graph
+from dle_sumo.spec import ACTIONS
 
 
 def main() -> None:

@@ -13,8 +13,8 @@ import sys
 from dle_sumo.errors import DLEError
 
 SUBCOMMANDS = {
-    "regions": ("dle_sumo.regions_cli", "list the regions found, with their manifest fields"),
-    "build-net": ("dle_sumo.regions_cli_build", "rebuild a region's .net.xml with netconvert"),
+    "regions": ("dle_sumo.regions.cli", "list the regions found, with their manifest fields"),
+    "build-net": ("dle_sumo.regions.build", "rebuild a region's .net.xml with netconvert"),
     "check-regions": (
         "dle_sumo.experiments.region_check",
         "scripted ego policies per region: the ranking flip between regions of a pair",

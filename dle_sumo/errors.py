@@ -1,10 +1,140 @@
-"""The one error type the command line prints as a single line.
+"""The one error type the command line prints as a single line, and the value checks
+that raise it.
 
 Anything a user can get wrong (a file, a field, a value) is raised as a DLEError whose
 message names the culprit; the CLI prints ``error: <message>`` and exits 2 instead of a
-traceback from deep inside SUMO or numpy.
+traceback from deep inside SUMO or numpy. Types alone let NaN, inf and out-of-range
+numbers through to SUMO and the model (NaN rewards, ZeroDivisionError mid-episode, hangs),
+so the manifest, container and command-line layers check values with the helpers below,
+each naming where the value came from, the value and the range allowed.
 """
+
+from __future__ import annotations
+
+import argparse
+import math
+import os
+import tempfile
+from pathlib import Path
 
 
 class DLEError(Exception):
     """A user-facing error: its message is one line naming the file, field or value."""
+
+
+def describe(lo: float | None, hi: float | None, lo_open: bool = False) -> str:
+    """The allowed range in words, e.g. '> 0', 'in [0, 3600]'."""
+    if lo is not None and hi is not None:
+        return f"in {'(' if lo_open else '['}{lo:g}, {hi:g}]"
+    if lo is not None:
+        return f"{'>' if lo_open else '>='} {lo:g}"
+    if hi is not None:
+        return f"<= {hi:g}"
+    return "finite"
+
+
+def in_range(
+    value: float, lo: float | None = None, hi: float | None = None, lo_open: bool = False
+) -> bool:
+    """Finite and within [lo, hi] (or (lo, hi] with ``lo_open``)."""
+    if not math.isfinite(value):
+        return False
+    if lo is not None and (value <= lo if lo_open else value < lo):
+        return False
+    return hi is None or value <= hi
+
+
+def number(
+    where: str,
+    value: float,
+    lo: float | None = None,
+    hi: float | None = None,
+    lo_open: bool = False,
+) -> float:
+    """``value`` if finite and in range, else a DLEError naming ``where`` (file and field)."""
+    if not in_range(value, lo, hi, lo_open):
+        kind = "a finite number" if lo is None and hi is None else "finite and"
+        rule = "" if lo is None and hi is None else " " + describe(lo, hi, lo_open)
+        raise DLEError(f"{where} must be {kind}{rule}, got {value!r}")
+    return value
+
+
+# -- argparse types: a bad value is refused while parsing, before any work ------------------
+def cli_number(
+    kind: type = float, lo: float | None = None, hi: float | None = None, lo_open: bool = False
+):
+    """An argparse ``type`` for a finite int or float in range (NaN, inf refused)."""
+
+    def parse(text: str):
+        try:
+            value = kind(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(
+                f"must be {'an integer' if kind is int else 'a number'}, got {text!r}"
+            ) from None
+        if not in_range(float(value), lo, hi, lo_open):
+            what = "an integer" if kind is int else "finite and"
+            raise argparse.ArgumentTypeError(
+                f"must be {what} {describe(lo, hi, lo_open)}, got {text!r}"
+            )
+        return value
+
+    parse.__name__ = kind.__name__  # argparse names the type in its messages
+    return parse
+
+
+positive_int = cli_number(int, 1)
+nonneg_int = cli_number(int, 0)
+
+
+def region_list(text: str) -> list[str]:
+    """Comma-separated region names, none twice (a GM's task id would alias)."""
+    names = [r for r in text.split(",") if r]
+    if not names:
+        raise DLEError(f"--regions: no region named in {text!r}")
+    twice = sorted({n for n in names if names.count(n) > 1})
+    if twice:
+        raise DLEError(f"--regions: {', '.join(twice)} given more than once in {text!r}")
+    return names
+
+
+# -- output paths: checked before the work, not found unwritable after it -------------------
+def _nearest_existing(path: Path) -> Path:
+    for candidate in (path, *path.parents):
+        if candidate.exists():
+            return candidate
+    return Path(".")
+
+
+def _probe(folder: Path, what: str, path: Path) -> None:
+    """Creates and removes a file in ``folder``: os.access is no test for root or a
+    read-only file system."""
+    try:
+        with tempfile.TemporaryFile(dir=folder, prefix=".dle_sumo_probe_"):
+            pass
+    except OSError as exc:
+        raise DLEError(f"{what} {path}: cannot write in {folder} ({exc.strerror})") from None
+
+
+def writable_dir(path: str | Path, what: str = "--out", shown: Path | None = None) -> Path:
+    """A directory that exists and is writable or can be created; not a file."""
+    path = Path(path)
+    shown = shown or path
+    if path.exists() and not path.is_dir():
+        raise DLEError(f"{what} {shown}: {path} is a file, not a directory")
+    base = _nearest_existing(path)
+    if not base.is_dir():
+        raise DLEError(f"{what} {shown}: {base} is a file, so no directory can be made in it")
+    _probe(base, what, shown)
+    return path
+
+
+def writable_file(path: str | Path, what: str = "--out") -> Path:
+    """A file path that can be written: not a directory, its folder writable or creatable."""
+    path = Path(path)
+    if path.is_dir():
+        raise DLEError(f"{what} {path}: is a directory, not a file")
+    if path.exists() and not os.access(path, os.W_OK):
+        raise DLEError(f"{what} {path}: exists and is not writable")
+    writable_dir(path.parent, what, shown=path)
+    return path

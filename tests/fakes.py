@@ -10,7 +10,7 @@ from __future__ import annotations
 import gymnasium as gym
 import numpy as np
 
-from dle_sumo.env import spec
+from dle_sumo import spec
 
 POSITIONS = {"fake_1": (0.0, 0.0), "fake_2": (1000.0, 0.0)}
 

@@ -14,7 +14,8 @@ import numpy as np
 import pytest
 from bad_input_sweep import manifest
 
-from dle_sumo import checks, cli
+from dle_sumo import cli
+from dle_sumo import errors as checks
 from dle_sumo.errors import DLEError
 from dle_sumo.local import container as cont
 from dle_sumo.local.collect import check_traffic, collect_sumo
@@ -24,7 +25,7 @@ from dle_sumo.regions import (
     shipped_region_folders,
     shipped_regions,
 )
-from dle_sumo.regions_cli_build import netconvert_words
+from dle_sumo.regions.build import netconvert_words
 
 
 def one_line(excinfo, *parts: str) -> str:

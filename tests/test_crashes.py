@@ -4,7 +4,8 @@ import gymnasium as gym
 import libsumo
 
 import dle_sumo
-from dle_sumo.env import crashes, spec
+from dle_sumo import spec
+from dle_sumo.env import crashes
 from dle_sumo.sim.session import EGO
 
 

@@ -11,7 +11,7 @@ from gymnasium.utils.env_checker import check_env
 from gymnasium.utils.passive_env_checker import env_render_passive_checker
 
 import dle_sumo
-from dle_sumo.env import spec
+from dle_sumo import spec
 
 
 @pytest.fixture(scope="module")

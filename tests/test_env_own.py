@@ -8,7 +8,7 @@ import gymnasium as gym
 import pytest
 
 import dle_sumo
-from dle_sumo.env import spec
+from dle_sumo import spec
 
 
 def test_raw_reward_mode_returns_the_weighted_sum(road_region):

@@ -23,9 +23,9 @@ import torch
 from fakes import FakeDLEEnv
 
 import dle_sumo
+from dle_sumo import spec
 from dle_sumo.agents.checkpoint import write_text_atomic
 from dle_sumo.agents.config import AgentConfig
-from dle_sumo.env import spec
 from dle_sumo.env.config import EnvConfig
 from dle_sumo.env.dle_env import DLESumoEnv
 from dle_sumo.errors import DLEError

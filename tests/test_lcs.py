@@ -2,7 +2,7 @@
 
 import pytest
 
-from dle_sumo.env import spec
+from dle_sumo import spec
 from dle_sumo.env.observation import ObservationBuilder, VehicleState
 from dle_sumo.road.lane_graph import build_lane_graph
 

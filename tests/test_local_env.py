@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 from test_local_support import build_region
 
-from dle_sumo.env import spec
+from dle_sumo import spec
 from dle_sumo.env.dle_env import DLESumoEnv, EnvConfig
 from dle_sumo.local.collect import collect_sumo
 from dle_sumo.local.container import save_container

@@ -7,11 +7,11 @@ import pytest
 import torch
 from fakes import random_obs
 
+from dle_sumo import spec
 from dle_sumo.agents.config import AgentConfig
 from dle_sumo.agents.factory import make_agent
 from dle_sumo.agents.obs import to_torch
 from dle_sumo.agents.replay import ReplayBuffer, y_dim
-from dle_sumo.env import spec
 from dle_sumo.models.encoders import DecisionEncoder, NetSize
 from dle_sumo.models.graphsage import with_adjacency
 from dle_sumo.models.qnet import QNetwork, count_parameters

@@ -170,7 +170,7 @@ def test_best_validation_model_is_kept_and_tested_by_default(tmp_path):
 
 
 def test_runs_record_their_env_and_layout(tmp_path):
-    from dle_sumo.env import spec
+    from dle_sumo import spec
     from dle_sumo.env.config import EnvConfig
 
     run = train(config(tmp_path, "lm", "lm", steps=50), env=FakeDLEEnv(list(REGIONS)))
@@ -203,7 +203,7 @@ def test_a_model_of_another_layout_or_env_is_refused_in_one_line(tmp_path):
 
 def test_a_model_evaluated_in_an_env_of_other_settings_is_refused(tmp_path, road_region):
     from dle_sumo.env.config import EnvConfig
-    from dle_sumo.experiments.train import make_env
+    from dle_sumo.experiments.setup import make_env
 
     run = train(config(tmp_path, "lm", "lm", steps=50), env=FakeDLEEnv(list(REGIONS)))
     env = make_env([str(road_region)], EnvConfig(speed_levels=9))
@@ -234,7 +234,7 @@ def test_a_fresh_run_drops_a_stale_best_model(tmp_path):
 def test_an_env_with_other_settings_is_refused(tmp_path, road_region):
     from dle_sumo.env.config import EnvConfig
     from dle_sumo.env.reward import RewardConfig
-    from dle_sumo.experiments.train import make_env
+    from dle_sumo.experiments.setup import make_env
 
     env = make_env([str(road_region)], EnvConfig(reward=RewardConfig(mode="raw")))
     try:

@@ -18,10 +18,10 @@ from __future__ import annotations
 
 import torch
 
+from dle_sumo import spec
 from dle_sumo.agents.config import AgentConfig
 from dle_sumo.agents.dqn import DQNAgent, DQNLearner
 from dle_sumo.agents.replay import y_dim
-from dle_sumo.env import spec
 from dle_sumo.models.mine import MINE
 from dle_sumo.models.qnet import QNetwork
 

@@ -13,10 +13,10 @@ import numpy as np
 import torch
 import torch.nn.functional as F
 
+from dle_sumo import spec
 from dle_sumo.agents.config import AgentConfig
 from dle_sumo.agents.obs import to_torch
 from dle_sumo.agents.replay import ReplayBuffer
-from dle_sumo.env import spec
 from dle_sumo.models.graphsage import with_adjacency
 from dle_sumo.models.qnet import QNetwork, count_parameters
 

@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from dle_sumo.env import spec
+from dle_sumo import spec
 
 # storage dtype per observation key; restored to float32 / int64 when sampled
 STORAGE = {

@@ -26,7 +26,8 @@ import gymnasium as gym
 import numpy as np
 import sumolib
 
-from dle_sumo.env import crashes, spec
+from dle_sumo import spec
+from dle_sumo.env import crashes
 from dle_sumo.env.config import EnvConfig
 from dle_sumo.env.observation import ObservationBuilder, VehicleState
 from dle_sumo.env.reward import TERMS, held_up_loss, scalar, speed_term

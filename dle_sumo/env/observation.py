@@ -12,7 +12,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from dle_sumo.env import spec
+from dle_sumo import spec
 from dle_sumo.road.lane_graph import LaneGraph
 
 

@@ -14,8 +14,7 @@ import time
 
 import numpy as np
 
-from dle_sumo.checks import nonneg_int, positive_int
-from dle_sumo.errors import DLEError
+from dle_sumo.errors import DLEError, nonneg_int, positive_int
 from dle_sumo.regions import shipped_regions
 from dle_sumo.sim.session import EGO
 

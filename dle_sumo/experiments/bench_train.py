@@ -17,7 +17,7 @@ from dle_sumo.agents.config import AgentConfig
 from dle_sumo.agents.factory import make_agent
 from dle_sumo.experiments.evaluate import evaluate_agent
 from dle_sumo.experiments.runner import run_episode
-from dle_sumo.experiments.train import episode_seed, make_env, set_threads
+from dle_sumo.experiments.setup import episode_seed, make_env, set_threads
 
 
 def benchmark(agent: str, region: str, steps: int, *, seed: int = 0, env=None) -> dict:

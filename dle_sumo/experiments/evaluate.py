@@ -12,59 +12,24 @@ the same ``evaluate_agent``, on the validation seeds.
 from __future__ import annotations
 
 import json
-import math
 from pathlib import Path
 
 import numpy as np
 
+from dle_sumo import spec
 from dle_sumo.agents.checkpoint import load
 from dle_sumo.agents.config import AgentConfig
 from dle_sumo.agents.factory import make_agent
-from dle_sumo.checks import positive_int, region_list, writable_dir
-from dle_sumo.env import crashes, spec
+from dle_sumo.env import crashes
 from dle_sumo.env.config import EnvConfig
-from dle_sumo.errors import DLEError
+from dle_sumo.errors import DLEError, positive_int, region_list, writable_dir
+from dle_sumo.experiments.metrics import mean_ci
 from dle_sumo.experiments.runner import run_episode
+from dle_sumo.experiments.setup import check_device, check_env_config, make_env, set_threads
 from dle_sumo.regions import distinct_regions
 
 EVAL_SEED_BASE = 1_000_000  # final evaluations: seeds 1_000_000 + i, the same for all runs
 CURVE_SEED_BASE = 2_000_000  # training-curve evaluations: 2_000_000 + i
-
-
-def t_quantile(p: float, dof: int) -> float:
-    """Student t quantile: exact for 1 and 2 degrees of freedom (2 or 3 seeds), else the
-    Cornish-Fisher expansion around the normal (within 1 % from 3 on)."""
-    if dof <= 0:
-        return float("nan")
-    if dof == 1:
-        return math.tan(math.pi * (p - 0.5))
-    if dof == 2:
-        return (2 * p - 1) * math.sqrt(2 / (4 * p * (1 - p)))
-    z = _normal_quantile(p)
-    g1 = (z**3 + z) / 4
-    g2 = (5 * z**5 + 16 * z**3 + 3 * z) / 96
-    g3 = (3 * z**7 + 19 * z**5 + 17 * z**3 - 15 * z) / 384
-    return z + g1 / dof + g2 / dof**2 + g3 / dof**3
-
-
-def _normal_quantile(p: float) -> float:
-    lo, hi = -10.0, 10.0
-    for _ in range(80):  # bisection on the normal CDF: exact enough, no scipy needed
-        mid = (lo + hi) / 2
-        if 0.5 * (1 + math.erf(mid / math.sqrt(2))) < p:
-            lo = mid
-        else:
-            hi = mid
-    return (lo + hi) / 2
-
-
-def mean_ci(values, level: float = 0.95) -> tuple[float, float]:
-    """(mean, half-width of the two-sided ``level`` confidence interval)."""
-    x = np.asarray(values, dtype=float)
-    if x.size < 2:
-        return float(x.mean()) if x.size else float("nan"), float("nan")
-    half = t_quantile(0.5 + level / 2, x.size - 1) * x.std(ddof=1) / math.sqrt(x.size)
-    return float(x.mean()), float(half)
 
 
 def evaluate_agent(env, agent, regions, episodes, local, seed_base, level=0.95) -> dict:
@@ -151,8 +116,6 @@ def evaluate(
     """Evaluates a run's policy; ``local=None`` means the agent's own choice (DLE: with
     local data; LM and GM: without); ``which``: the best-validation or the final weights.
     Writes ``evaluation_<which>_<local>_<regions>.json``."""
-    from dle_sumo.experiments.train import check_env_config, make_env, set_threads
-
     set_threads(1)
     run_dir = Path(run_dir)
     agent, saved = load_policy(run_dir, device, which)
@@ -204,8 +167,6 @@ def add_arguments(parser) -> None:
 
 
 def main(args) -> int:
-    from dle_sumo.experiments.train import check_device
-
     regions = region_list(args.regions)
     if not args.run_dir.is_dir():
         raise DLEError(f"{args.run_dir}: not a directory (expected a training run directory)")

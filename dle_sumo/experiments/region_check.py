@@ -32,14 +32,13 @@ from functools import cache
 import libsumo
 import numpy as np
 
-from dle_sumo.checks import nonneg_int, positive_int
 from dle_sumo.env.config import EnvConfig
 from dle_sumo.env.crashes import share, tally
 from dle_sumo.env.reward import REWARD_MODES, RewardConfig
-from dle_sumo.env.spec import FASTER, IDLE, LANE_LEFT, SLOWER
-from dle_sumo.errors import DLEError
+from dle_sumo.errors import DLEError, nonneg_int, positive_int
 from dle_sumo.regions import Region, load_region, regions_of_pair, shipped_pairs
 from dle_sumo.sim.session import EGO
+from dle_sumo.spec import FASTER, IDLE, LANE_LEFT, SLOWER
 
 LOOKAHEAD = 150.0  # m: the leader is searched this far ahead
 CUTIN_RANGE = 50.0  # m: a new leader closer than this counts as a cut-in

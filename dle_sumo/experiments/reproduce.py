@@ -27,8 +27,7 @@ from pathlib import Path
 
 import numpy as np
 
-from dle_sumo.checks import nonneg_int, positive_int, writable_dir
-from dle_sumo.errors import DLEError
+from dle_sumo.errors import DLEError, nonneg_int, positive_int, writable_dir
 from dle_sumo.experiments.metrics import apr
 
 # Table II: policy -> (agent, indices of the pair's regions it trains on)
@@ -110,7 +109,8 @@ def jobs_of(cfg: StudyConfig) -> list[dict]:
 def run_job(job: dict) -> dict:
     """Trains (or resumes) one run, tests it, records the case-study episode."""
     from dle_sumo.experiments.evaluate import evaluate
-    from dle_sumo.experiments.train import TrainConfig, make_env, train
+    from dle_sumo.experiments.setup import make_env
+    from dle_sumo.experiments.train import TrainConfig, train
 
     run_dir = Path(job["dir"])
     done_file = run_dir / "test.json"
@@ -207,7 +207,7 @@ def run_scripted(job: dict) -> dict:
     the learned drivers are held to."""
     from dle_sumo.experiments.evaluate import EVAL_SEED_BASE
     from dle_sumo.experiments.region_check import compare_policies
-    from dle_sumo.experiments.train import make_env
+    from dle_sumo.experiments.setup import make_env
 
     path = Path(job["dir"]) / "scripted.json"
     if path.is_file():
@@ -279,7 +279,7 @@ def summarise(cfg: StudyConfig, results: list[dict]) -> dict:
     """APR (two normalisations), R_c, rear-ends and the crash taxonomy per policy and
     test set, with CIs over seeds; the final weights' scores beside the selected ones;
     the scripted policies' results; and the issue's safety checks per seed."""
-    from dle_sumo.experiments.evaluate import mean_ci
+    from dle_sumo.experiments.metrics import mean_ci
 
     scripted = {r["pair"]: r for r in results if r.get("policy") == "scripted"}
     results = [r for r in results if r.get("policy") != "scripted"]

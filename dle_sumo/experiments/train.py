@@ -32,15 +32,28 @@ from pathlib import Path
 import numpy as np
 import torch
 
+from dle_sumo import spec
 from dle_sumo.agents.checkpoint import load, remove_stale_temps, save_atomic
 from dle_sumo.agents.config import AgentConfig
 from dle_sumo.agents.factory import AGENTS, make_agent
-from dle_sumo.checks import cli_number, nonneg_int, positive_int, region_list, writable_dir
-from dle_sumo.env import ENV_ID, spec
-from dle_sumo.env.config import EnvConfig, differences
-from dle_sumo.errors import DLEError
+from dle_sumo.env.config import EnvConfig
+from dle_sumo.errors import (
+    DLEError,
+    cli_number,
+    nonneg_int,
+    positive_int,
+    region_list,
+    writable_dir,
+)
 from dle_sumo.experiments.evaluate import CURVE_SEED_BASE, evaluate_agent
 from dle_sumo.experiments.runner import run_episode
+from dle_sumo.experiments.setup import (
+    check_device,
+    check_env_config,
+    episode_seed,
+    make_env,
+    set_threads,
+)
 from dle_sumo.regions import distinct_regions
 
 
@@ -90,44 +103,6 @@ class TrainConfig:
 
 CHECKPOINT_KEYS = ("loop", "numpy_rng", "torch_rng", "metrics_bytes", "evals_bytes")
 LOOP_KEYS = {"step", "episode", "updates", "collisions", "done", "next_eval", "next_ckpt"}
-
-
-def set_threads(n: int) -> None:
-    torch.set_num_threads(max(1, n))
-
-
-def check_device(device: str) -> str:
-    if device.startswith("cuda") and not torch.cuda.is_available():
-        raise DLEError(f"--device: '{device}' requested but CUDA is not available here")
-    if not (device == "cpu" or device.startswith("cuda")):
-        raise DLEError(f"--device: expected cpu or cuda[:N], got '{device}'")
-    return device
-
-
-def make_env(regions, config: EnvConfig | None = None):
-    """The real env over the given regions (one per process: libsumo's limit)."""
-    import gymnasium
-
-    import dle_sumo  # noqa: F401  (registers DLESumo-v0)
-
-    try:
-        return gymnasium.make(ENV_ID, region=list(regions), config=config or EnvConfig())
-    except gymnasium.error.Error as exc:
-        raise DLEError(f"cannot make env {ENV_ID}: {exc}") from None
-
-
-def check_env_config(env, wanted: EnvConfig, what: str) -> None:
-    """Refuses an env whose settings are not the ones ``what`` was made with."""
-    have = getattr(env.unwrapped, "config", None)
-    if isinstance(have, EnvConfig):
-        diff = differences(wanted.to_dict(), have.to_dict())
-        if diff:
-            raise DLEError(f"{what} was made with other env settings: {', '.join(diff)}")
-
-
-def episode_seed(seed: int, episode: int) -> int:
-    """The env seed of a training episode: a function of (run seed, episode index)."""
-    return int(np.random.SeedSequence([seed, episode]).generate_state(1)[0])
 
 
 def validate(cfg: TrainConfig) -> None:

@@ -17,8 +17,15 @@ import libsumo
 import numpy as np
 from tqdm import tqdm
 
-from dle_sumo.checks import cli_number, describe, in_range, nonneg_int, positive_int, writable_file
-from dle_sumo.errors import DLEError
+from dle_sumo.errors import (
+    DLEError,
+    cli_number,
+    describe,
+    in_range,
+    nonneg_int,
+    positive_int,
+    writable_file,
+)
 from dle_sumo.local.aggregate import Aggregator, Snapshot
 from dle_sumo.local.container import FORMAT, VERSION, Container, node_keys, save_container
 from dle_sumo.local.fcd import aggregate_fcd

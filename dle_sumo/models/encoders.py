@@ -14,7 +14,7 @@ from dataclasses import dataclass
 import torch
 from torch import nn
 
-from dle_sumo.env import spec
+from dle_sumo import spec
 from dle_sumo.models.graphsage import GraphSAGE
 
 

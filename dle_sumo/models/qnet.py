@@ -9,7 +9,7 @@ from __future__ import annotations
 import torch
 from torch import nn
 
-from dle_sumo.env import spec
+from dle_sumo import spec
 from dle_sumo.models.encoders import DecisionEncoder, NetSize, mlp
 
 

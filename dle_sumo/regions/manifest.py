@@ -12,12 +12,11 @@ import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from dle_sumo.checks import number
-from dle_sumo.errors import DLEError
+from dle_sumo.errors import DLEError, number
 
 MANIFEST = "region.toml"
 _XML_COMMENT = re.compile(rb"<!--.*?-->", re.DOTALL)
-NETWORKS_DIR = Path(__file__).resolve().parent.parent / "networks"
+NETWORKS_DIR = Path(__file__).resolve().parents[2] / "networks"
 
 
 @dataclass(frozen=True)
