@@ -6,7 +6,7 @@ import sys
 import gymnasium as gym
 import pytest
 
-import dle_sumo
+from dle_sumo.env import ENV_ID
 from dle_sumo.errors import DLEError
 from dle_sumo.regions import load_region
 
@@ -19,7 +19,7 @@ def edit_manifest(folder, old, new):
 
 
 def make_env(folder):
-    env = gym.make(dle_sumo.ENV_ID, region=str(folder))
+    env = gym.make(ENV_ID, region=str(folder))
     try:
         env.reset(seed=0)
     finally:

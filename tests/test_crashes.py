@@ -3,9 +3,8 @@
 import gymnasium as gym
 import libsumo
 
-import dle_sumo
 from dle_sumo import spec
-from dle_sumo.env import crashes
+from dle_sumo.env import ENV_ID, crashes
 from dle_sumo.sim.session import EGO
 
 
@@ -40,7 +39,7 @@ def test_tally_counts_kinds_and_origins():
 
 
 def test_an_ego_driving_into_a_stopped_car_is_a_rear_end(blocked_region):
-    env = gym.make(dle_sumo.ENV_ID, region=str(blocked_region))
+    env = gym.make(ENV_ID, region=str(blocked_region))
     try:
         for seed in range(3):
             env.reset(seed=seed)
@@ -67,7 +66,7 @@ def _left_leader(max_gap: float):
 def test_a_car_cutting_in_and_stopping_in_front_is_a_cut_in(road_region):
     """A scripted cut-in: a car in the left lane just ahead is made to change into the
     ego's lane and brake hard; the ego, holding its speed, hits it."""
-    env = gym.make(dle_sumo.ENV_ID, region=str(road_region))
+    env = gym.make(ENV_ID, region=str(road_region))
     found = None
     try:
         for seed in range(40):
@@ -101,7 +100,7 @@ def test_a_car_cutting_in_and_stopping_in_front_is_a_cut_in(road_region):
 
 
 def test_a_car_driving_into_the_ego_is_hit_from_behind(road_region):
-    env = gym.make(dle_sumo.ENV_ID, region=str(road_region))
+    env = gym.make(ENV_ID, region=str(road_region))
     found = None
     try:
         for seed in range(40):
@@ -126,7 +125,7 @@ def test_a_car_driving_into_the_ego_is_hit_from_behind(road_region):
 
 
 def test_a_normal_episode_has_no_crash_record(road_region):
-    env = gym.make(dle_sumo.ENV_ID, region=str(road_region))
+    env = gym.make(ENV_ID, region=str(road_region))
     try:
         _, info = env.reset(seed=0)
         assert info["crash"] is None

@@ -10,13 +10,13 @@ import pytest
 from gymnasium.utils.env_checker import check_env
 from gymnasium.utils.passive_env_checker import env_render_passive_checker
 
-import dle_sumo
 from dle_sumo import spec
+from dle_sumo.env import ENV_ID
 
 
 @pytest.fixture(scope="module")
 def env(road_region):
-    env = gym.make(dle_sumo.ENV_ID, region=str(road_region), render_mode="rgb_array")
+    env = gym.make(ENV_ID, region=str(road_region), render_mode="rgb_array")
     yield env
     env.close()
 
@@ -41,7 +41,7 @@ def test_check_env(env):
 
 
 def test_made_by_name_and_registered():
-    assert dle_sumo.ENV_ID in gym.registry
+    assert ENV_ID in gym.registry
 
 
 def test_same_seed_same_trajectory_to_the_bit(env):
@@ -115,8 +115,9 @@ def test_render_draws_a_frame(env):
 
 
 ROLLOUT = """
-import sys, numpy as np, gymnasium as gym, dle_sumo
-env = gym.make(dle_sumo.ENV_ID, region=sys.argv[1])
+import sys, numpy as np, gymnasium as gym
+from dle_sumo.env import ENV_ID
+env = gym.make(ENV_ID, region=sys.argv[1])
 env.reset(seed=11)
 rng = np.random.default_rng(5)
 for _ in range(40):

@@ -7,8 +7,8 @@ per process, so a second open env is refused).
 import gymnasium as gym
 import pytest
 
-import dle_sumo
 from dle_sumo import spec
+from dle_sumo.env import ENV_ID
 
 
 def test_raw_reward_mode_returns_the_weighted_sum(road_region):
@@ -16,7 +16,7 @@ def test_raw_reward_mode_returns_the_weighted_sum(road_region):
     from dle_sumo.env.reward import RewardConfig, weighted
 
     raw_env = gym.make(
-        dle_sumo.ENV_ID, region=str(road_region), config=EnvConfig(reward=RewardConfig(mode="raw"))
+        ENV_ID, region=str(road_region), config=EnvConfig(reward=RewardConfig(mode="raw"))
     )
     try:
         raw_env.reset(seed=1)
@@ -30,7 +30,7 @@ def test_raw_reward_mode_returns_the_weighted_sum(road_region):
 
 
 def test_driving_into_a_stopped_leader_collides_and_terminates(blocked_region):
-    env = gym.make(dle_sumo.ENV_ID, region=str(blocked_region))
+    env = gym.make(ENV_ID, region=str(blocked_region))
     try:
         for seed in range(3):
             env.reset(seed=seed)
@@ -46,7 +46,7 @@ def test_driving_into_a_stopped_leader_collides_and_terminates(blocked_region):
 
 
 def test_several_regions_in_one_env(road_region, blocked_region):
-    env = gym.make(dle_sumo.ENV_ID, region=[str(road_region), str(blocked_region)])
+    env = gym.make(ENV_ID, region=[str(road_region), str(blocked_region)])
     try:
         seen = {env.reset(seed=s)[1]["region"] for s in range(8)}
         assert seen == {"test_road", "blocked"}

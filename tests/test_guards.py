@@ -22,10 +22,10 @@ import pytest
 import torch
 from fakes import FakeDLEEnv
 
-import dle_sumo
 from dle_sumo import spec
 from dle_sumo.agents.checkpoint import write_text_atomic
 from dle_sumo.agents.config import AgentConfig
+from dle_sumo.env import ENV_ID
 from dle_sumo.env.config import EnvConfig
 from dle_sumo.env.dle_env import DLESumoEnv
 from dle_sumo.errors import DLEError
@@ -46,7 +46,7 @@ def edit_manifest(folder: Path, old: str, new: str) -> None:
 
 @contextlib.contextmanager
 def opened(folder: Path, config: EnvConfig | None = None):
-    env = gym.make(dle_sumo.ENV_ID, region=str(folder), config=config or EnvConfig())
+    env = gym.make(ENV_ID, region=str(folder), config=config or EnvConfig())
     try:
         yield env
     finally:
@@ -130,11 +130,11 @@ def test_an_ego_at_its_route_end_still_arrives(region_copy):
 
 # -- one env per process ----------------------------------------------------------------
 def test_a_second_env_is_refused_while_the_first_is_open(road_region):
-    first = gym.make(dle_sumo.ENV_ID, region=str(road_region), config=ONE_STATE)
+    first = gym.make(ENV_ID, region=str(road_region), config=ONE_STATE)
     try:
         first.reset(seed=0)
         with pytest.raises(DLEError, match="one simulation per process") as err:
-            gym.make(dle_sumo.ENV_ID, region=str(road_region))
+            gym.make(ENV_ID, region=str(road_region))
         assert "close() it first" in one_line(err) and "AsyncVectorEnv" in str(err.value)
     finally:
         first.close()
@@ -142,7 +142,7 @@ def test_a_second_env_is_refused_while_the_first_is_open(road_region):
     for call in (lambda: first.step(spec.IDLE), lambda: first.reset(seed=0)):
         with pytest.raises(DLEError, match="env is closed"):
             call()
-    dropped = gym.make(dle_sumo.ENV_ID, region=str(road_region), config=ONE_STATE)
+    dropped = gym.make(ENV_ID, region=str(road_region), config=ONE_STATE)
     dropped.reset(seed=0)
     del dropped  # collected unclosed: frees the process's slot too
     gc.collect()

@@ -30,8 +30,6 @@ def make_env(regions, config: EnvConfig | None = None):
     """The real env over the given regions (one per process: libsumo's limit)."""
     import gymnasium
 
-    import dle_sumo  # noqa: F401  (registers DLESumo-v0)
-
     try:
         return gymnasium.make(ENV_ID, region=list(regions), config=config or EnvConfig())
     except gymnasium.error.Error as exc:

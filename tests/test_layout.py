@@ -1,0 +1,66 @@
+"""The package's layout rules: what the top level holds, no import circle, and the
+observation contract importable without registering the env."""
+
+from __future__ import annotations
+
+import ast
+import subprocess
+import sys
+from pathlib import Path
+
+PACKAGE = Path(__file__).resolve().parents[1] / "dle_sumo"
+TOP_LEVEL = {"__init__.py", "cli.py", "errors.py", "spec.py"}
+
+
+def _module_name(path: Path) -> str:
+    parts = path.relative_to(PACKAGE.parent).with_suffix("").parts
+    return ".".join(parts[:-1] if parts[-1] == "__init__" else parts)
+
+
+def _imports() -> dict[str, set[str]]:
+    """Every dle_sumo module and the dle_sumo modules it imports, also inside functions."""
+    modules = {_module_name(p): p for p in PACKAGE.rglob("*.py")}
+    graph: dict[str, set[str]] = {}
+    for name, path in modules.items():
+        found: set[str] = set()
+        for node in ast.walk(ast.parse(path.read_text())):
+            if isinstance(node, ast.ImportFrom) and node.module and node.level == 0:
+                targets = [node.module] + [f"{node.module}.{a.name}" for a in node.names]
+            elif isinstance(node, ast.Import):
+                targets = [a.name for a in node.names]
+            else:
+                continue
+            found |= {t for t in targets if t in modules and t != name}
+        graph[name] = found
+    return graph
+
+
+def test_top_level_holds_only_the_entry_modules_and_packages():
+    files = {p.name for p in PACKAGE.glob("*.py")}
+    assert files <= TOP_LEVEL, f"move {sorted(files - TOP_LEVEL)} into a package"
+
+
+def test_no_import_circle():
+    graph = _imports()
+    state: dict[str, int] = {}
+
+    def visit(name: str, path: list[str]) -> None:
+        state[name] = 1
+        for dep in sorted(graph[name]):
+            if dep.startswith(name + "."):  # a package importing its own modules
+                continue
+            if state.get(dep) == 1:
+                raise AssertionError("import circle: " + " -> ".join(path + [dep]))
+            if dep not in state:
+                visit(dep, path + [dep])
+        state[name] = 2
+
+    for name in sorted(graph):
+        if name not in state:
+            visit(name, [name])
+
+
+def test_the_observation_contract_registers_no_env():
+    code = "import gymnasium as gym, dle_sumo.spec; print('DLESumo-v0' in gym.registry)"
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == "False"
