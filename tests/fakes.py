@@ -11,6 +11,9 @@ import gymnasium as gym
 import numpy as np
 
 from dle_sumo import spec
+from dle_sumo.env.reward import TERMS, RewardConfig, weighted
+
+WEIGHTS = RewardConfig(mode="raw")  # the real weighting, unmapped
 
 POSITIONS = {"fake_1": (0.0, 0.0), "fake_2": (1000.0, 0.0)}
 
@@ -59,8 +62,7 @@ class FakeDLEEnv(gym.Env):
         return {
             "region": self.region,
             "global_position": POSITIONS.get(self.region, (0.0, 0.0)),
-            "rewards": rewards
-            or {"collision": 0.0, "speed": 0.0, "lane_change": 0.0, "politeness": 0.0},
+            "rewards": rewards or dict.fromkeys(TERMS, 0.0),
             "crashed": crashed,
             "speed": speed,
             "lane_changed": changed,
@@ -85,13 +87,9 @@ class FakeDLEEnv(gym.Env):
         crashed = bool(action == spec.FASTER and close)
         speed_term = {spec.FASTER: 1.0, spec.IDLE: 0.5, spec.SLOWER: 0.0}.get(int(action), 0.4)
         changed = int(action) in (spec.LANE_LEFT, spec.LANE_RIGHT)
-        rewards = {
-            "collision": float(crashed),
-            "speed": speed_term,
-            "lane_change": float(changed),
-            "politeness": 0.0,
-        }
-        reward = -rewards["collision"] + 0.2 * speed_term - 0.05 * rewards["lane_change"]
+        rewards = dict.fromkeys(TERMS, 0.0)
+        rewards.update(collision=float(crashed), speed=speed_term, lane_change=float(changed))
+        reward = weighted(rewards, WEIGHTS)
         self.obs = random_obs(self.np_random, self.local)
         info = self._info(rewards, crashed, 10.0 + 5 * speed_term, changed)
         return self.obs, reward, crashed, self.t >= self.length, info
@@ -118,7 +116,7 @@ class ChainEnv(gym.Env):
         return obs
 
     def _info(self):
-        zero = {"collision": 0.0, "speed": 0.0, "lane_change": 0.0, "politeness": 0.0}
+        zero = dict.fromkeys(TERMS, 0.0)
         return {
             "region": "chain",
             "global_position": (0.0, 0.0),

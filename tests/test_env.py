@@ -12,6 +12,7 @@ from gymnasium.utils.passive_env_checker import env_render_passive_checker
 
 from dle_sumo import spec
 from dle_sumo.env import ENV_ID
+from dle_sumo.env.reward import TERMS
 
 
 @pytest.fixture(scope="module")
@@ -66,11 +67,8 @@ def test_observations_stay_in_space_and_info_names_reward_terms(env):
         obs, reward, terminated, truncated, info = env.step(env.action_space.sample())
         assert env.observation_space.contains(obs)
         terms = info["rewards"]
-        assert set(terms) == {"collision", "speed", "lane_change", "politeness"}
-        raw = (
-            cfg.collision * terms["collision"] + cfg.speed * terms["speed"]
-            + cfg.lane_change * terms["lane_change"] + cfg.politeness * terms["politeness"]
-        )  # fmt: skip
+        assert set(terms) == set(TERMS)
+        raw = sum(getattr(cfg, name) * value for name, value in terms.items())  # weight fields
         # the paper's mapping: lmap(raw, [w_c + w_p, w_v], [0, 1])
         low, high = cfg.collision + cfg.politeness, cfg.speed
         assert cfg.mode == "mapped" and reward == pytest.approx((raw - low) / (high - low))

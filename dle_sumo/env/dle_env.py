@@ -27,10 +27,9 @@ import numpy as np
 import sumolib
 
 from dle_sumo import spec
-from dle_sumo.env import crashes
+from dle_sumo.env import crashes, reward
 from dle_sumo.env.config import EnvConfig
 from dle_sumo.env.observation import ObservationBuilder, VehicleState
-from dle_sumo.env.reward import TERMS, held_up_loss, scalar, speed_term
 from dle_sumo.errors import DLEError
 from dle_sumo.regions import Region, load_region, shipped_region_folders
 from dle_sumo.road.lane_graph import LaneGraph, build_lane_graph
@@ -180,7 +179,7 @@ class DLESumoEnv(gym.Env):
         self._leader, self._leader_decisions, self._leader_by_ego = "", 0, False
         self._track_leader(lane_changed=False)
         info = self._info(
-            dict.fromkeys(TERMS, 0.0),
+            dict.fromkeys(reward.TERMS, 0.0),
             crashed=False,
             passed=False,
             lane_changed=False,
@@ -211,20 +210,22 @@ class DLESumoEnv(gym.Env):
         if seen and not crashed:
             self._track_leader(lane_changed)
         speed = self._ego.speed  # on arrival or loss: the last state observed before it
-        terms = {
-            "collision": float(crashed),
-            "speed": speed_term(speed, region.speed_limit, self.config.reward),
-            "lane_change": float(lane_changed),
-            "politeness": self._politeness() if seen else 0.0,
-        }
-        reward = scalar(terms, self.config.reward)
+        outcome = reward.StepOutcome(
+            crashed=crashed,
+            speed=speed,
+            speed_limit=region.speed_limit,
+            lane_changed=lane_changed,
+            held_up=self._held_up() if seen else (),
+        )
+        terms = reward.terms(outcome, self.config.reward)
+        value = reward.scalar(terms, self.config.reward)
         terminated = crashed or passed
         truncated = not terminated and (lost is not None or self._steps >= region.horizon)
         info = self._info(terms, crashed, passed, lane_changed, seen)
         info["crash"], info["ego_lost"] = crash, lost
         self._ended = terminated or truncated
         obs = self._obs if seen else {k: v.copy() for k, v in self._obs.items()}  # new data
-        return obs, float(reward), terminated, truncated, info
+        return obs, float(value), terminated, truncated, info
 
     def _reach(self) -> float:
         """Metres the ego can cover in one decision, with a wide margin: a move further
@@ -344,9 +345,10 @@ class DLESumoEnv(gym.Env):
             other_speed=float(record.victimSpeed if ego_is_collider else record.colliderSpeed),
         ).to_dict()
 
-    def _politeness(self) -> float:
-        """r_p over the vehicles the ego holds up: its follower, side followers signalling
-        into its lane, and junction foes that must yield to it."""
+    def _held_up(self) -> tuple[tuple[float, float], ...]:
+        """(speed, desired speed) of the vehicles the ego holds up (r_p's input): its
+        follower, side followers signalling into its lane, and junction foes that must
+        yield to it."""
         vehicle = self._session.sumo.vehicle
         gap = self.config.reward.politeness_gap
         held = set()
@@ -375,9 +377,7 @@ class DLESumoEnv(gym.Env):
                     first_in_line[foe_lane] = (foe_dist, foe_id)
         held.update(foe_id for _, foe_id in first_in_line.values())
         # sorted: a set's order depends on PYTHONHASHSEED, and float sums on their order
-        return held_up_loss(
-            [(vehicle.getSpeed(v), vehicle.getAllowedSpeed(v)) for v in sorted(held)]
-        )
+        return tuple((vehicle.getSpeed(v), vehicle.getAllowedSpeed(v)) for v in sorted(held))
 
     def _info(
         self, terms, crashed: bool, passed: bool, lane_changed: bool, seen: bool = True

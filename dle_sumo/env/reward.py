@@ -11,7 +11,8 @@ that changes lanes while holding several vehicles up can fall slightly below 0.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from collections.abc import Callable
+from dataclasses import dataclass, fields
 
 REWARD_MODES = ("mapped", "raw")
 
@@ -27,7 +28,16 @@ class RewardConfig:
     mode: str = "mapped"  # "mapped": the paper's [0, 1] scale; "raw": the weighted sum
 
 
-TERMS = ("collision", "speed", "lane_change", "politeness")  # the weight field of each term
+@dataclass(frozen=True)
+class StepOutcome:
+    """What the env measured over one decision: everything a reward term may read."""
+
+    crashed: bool
+    speed: float  # m/s, the ego's
+    speed_limit: float  # m/s, the region's
+    lane_changed: bool
+    held_up: tuple[tuple[float, float], ...] = ()  # (speed, desired speed) of each vehicle
+    # the ego holds up (its follower, side followers signalling in, junction foes yielding)
 
 
 def speed_term(speed: float, limit: float, config: RewardConfig) -> float:
@@ -39,6 +49,25 @@ def speed_term(speed: float, limit: float, config: RewardConfig) -> float:
 def held_up_loss(speeds_and_desired: list[tuple[float, float]]) -> float:
     """r_p: summed relative speed loss (v_target - v) / v_target of held-up vehicles."""
     return float(sum(max(0.0, (vd - v) / vd) for v, vd in speeds_and_desired if vd > 0))
+
+
+# Each term's unweighted value for one step, under the name of its weight field in
+# RewardConfig: a new term is a weight field there plus one entry here.
+TERM_VALUES: dict[str, Callable[[StepOutcome, RewardConfig], float]] = {
+    "collision": lambda o, c: float(o.crashed),
+    "speed": lambda o, c: speed_term(o.speed, o.speed_limit, c),
+    "lane_change": lambda o, c: float(o.lane_changed),
+    "politeness": lambda o, c: held_up_loss(list(o.held_up)),
+}
+TERMS = tuple(TERM_VALUES)
+_unweighted = sorted(set(TERMS) - {f.name for f in fields(RewardConfig)})
+if _unweighted:
+    raise TypeError(f"reward terms without a weight field in RewardConfig: {_unweighted}")
+
+
+def terms(outcome: StepOutcome, config: RewardConfig) -> dict[str, float]:
+    """The step's unweighted terms (``info["rewards"]``)."""
+    return {name: value(outcome, config) for name, value in TERM_VALUES.items()}
 
 
 def weighted(terms: dict[str, float], config: RewardConfig) -> float:
