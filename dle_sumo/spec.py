@@ -23,6 +23,9 @@ All arrays have fixed shapes; absent vehicles, nodes and links are zero and mask
 - ``vehicle_nodes`` (N_VEHICLES, LINKS_PER_VEHICLE) int64: window indices of the lane
   nodes each vehicle is on or heading to; ``vehicle_node_mask`` the same shape.
 - ``local_mask`` (1,): 1 when local data is given in this episode.
+
+Boxes over [0, 1] are masks and hold only 0 and 1; integer boxes are window indices.
+The replay buffer derives its compact storage from these facts (``storage_dtype``).
 """
 
 from __future__ import annotations
@@ -81,6 +84,26 @@ def observation_space() -> spaces.Dict:
             "local_mask": mask((1,)),
         }
     )
+
+
+# keys whose float features the replay buffer may keep in float16: the lane-node block is
+# most of an observation, and its ~1e-3 relative rounding is below the data's resolution
+HALF_PRECISION = ("nodes",)
+
+
+def storage_dtype(key: str, box: spaces.Box) -> np.dtype:
+    """The most compact dtype that holds every value ``box`` allows for ``key``."""
+    if np.issubdtype(box.dtype, np.integer):
+        low, high = int(box.low.min()), int(box.high.max())
+        return np.result_type(np.min_scalar_type(low), np.min_scalar_type(high))
+    if np.all(box.low == 0.0) and np.all(box.high == 1.0):  # a mask: 0 or 1
+        return np.dtype(np.uint8)
+    return np.dtype(np.float16 if key in HALF_PRECISION else box.dtype)
+
+
+INDEX_KEYS = tuple(
+    key for key, box in observation_space().spaces.items() if np.issubdtype(box.dtype, np.integer)
+)
 
 
 def layout() -> dict:

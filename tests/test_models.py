@@ -71,7 +71,7 @@ def test_lm_ignores_local_data():
 
 def test_replay_ring_wraps_and_keeps_next_obs():
     rng = np.random.default_rng(0)
-    buf = ReplayBuffer(capacity=7)
+    buf = ReplayBuffer(capacity=7, space=spec.observation_space())
     step = 0
 
     def obs_of(k):
@@ -96,7 +96,7 @@ def test_replay_ring_wraps_and_keeps_next_obs():
 
 def test_n_step_returns_stop_at_the_episode_end():
     rng = np.random.default_rng(0)
-    buf = ReplayBuffer(capacity=20)
+    buf = ReplayBuffer(capacity=20, space=spec.observation_space())
     gamma = 0.5
     # episode 1: 3 steps ending in a termination; episode 2: 2 steps, then truncated
     for rewards, last_terminates in (([1.0, 2.0, 4.0], True), ([8.0, 16.0], False)):
@@ -116,7 +116,7 @@ def test_n_step_returns_stop_at_the_episode_end():
 
 def test_n_step_returns_across_the_ring_end():
     rng = np.random.default_rng(1)
-    buf = ReplayBuffer(capacity=5)
+    buf = ReplayBuffer(capacity=5, space=spec.observation_space())
     buf.start_episode(random_obs(rng, False))
     for t in range(7):  # 8 observations into 5 slots: the episode wraps around the ring
         buf.add(0, float(t + 1), False, random_obs(rng, False))
@@ -131,7 +131,7 @@ def test_n_step_returns_across_the_ring_end():
 
 def test_windows_pad_at_episode_start():
     rng = np.random.default_rng(0)
-    buf = ReplayBuffer(capacity=50)
+    buf = ReplayBuffer(capacity=50, space=spec.observation_space())
     buf.start_episode(random_obs(rng, False))
     for t in range(5):
         buf.add(t % 5, 0.0, False, random_obs(rng, False))
@@ -153,7 +153,7 @@ def test_windows_pad_at_episode_start():
 
 def test_window_sampling_skips_overwritten_history():
     rng = np.random.default_rng(0)
-    buf = ReplayBuffer(capacity=10)
+    buf = ReplayBuffer(capacity=10, space=spec.observation_space())
     buf.start_episode(random_obs(rng, False))
     for t in range(25):  # one long episode: the ring holds only its last 10 states
         buf.add(t % 5, 0.0, False, random_obs(rng, False))
@@ -223,3 +223,24 @@ def test_dle_clips_q_network_and_mine_gradients_separately(monkeypatch):
     # MINE's group holds mine_c and mine_l, so mine_c alone is at most the max norm
     assert 0 < seen["mine"] <= 1e-3 * (1 + 1e-3)
     assert len(learner.clip_groups()) == 2
+
+
+def test_replay_storage_follows_the_observation_space():
+    """A key added to the space is stored compactly and sampled back in its own dtype."""
+    from gymnasium import spaces
+
+    space = spec.observation_space()
+    space = spaces.Dict({**space.spaces, "signal": spaces.Box(0, 1000, shape=(3,), dtype=np.int64)})
+    buf = ReplayBuffer(capacity=4, space=space)
+    assert buf.obs["signal"].dtype == np.uint16 and buf.obs["node_mask"].dtype == np.uint8
+    rng = np.random.default_rng(0)
+    first, second = (
+        {**random_obs(rng, local=True), "signal": np.array([0, 999, 1000])} for _ in range(2)
+    )
+    buf.start_episode(first)
+    buf.add(1, 0.5, False, second)
+    out = buf.observations(np.array([0]))
+    for key, box in space.spaces.items():
+        assert out[key].dtype == box.dtype, key
+    assert out["signal"][0].tolist() == [0, 999, 1000]
+    assert np.array_equal(out["vehicles"][0], first["vehicles"])  # float32 kept exactly

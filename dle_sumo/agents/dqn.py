@@ -27,7 +27,7 @@ class DQNLearner:
         self.target = copy.deepcopy(net).requires_grad_(False)
         self._online_params = list(net.parameters())
         self._target_params = list(self.target.parameters())
-        self.buffer = ReplayBuffer(capacity)
+        self.buffer = ReplayBuffer(capacity, spec.observation_space())
         self.updates = 0
         # fused: one kernel for all parameters (several times faster than the per-tensor
         # loop for these many small tensors)

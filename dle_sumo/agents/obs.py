@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import torch
 
-INDEX_KEYS = ("edges", "vehicle_nodes")
+from dle_sumo.spec import INDEX_KEYS
 
 
 def to_torch(obs: dict[str, np.ndarray], device: torch.device, single: bool = False):

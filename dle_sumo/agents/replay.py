@@ -3,37 +3,27 @@
 Slot k holds obs_k and, once the step is taken, a_k, r_k and the termination flag; the
 next observation is slot k + 1. An episode's final observation sits in a slot that is
 never sampled itself, so a transition costs one observation (~3 KB: lane-node features in
-float16, indices in int16, masks in uint8) instead of two. Slot k also knows its step
-within the episode, which gives DLE the trajectory window y ending at s_k without a
-second copy of the states.
+float16, indices and masks in uint8, as ``spec.storage_dtype`` derives them from the
+observation space) instead of two. Slot k also knows its step within the episode, which
+gives DLE the trajectory window y ending at s_k without a second copy of the states.
 """
 
 from __future__ import annotations
 
 import numpy as np
+from gymnasium import spaces
 
 from dle_sumo import spec
 
-# storage dtype per observation key; restored to float32 / int64 when sampled
-STORAGE = {
-    "vehicles": np.float32,
-    "vehicle_mask": np.uint8,
-    "nodes": np.float16,
-    "node_mask": np.uint8,
-    "edges": np.int16,
-    "edge_mask": np.uint8,
-    "vehicle_nodes": np.int16,
-    "vehicle_node_mask": np.uint8,
-    "local_mask": np.uint8,
-}
-
 
 class ReplayBuffer:
-    def __init__(self, capacity: int):
-        space = spec.observation_space()
+    def __init__(self, capacity: int, space: spaces.Dict):
+        """``space``: the env's observation space; each key is stored in the most compact
+        dtype its box allows (``spec.storage_dtype``) and sampled back in the box's own."""
         self.capacity = capacity
+        self.dtypes = {key: box.dtype for key, box in space.spaces.items()}
         self.obs = {
-            key: np.zeros((capacity, *box.shape), dtype=STORAGE[key])
+            key: np.zeros((capacity, *box.shape), dtype=spec.storage_dtype(key, box))
             for key, box in space.spaces.items()
         }
         self.action = np.zeros(capacity, dtype=np.int64)
@@ -95,11 +85,7 @@ class ReplayBuffer:
         return ok
 
     def observations(self, idx: np.ndarray) -> dict[str, np.ndarray]:
-        out = {}
-        for key, array in self.obs.items():
-            batch = array[idx]
-            out[key] = batch.astype(np.int64 if key in ("edges", "vehicle_nodes") else np.float32)
-        return out
+        return {key: array[idx].astype(self.dtypes[key]) for key, array in self.obs.items()}
 
     def batch(self, idx: np.ndarray, n_step: int = 1, gamma: float = 1.0) -> dict:
         """Transitions from the slots ``idx`` with n-step returns: ``reward`` is
