@@ -30,6 +30,8 @@ The replay buffer derives its compact storage from these facts (``storage_dtype`
 
 from __future__ import annotations
 
+from typing import Any, TypedDict
+
 import numpy as np
 from gymnasium import spaces
 
@@ -59,6 +61,31 @@ LAYOUT_VERSION = 2  # 2: ego-relative vehicle rows (1: all rows relative to n^r_
 
 ACTIONS = ("lane_left", "idle", "lane_right", "faster", "slower")
 LANE_LEFT, IDLE, LANE_RIGHT, FASTER, SLOWER = range(5)
+
+
+Observation = dict[str, np.ndarray]  # one observation: the keys of observation_space()
+
+
+class StepInfo(TypedDict):
+    """The env's ``info`` after reset and each step (reset: terms 0, no crash)."""
+
+    region: str  # the episode's region id
+    global_position: tuple[float, float]  # the region's g (manifest), GM's routing key
+    rewards: dict[str, float]  # the reward's unweighted terms, by weight-field name
+    crashed: bool
+    passed: bool  # the ego reached the end of its route
+    lane_changed: bool
+    speed: float  # m/s
+    target_speed: float  # m/s, the chosen speed level
+    ego_lane: int  # lane index on its edge, -1 inside a junction
+    ego_lane_id: str
+    ego_route_pos: float  # m along the ego's route
+    ego_position: tuple[float, float]  # SUMO x, y
+    ego_heading: float  # rad
+    local_data: bool  # local data given this episode
+    step: int  # decisions taken this episode
+    crash: dict[str, Any] | None  # env.crashes.Crash.to_dict() on the crashing step
+    ego_lost: str | None  # "teleported" / "removed" when SUMO took the ego away
 
 
 def observation_space() -> spaces.Dict:

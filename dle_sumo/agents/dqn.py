@@ -14,6 +14,7 @@ import torch
 import torch.nn.functional as F
 
 from dle_sumo import spec
+from dle_sumo.agents.base import Agent
 from dle_sumo.agents.config import AgentConfig
 from dle_sumo.agents.obs import to_torch
 from dle_sumo.agents.replay import ReplayBuffer
@@ -123,7 +124,7 @@ def epsilon_greedy(net, obs, epsilon: float, rng: np.random.Generator | None, de
     return random_action if explore else greedy(net, obs, device)
 
 
-class DQNAgent:
+class DQNAgent(Agent):
     """LM: one Q-network trained by DQN, without local data."""
 
     kind = "lm"
@@ -135,6 +136,9 @@ class DQNAgent:
 
     def make_learner(self, net: QNetwork) -> DQNLearner:
         return DQNLearner(net, self.cfg, self.cfg.buffer_size, self.device)
+
+    def seed(self, seed: int) -> None:
+        """LM draws from torch's global RNG and the loop's numpy one only."""
 
     @property
     def policy(self) -> torch.nn.Module:

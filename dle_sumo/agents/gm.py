@@ -11,13 +11,14 @@ from __future__ import annotations
 import numpy as np
 import torch
 
+from dle_sumo.agents.base import Agent
 from dle_sumo.agents.config import AgentConfig
 from dle_sumo.agents.dqn import DQNLearner, epsilon_greedy
 from dle_sumo.models.moe import MixtureOfExperts
 from dle_sumo.models.qnet import count_parameters
 
 
-class GMAgent:
+class GMAgent(Agent):
     kind = "gm"
     use_local = False
 
@@ -31,6 +32,9 @@ class GMAgent:
     @property
     def policy(self) -> torch.nn.Module:
         return self.moe
+
+    def seed(self, seed: int) -> None:
+        """GM draws from torch's global RNG and the loop's numpy one only."""
 
     def n_params(self) -> int:
         return count_parameters(self.moe)

@@ -10,10 +10,22 @@ gives DLE the trajectory window y ending at s_k without a second copy of the sta
 
 from __future__ import annotations
 
+from typing import TypedDict
+
 import numpy as np
 from gymnasium import spaces
 
 from dle_sumo import spec
+
+
+class Batch(TypedDict):
+    """Sampled transitions with n-step returns (``ReplayBuffer.batch``)."""
+
+    obs: spec.Observation  # s_k, batched
+    next_obs: spec.Observation  # the state to bootstrap from, s_{k+m}
+    action: np.ndarray  # (n,) int64, a_k
+    reward: np.ndarray  # (n,) float32, sum_i gamma^i r_{k+i} over the m steps summed
+    discount: np.ndarray  # (n,) float32, gamma^m; 0 after a termination
 
 
 class ReplayBuffer:
@@ -87,7 +99,7 @@ class ReplayBuffer:
     def observations(self, idx: np.ndarray) -> dict[str, np.ndarray]:
         return {key: array[idx].astype(self.dtypes[key]) for key, array in self.obs.items()}
 
-    def batch(self, idx: np.ndarray, n_step: int = 1, gamma: float = 1.0) -> dict:
+    def batch(self, idx: np.ndarray, n_step: int = 1, gamma: float = 1.0) -> Batch:
         """Transitions from the slots ``idx`` with n-step returns: ``reward`` is
         sum_i gamma^i r_{k+i} over up to ``n_step`` steps, cut short where the episode
         ends; ``next_obs`` is the state to bootstrap from and ``discount`` its factor

@@ -184,7 +184,6 @@ class DLESumoEnv(gym.Env):
             passed=False,
             lane_changed=False,
         )
-        info["crash"] = info["ego_lost"] = None
         self._ended = False
         return self._obs, info
 
@@ -381,7 +380,7 @@ class DLESumoEnv(gym.Env):
 
     def _info(
         self, terms, crashed: bool, passed: bool, lane_changed: bool, seen: bool = True
-    ) -> dict:
+    ) -> spec.StepInfo:
         region = self._current.region
         vehicle = self._session.sumo.vehicle
         ego = self._ego
@@ -405,6 +404,8 @@ class DLESumoEnv(gym.Env):
             "ego_heading": float(ego.heading),
             "local_data": self._episode_local,
             "step": self._steps,
+            "crash": None,
+            "ego_lost": None,
         }
 
     # -- rendering, closing ----------------------------------------------------------
