@@ -1,10 +1,11 @@
 """Training speed of one agent on one region: env steps/s, learner updates/s, latency.
 
-The loop is the training loop's (epsilon-greedy acting, storing, an update every
-``train_every`` steps), timed in parts: ``env_steps_per_s`` is the training throughput
-(everything included), ``env_only_steps_per_s`` the env alone, ``learner_updates_per_s``
-the learner alone. Decision latency is one greedy decision (observation to action)
-during a few evaluation episodes. ``dle-sumo bench train`` prints the result.
+The loop is the training loop's (epsilon-greedy acting, storing, and its
+``learning_step`` with the beta schedule of a run of ``steps``), timed in parts:
+``env_steps_per_s`` is the training throughput (everything included),
+``env_only_steps_per_s`` the env alone, ``learner_updates_per_s`` the learner alone.
+Decision latency is one greedy decision (observation to action) during a few evaluation
+episodes. ``dle-sumo bench train`` prints the result.
 """
 
 from __future__ import annotations
@@ -18,6 +19,7 @@ from dle_sumo.agents.factory import make_agent
 from dle_sumo.experiments.evaluate import evaluate_agent
 from dle_sumo.experiments.runner import run_episode
 from dle_sumo.experiments.setup import episode_seed, make_env, set_threads
+from dle_sumo.experiments.train import learning_step
 
 
 def benchmark(agent: str, region: str, steps: int, *, seed: int = 0, env=None) -> dict:
@@ -33,13 +35,12 @@ def benchmark(agent: str, region: str, steps: int, *, seed: int = 0, env=None) -
         def on_step(obs, action, reward, next_obs, terminated, truncated, info):
             learner.store(action, reward, terminated, next_obs)
             count["steps"] += 1
-            if count["steps"] >= cfg.learning_starts:
-                count["learn_steps"] += 1
-                if count["steps"] % cfg.train_every == 0:
-                    t0 = time.perf_counter()
-                    learner.update(rng, cfg.beta_start)
-                    count["update_s"] += time.perf_counter() - t0
-                    count["updates"] += 1
+            count["learn_steps"] += int(count["steps"] >= cfg.learning_starts)
+            beta = cfg.beta(count["steps"], steps)
+            learned = learning_step(learner, cfg, count["steps"], beta, rng)
+            if learned is not None:
+                count["update_s"] += learned[1]
+                count["updates"] += 1
 
         wall_learning, episode = 0.0, 0
         while count["steps"] < steps:

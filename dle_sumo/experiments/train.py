@@ -26,14 +26,15 @@ import math
 import os
 import time
 from collections import deque
-from dataclasses import asdict, dataclass, field, fields
+from dataclasses import asdict, dataclass, field, fields, replace
 from pathlib import Path
 
 import numpy as np
 import torch
 
 from dle_sumo import spec
-from dle_sumo.agents.checkpoint import load, remove_stale_temps, save_atomic
+from dle_sumo.agents.base import Agent
+from dle_sumo.agents.checkpoint import load, remove_stale_temps, save_atomic, write_text_atomic
 from dle_sumo.agents.config import AgentConfig
 from dle_sumo.agents.factory import AGENTS, make_agent
 from dle_sumo.env.config import EnvConfig
@@ -102,7 +103,45 @@ class TrainConfig:
 
 
 CHECKPOINT_KEYS = ("loop", "numpy_rng", "torch_rng", "metrics_bytes", "evals_bytes")
-LOOP_KEYS = {"step", "episode", "updates", "collisions", "done", "next_eval", "next_ckpt"}
+
+
+@dataclass
+class LoopState:
+    """The loop's counters: what a checkpoint saves and a resumed run continues from."""
+
+    step: int = 0  # env steps taken
+    episode: int = 0  # training episodes finished
+    updates: int = 0  # learner updates done
+    collisions: int = 0  # training episodes that ended in a crash
+    done: bool = False  # the run finished
+    next_eval: int = 0  # the env step of the next evaluation ...
+    next_ckpt: int = 0  # ... and of the next checkpoint
+    best_score: list[float] | None = None  # [-collision rate, mean reward] of best.pt
+    best_step: int | None = None
+
+
+@dataclass
+class EpisodeLog:
+    """One training episode's schedule values and learner results, for its metrics line."""
+
+    epsilon: float
+    beta: float
+    losses: dict[str, list[float]] = field(default_factory=dict)
+    learner_seconds: float = 0.0
+
+
+@dataclass(frozen=True)
+class RunFiles:
+    """The files of a run directory (see the module docstring)."""
+
+    out: Path
+
+    config = property(lambda self: self.out / "config.json")
+    metrics = property(lambda self: self.out / "metrics.jsonl")
+    evals = property(lambda self: self.out / "evals.jsonl")
+    checkpoint = property(lambda self: self.out / "checkpoint.pt")
+    model = property(lambda self: self.out / "model.pt")  # the final policy
+    best = property(lambda self: self.out / "best.pt")  # the best validation evaluation's
 
 
 def validate(cfg: TrainConfig) -> None:
@@ -151,218 +190,271 @@ def restore_log(path: Path, size: int, out: Path) -> None:
     )
 
 
-def train(
-    cfg: TrainConfig, *, env=None, resume: bool = False, stop_after_steps: int | None = None
-) -> Path:
-    """Trains (or, with ``resume``, continues) a run; returns its directory.
+def append_line(path: Path, line: dict) -> None:
+    with open(path, "a") as f:
+        f.write(json.dumps(line) + "\n")
 
-    ``env``: an env instance to use instead of making DLESumo-v0 (tests, the study).
-    ``stop_after_steps``: return right after the first checkpoint at or past this step,
-    as if the process were killed there (for testing resume).
-    """
-    validate(cfg)
-    set_threads(cfg.threads)
-    out = Path(cfg.out)
-    ckpt_path, model_path = out / "checkpoint.pt", out / "model.pt"
-    best_path = out / "best.pt"  # the policy of the best validation evaluation
-    metrics_path, evals_path = out / "metrics.jsonl", out / "evals.jsonl"
-    if not resume and ckpt_path.exists():
-        raise DLEError(f"{out}: already holds a run (use --resume {out} to continue it)")
-    out.mkdir(parents=True, exist_ok=True)
-    if not resume:
-        (out / "config.json").write_text(json.dumps(cfg.to_dict(), indent=2))
-        for p in (metrics_path, evals_path):
-            p.write_text("")
-        best_path.unlink(missing_ok=True)  # left by a run killed before its first checkpoint
 
-    acfg = cfg.agent_config
-    regions = list(cfg.regions)
-    agent = make_agent(cfg.agent, acfg, regions, cfg.device, cfg.seed)
-    rng = np.random.default_rng(cfg.seed)
-    loop = {"step": 0, "episode": 0, "updates": 0, "collisions": 0, "done": False}
-    loop["next_eval"], loop["next_ckpt"] = 0, cfg.checkpoint_every
-    if resume:
-        if not ckpt_path.is_file():
-            raise DLEError(f"{ckpt_path}: no checkpoint to resume from")
-        state = load(ckpt_path, cfg.device, keys=CHECKPOINT_KEYS)
-        problem = spec.layout_differences(state.get("layout"))
-        if problem:
-            raise DLEError(f"{ckpt_path}: cannot be resumed by this code: {problem}")
-        remove_stale_temps(out)  # of checkpoint writes a kill cut short
-        loop = state["loop"]
-        if not isinstance(loop, dict) or not LOOP_KEYS <= set(loop):
-            raise DLEError(f"{ckpt_path}: not a dle-sumo checkpoint (its loop state is malformed)")
-        if loop["done"]:
-            return out
-        if "agent" not in state:
-            raise DLEError(f"{ckpt_path}: not a dle-sumo checkpoint (missing agent)")
-        agent.load_state_dict(state["agent"])
-        rng.bit_generator.state = state["numpy_rng"]
-        torch.set_rng_state(state["torch_rng"])
-        for path, size in (
-            (metrics_path, state["metrics_bytes"]),
-            (evals_path, state["evals_bytes"]),
-        ):
-            restore_log(path, size, out)
-    recent_crashes, recent_rewards = deque(maxlen=100), deque(maxlen=10)
-
-    own_env = env is None
-    env = make_env(regions, cfg.env_config) if own_env else env
-    check_env_config(env, cfg.env_config, f"run {out}")
-    bar = None
-    if cfg.progress:
-        from tqdm import tqdm
-
-        bar = tqdm(total=cfg.steps, initial=loop["step"], desc=f"{cfg.agent} {'+'.join(regions)}")
-
-    def model_record() -> dict:
-        return {
-            "policy": agent.policy_state_dict(),
-            "agent": cfg.agent,
-            "regions": regions,
-            "agent_config": acfg.to_dict(),
-            "env_config": cfg.env_config.to_dict(),
-            "layout": spec.layout(),
-            "step": loop["step"],
-        }
-
-    def checkpoint(done: bool) -> None:
-        save_atomic(model_record(), model_path)
-        for path in (metrics_path, evals_path):
-            sync(path)
-        state = {
-            "layout": spec.layout(),
-            "loop": dict(loop, done=done),
-            "numpy_rng": rng.bit_generator.state,
-            "torch_rng": torch.get_rng_state(),
-            "metrics_bytes": metrics_path.stat().st_size,
-            "evals_bytes": evals_path.stat().st_size,
-        }
-        if not done:
-            state["agent"] = agent.state_dict()
-        save_atomic(state, ckpt_path)
-
-    def evaluate_now() -> None:
-        result = evaluate_agent(
-            env, agent, regions, cfg.eval_episodes, agent.use_local, CURVE_SEED_BASE, level=0.9
+def start_run(cfg: TrainConfig, files: RunFiles) -> None:
+    """A new run directory: its config and empty logs."""
+    if files.checkpoint.exists():
+        raise DLEError(
+            f"{files.out}: already holds a run (use --resume {files.out} to continue it)"
         )
-        per_region = result["regions"]
-        line = {
-            "step": loop["step"],
-            "episode": loop["episode"],
-            "mean_reward": float(np.mean([r["mean_reward"] for r in per_region.values()])),
-            "collision_rate": float(np.mean([r["collision_rate"] for r in per_region.values()])),
-            "regions": per_region,
-        }
-        with open(evals_path, "a") as f:
-            f.write(json.dumps(line) + "\n")
-        # model selection on the validation seeds (disjoint from the test seeds): a driver
-        # first, so the fewest collisions, then the highest reward
-        score = [-line["collision_rate"], line["mean_reward"]]
-        eligible = loop["step"] >= cfg.select_after * cfg.steps
-        if eligible and score > loop.get("best_score", [-math.inf, -math.inf]):
-            loop["best_score"], loop["best_step"] = score, loop["step"]
-            save_atomic(model_record(), best_path)
-        if bar is not None:
-            bar.write(
-                f"eval @ {loop['step']}: reward {line['mean_reward']:.3f}, "
-                f"collisions {line['collision_rate']:.0%}"
-            )
+    files.out.mkdir(parents=True, exist_ok=True)
+    write_text_atomic(files.config, json.dumps(cfg.to_dict(), indent=2))
+    for path in (files.metrics, files.evals):
+        path.write_text("")
+    files.best.unlink(missing_ok=True)  # left by a run killed before its first checkpoint
 
-    ep: dict = {}  # the current training episode: region, epsilon, beta, logs, timing
 
-    def policy(obs, info):
-        return agent.act(obs, info, ep["epsilon"], rng)
+def resume_run(files: RunFiles, agent: Agent, rng: np.random.Generator, device: str) -> LoopState:
+    """The loop state, agent, RNGs and logs as the last checkpoint left them."""
+    if not files.checkpoint.is_file():
+        raise DLEError(f"{files.checkpoint}: no checkpoint to resume from")
+    state = load(files.checkpoint, device, keys=CHECKPOINT_KEYS)
+    problem = spec.layout_differences(state.get("layout"))
+    if problem:
+        raise DLEError(f"{files.checkpoint}: cannot be resumed by this code: {problem}")
+    remove_stale_temps(files.out)  # of checkpoint writes a kill cut short
+    known = {f.name for f in fields(LoopState)}
+    saved = state["loop"]
+    if not isinstance(saved, dict) or not known - {"best_score", "best_step"} <= set(saved):
+        raise DLEError(
+            f"{files.checkpoint}: not a dle-sumo checkpoint (its loop state is malformed)"
+        )
+    loop = LoopState(**{k: v for k, v in saved.items() if k in known})
+    if loop.done:
+        return loop
+    if "agent" not in state:
+        raise DLEError(f"{files.checkpoint}: not a dle-sumo checkpoint (missing agent)")
+    agent.load_state_dict(state["agent"])
+    rng.bit_generator.state = state["numpy_rng"]
+    torch.set_rng_state(state["torch_rng"])
+    restore_log(files.metrics, state["metrics_bytes"], files.out)
+    restore_log(files.evals, state["evals_bytes"], files.out)
+    return loop
 
-    def on_reset(obs, info):
-        agent.begin_episode(obs, info, ep["region"])
+
+def model_record(agent: Agent, cfg: TrainConfig, step: int) -> dict:
+    """What model.pt and best.pt hold: the policy and what it needs to be rebuilt."""
+    return {
+        "policy": agent.policy_state_dict(),
+        "agent": cfg.agent,
+        "regions": list(cfg.regions),
+        "agent_config": cfg.agent_config.to_dict(),
+        "env_config": cfg.env_config.to_dict(),
+        "layout": spec.layout(),
+        "step": step,
+    }
+
+
+def save_checkpoint(
+    files: RunFiles, agent: Agent, cfg: TrainConfig, loop: LoopState, rng, done: bool
+) -> None:
+    """model.pt and checkpoint.pt; the logs are fsynced first, so they are never shorter
+    than the checkpoint records. A finished run's checkpoint drops the agent (its buffer
+    is the bulk)."""
+    save_atomic(model_record(agent, cfg, loop.step), files.model)
+    for path in (files.metrics, files.evals):
+        sync(path)
+    state = {
+        "layout": spec.layout(),
+        "loop": asdict(replace(loop, done=done)),
+        "numpy_rng": rng.bit_generator.state,
+        "torch_rng": torch.get_rng_state(),
+        "metrics_bytes": files.metrics.stat().st_size,
+        "evals_bytes": files.evals.stat().st_size,
+    }
+    if not done:
+        state["agent"] = agent.state_dict()
+    save_atomic(state, files.checkpoint)
+
+
+def evaluate_and_select(
+    env, agent: Agent, cfg: TrainConfig, loop: LoopState, files: RunFiles
+) -> dict:
+    """A validation evaluation (its evals.jsonl line); best.pt follows the best one from
+    ``select_after`` of the run on. A driver first: the fewest collisions, then the highest
+    reward, on the validation seeds (disjoint from the test seeds)."""
+    result = evaluate_agent(
+        env, agent, cfg.regions, cfg.eval_episodes, agent.use_local, CURVE_SEED_BASE, level=0.9
+    )
+    per_region = result["regions"]
+    line = {
+        "step": loop.step,
+        "episode": loop.episode,
+        "mean_reward": float(np.mean([r["mean_reward"] for r in per_region.values()])),
+        "collision_rate": float(np.mean([r["collision_rate"] for r in per_region.values()])),
+        "regions": per_region,
+    }
+    append_line(files.evals, line)
+    score = [-line["collision_rate"], line["mean_reward"]]
+    eligible = loop.step >= cfg.select_after * cfg.steps
+    if eligible and score > (loop.best_score or [-math.inf, -math.inf]):
+        loop.best_score, loop.best_step = score, loop.step
+        save_atomic(model_record(agent, cfg, loop.step), files.best)
+    return line
+
+
+def learning_step(
+    agent: Agent, cfg: AgentConfig, step: int, beta: float, rng: np.random.Generator
+) -> tuple[dict[str, float], float] | None:
+    """The learner's share of env step ``step`` (counted from 1): an update every
+    ``train_every`` steps from ``learning_starts`` on; its losses and its wall time.
+    Training and ``bench train`` both learn through this."""
+    if step < cfg.learning_starts or step % cfg.train_every:
+        return None
+    t0 = time.perf_counter()
+    losses = agent.update(rng, beta)
+    return losses, time.perf_counter() - t0
+
+
+def train_episode(env, agent: Agent, cfg: TrainConfig, loop: LoopState, rng) -> dict:
+    """One training episode, learning as it goes; returns its metrics.jsonl line."""
+    acfg = cfg.agent_config
+    region = cfg.regions[int(rng.integers(len(cfg.regions)))]
+    local = agent.use_local and bool(rng.random() < acfg.local_prob)
+    log = EpisodeLog(acfg.epsilon(loop.step, cfg.steps), acfg.beta(loop.step, cfg.steps))
 
     def on_step(obs, action, reward, next_obs, terminated, truncated, info):
         agent.store(action, reward, terminated, next_obs)
-        loop["step"] += 1
-        ep["epsilon"] = acfg.epsilon(loop["step"], cfg.steps)
-        ep["beta"] = acfg.beta(loop["step"], cfg.steps)
-        if loop["step"] >= acfg.learning_starts and loop["step"] % acfg.train_every == 0:
-            t0 = time.perf_counter()
-            result = agent.update(rng, ep["beta"])
-            ep["learner_time"] += time.perf_counter() - t0
-            loop["updates"] += int(bool(result))
-            for key, value in result.items():
-                ep["logs"].setdefault(key, []).append(value)
+        loop.step += 1
+        log.epsilon = acfg.epsilon(loop.step, cfg.steps)
+        log.beta = acfg.beta(loop.step, cfg.steps)
+        learned = learning_step(agent, acfg, loop.step, log.beta, rng)
+        if learned is not None:
+            losses, seconds = learned
+            log.learner_seconds += seconds
+            loop.updates += int(bool(losses))
+            for key, value in losses.items():
+                log.losses.setdefault(key, []).append(value)
 
+    t_start = time.perf_counter()
+    stats = run_episode(
+        env,
+        lambda obs, info: agent.act(obs, info, log.epsilon, rng),
+        seed=episode_seed(cfg.seed, loop.episode),
+        options={"region": region, "local_data": local},
+        on_reset=lambda obs, info: agent.begin_episode(obs, info, region),
+        on_step=on_step,
+        max_steps=cfg.steps - loop.step,
+    )
+    wall = time.perf_counter() - t_start
+    loop.episode += 1
+    loop.collisions += int(stats.crashed)
+    n_updates = len(log.losses.get("td_loss", []))
+    return {
+        "step": loop.step,
+        "episode": loop.episode,
+        "region": region,
+        "local_data": local,
+        "reward": stats.reward,
+        **{f"r_{k}": v for k, v in stats.terms.items()},
+        "crashed": stats.crashed,
+        "collisions": loop.collisions,
+        "steps": stats.steps,
+        "mean_speed": stats.mean_speed,
+        "lane_changes": stats.lane_changes,
+        **{k: float(np.mean(v)) for k, v in log.losses.items()},
+        "epsilon": log.epsilon,
+        "beta": log.beta,
+        "updates": loop.updates,
+        "env_steps_per_s": stats.steps / wall if wall > 0 else None,
+        "learner_updates_per_s": n_updates / log.learner_seconds if n_updates else None,
+    }
+
+
+def past(step: int, due: int, every: int) -> int:
+    """The first multiple of ``every`` after ``step``, counting on from ``due``."""
+    while due <= step:
+        due += every
+    return due
+
+
+def train(
+    cfg: TrainConfig, *, env=None, resume: bool = False, stop_after_steps: int | None = None
+) -> Path:
+    """Trains (or continues) a run; returns its directory.
+
+    :param cfg: the run's settings (written to its config.json).
+    :param env: an env to use instead of making DLESumo-v0 (tests, the study); it must
+        have ``cfg.env_config``'s settings.
+    :param resume: continue the run in ``cfg.out`` from its last checkpoint.
+    :param stop_after_steps: return right after the first checkpoint at or past this
+        step, as if the process were killed there (for testing resume).
+    """
+    validate(cfg)
+    set_threads(cfg.threads)
+    files = RunFiles(Path(cfg.out))
+    if not resume:
+        start_run(cfg, files)
+    agent = make_agent(cfg.agent, cfg.agent_config, list(cfg.regions), cfg.device, cfg.seed)
+    rng = np.random.default_rng(cfg.seed)
+    loop = LoopState(next_ckpt=cfg.checkpoint_every)
+    if resume:
+        loop = resume_run(files, agent, rng, cfg.device)
+        if loop.done:
+            return files.out
+    own_env = env is None
+    env = make_env(cfg.regions, cfg.env_config) if own_env else env
+    check_env_config(env, cfg.env_config, f"run {files.out}")
+    bar = Progress(cfg, loop.step) if cfg.progress else None
     try:
         while True:
-            if loop["step"] >= loop["next_eval"]:
-                evaluate_now()
-                while loop["next_eval"] <= loop["step"]:
-                    loop["next_eval"] += cfg.eval_every
-            finished = loop["step"] >= cfg.steps
-            if finished or loop["step"] >= loop["next_ckpt"]:
-                while loop["next_ckpt"] <= loop["step"]:
-                    loop["next_ckpt"] += cfg.checkpoint_every
-                checkpoint(done=finished)
-                if stop_after_steps is not None and loop["step"] >= stop_after_steps:
-                    return out
+            if loop.step >= loop.next_eval:
+                line = evaluate_and_select(env, agent, cfg, loop, files)
+                loop.next_eval = past(loop.step, loop.next_eval, cfg.eval_every)
+                if bar:
+                    bar.evaluated(line)
+            finished = loop.step >= cfg.steps
+            if finished or loop.step >= loop.next_ckpt:
+                loop.next_ckpt = past(loop.step, loop.next_ckpt, cfg.checkpoint_every)
+                save_checkpoint(files, agent, cfg, loop, rng, done=finished)
+                if stop_after_steps is not None and loop.step >= stop_after_steps:
+                    return files.out
             if finished:
                 break
-
-            # one training episode
-            region = regions[int(rng.integers(len(regions)))]
-            local = agent.use_local and bool(rng.random() < acfg.local_prob)
-            ep.update(region=region, logs={}, learner_time=0.0)
-            ep["epsilon"] = acfg.epsilon(loop["step"], cfg.steps)
-            ep["beta"] = acfg.beta(loop["step"], cfg.steps)
-            t_start = time.perf_counter()
-            stats = run_episode(
-                env,
-                policy,
-                seed=episode_seed(cfg.seed, loop["episode"]),
-                options={"region": region, "local_data": local},
-                on_reset=on_reset,
-                on_step=on_step,
-                max_steps=cfg.steps - loop["step"],
-            )
-            wall = time.perf_counter() - t_start
-            loop["episode"] += 1
-            loop["collisions"] += int(stats.crashed)
-            recent_crashes.append(stats.crashed)
-            recent_rewards.append(stats.reward)
-            logs, learner_time = ep["logs"], ep["learner_time"]
-            n_updates = len(logs.get("td_loss", []))
-            line = {
-                "step": loop["step"],
-                "episode": loop["episode"],
-                "region": region,
-                "local_data": local,
-                "reward": stats.reward,
-                **{f"r_{k}": v for k, v in stats.terms.items()},
-                "crashed": stats.crashed,
-                "collisions": loop["collisions"],
-                "steps": stats.steps,
-                "mean_speed": stats.mean_speed,
-                "lane_changes": stats.lane_changes,
-                **{k: float(np.mean(v)) for k, v in logs.items()},
-                "epsilon": ep["epsilon"],
-                "beta": ep["beta"],
-                "updates": loop["updates"],
-                "env_steps_per_s": stats.steps / wall if wall > 0 else None,
-                "learner_updates_per_s": n_updates / learner_time if n_updates else None,
-            }
-            with open(metrics_path, "a") as f:
-                f.write(json.dumps(line) + "\n")
-            if bar is not None:
-                bar.update(stats.steps)
-                bar.set_postfix(
-                    reward=f"{np.mean(recent_rewards):.2f}",
-                    collisions=f"{np.mean(recent_crashes):.0%}",
-                    eps=f"{ep['epsilon']:.2f}",
-                )
+            line = train_episode(env, agent, cfg, loop, rng)
+            append_line(files.metrics, line)
+            if bar:
+                bar.trained(line)
     finally:
-        if bar is not None:
+        if bar:
             bar.close()
         if own_env:
             env.close()
-    return out
+    return files.out
+
+
+class Progress:
+    """The tqdm bar: steps, with the recent mean reward, collision rate and epsilon."""
+
+    def __init__(self, cfg: TrainConfig, step: int):
+        from tqdm import tqdm
+
+        self.bar = tqdm(total=cfg.steps, initial=step, desc=f"{cfg.agent} {'+'.join(cfg.regions)}")
+        self.crashes: deque[bool] = deque(maxlen=100)
+        self.rewards: deque[float] = deque(maxlen=10)
+
+    def trained(self, line: dict) -> None:
+        self.crashes.append(line["crashed"])
+        self.rewards.append(line["reward"])
+        self.bar.update(line["steps"])
+        self.bar.set_postfix(
+            reward=f"{np.mean(self.rewards):.2f}",
+            collisions=f"{np.mean(self.crashes):.0%}",
+            eps=f"{line['epsilon']:.2f}",
+        )
+
+    def evaluated(self, line: dict) -> None:
+        self.bar.write(
+            f"eval @ {line['step']}: reward {line['mean_reward']:.3f}, "
+            f"collisions {line['collision_rate']:.0%}"
+        )
+
+    def close(self) -> None:
+        self.bar.close()
 
 
 # options that shape a run: a resumed run takes them from its config.json, so giving one
