@@ -59,6 +59,21 @@ def number(
     return value
 
 
+def check_fields(config, where: str) -> None:
+    """A config dataclass's values against its ``RANGES`` ((lo, hi[, lo_open]) per field,
+    each item of a tuple field) and ``CHOICES``: one DLEError naming the field."""
+    for name, (lo, hi, *rest) in getattr(config, "RANGES", {}).items():
+        value = getattr(config, name)
+        for item in value if isinstance(value, tuple) else (value,):
+            if isinstance(item, bool) or not isinstance(item, int | float):
+                raise DLEError(f"{where}: {name} must be a number, got {item!r}")
+            number(f"{where}: {name}", item, lo, hi, bool(rest and rest[0]))
+    for name, allowed in getattr(config, "CHOICES", {}).items():
+        value = getattr(config, name)
+        if value not in allowed:
+            raise DLEError(f"{where}: {name} must be one of {', '.join(allowed)}, got {value!r}")
+
+
 # -- argparse types: a bad value is refused while parsing, before any work ------------------
 def cli_number(
     kind: type = float, lo: float | None = None, hi: float | None = None, lo_open: bool = False

@@ -245,7 +245,8 @@ def test_atomic_text_writes_leave_no_temp_and_follow_the_umask(tmp_path):
 
 
 def test_a_study_clears_the_stale_temps_of_its_own_files_only(tmp_path):
-    from dle_sumo.experiments.reproduce import StudyConfig, _remove_stale_temps, jobs_of
+    from dle_sumo.experiments.reproduce import _remove_stale_temps
+    from dle_sumo.experiments.study.plan import StudyConfig, jobs_of
 
     cfg = StudyConfig(pairs=("merge",), seeds=1, out=str(tmp_path))
     run = tmp_path / "merge" / "DLE" / "seed_0"

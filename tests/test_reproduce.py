@@ -12,7 +12,10 @@ import pytest
 
 from dle_sumo.env import crashes
 from dle_sumo.errors import DLEError
-from dle_sumo.experiments.reproduce import POLICIES, StudyConfig, _json, markdown, reproduce
+from dle_sumo.experiments.reproduce import reproduce
+from dle_sumo.experiments.study.plan import POLICIES, StudyConfig
+from dle_sumo.experiments.study.plan import to_json as _json
+from dle_sumo.experiments.study.table import markdown
 
 ROOT = Path(__file__).resolve().parent.parent
 
@@ -74,7 +77,7 @@ def test_table_is_written_and_well_formed(study):
 def test_safety_checks_hold_the_learners_to_the_scripted_bar():
     """Per seed, against the safer scripted policy's rate + 3 points: a constructed table
     with known answers."""
-    from dle_sumo.experiments.reproduce import safety_checks
+    from dle_sumo.experiments.study.table import safety_checks
 
     cfg = StudyConfig(pairs=("merge",))
 

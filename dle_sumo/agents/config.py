@@ -11,8 +11,9 @@ paper's [0, 1] reward: docs/learner.md has the measurements behind each.
 from __future__ import annotations
 
 from dataclasses import asdict, dataclass, field
+from typing import ClassVar
 
-from dle_sumo.errors import DLEError
+from dle_sumo.errors import check_fields
 from dle_sumo.models.encoders import NetSize
 
 LOSSES = ("mse", "huber")
@@ -23,7 +24,7 @@ class AgentConfig:
     # DQN
     gamma: float = 0.95  # the paper's discount
     lr: float = 5e-4  # Adam
-    batch_size: int = 64
+    batch_size: int = 64  # transitions per learner update
     # transitions (~3 KB each); GM splits it over its experts. Large enough to keep the
     # whole run: crash examples must not age out once the policy stops crashing
     buffer_size: int = 60_000
@@ -35,9 +36,9 @@ class AgentConfig:
     loss: str = "mse"
     tau: float = 0.005  # soft target updates, target <- tau online + (1 - tau) target ...
     target_every: int = 250  # ... or, with tau = 0, hard copies every this many updates
-    max_grad_norm: float = 10.0
-    eps_start: float = 1.0
-    eps_end: float = 0.05
+    max_grad_norm: float = 10.0  # gradients clipped to this norm, per parameter group
+    eps_start: float = 1.0  # exploration: epsilon at the start ...
+    eps_end: float = 0.05  # ... and after its decay
     eps_fraction: float = 0.25  # share of the run over which epsilon decays linearly
     # DLE
     local_prob: float = 0.5  # share of DLE's episodes that get local data
@@ -45,20 +46,37 @@ class AgentConfig:
     beta_start: float = 0.1  # weight of L_enb on the encoder; decays linearly ...
     beta_fraction: float = 0.5  # ... to 0 over this share of the run
     window: int = 4  # h: y = [s_{t-h}, a_{t-h}, ..., s_t]
-    mine_hidden: int = 64
-    mine_ema: float = 0.01
+    mine_hidden: int = 64  # width of the MINE statistics networks
+    mine_ema: float = 0.01  # MINE's moving average of e^T (its bias correction)
     # network
     size: NetSize = field(default_factory=NetSize)
 
+    RANGES: ClassVar[dict] = {
+        "gamma": (0.0, 1.0, True),
+        "lr": (0.0, None, True),
+        "batch_size": (1, None),
+        "buffer_size": (1, None),
+        "learning_starts": (0, None),
+        "train_every": (1, None),
+        "n_step": (1, None),
+        "tau": (0.0, 1.0),
+        "target_every": (1, None),
+        "max_grad_norm": (0.0, None, True),
+        "eps_start": (0.0, 1.0),
+        "eps_end": (0.0, 1.0),
+        "eps_fraction": (0.0, 1.0),
+        "local_prob": (0.0, 1.0),
+        "alpha": (0.0, None),
+        "beta_start": (0.0, None),
+        "beta_fraction": (0.0, 1.0),
+        "window": (1, None),
+        "mine_hidden": (1, None),
+        "mine_ema": (0.0, 1.0, True),
+    }
+    CHOICES: ClassVar[dict] = {"loss": LOSSES}
+
     def __post_init__(self):
-        if self.loss not in LOSSES:
-            raise DLEError(
-                f"agent config: loss must be one of {', '.join(LOSSES)}, got {self.loss!r}"
-            )
-        if self.n_step < 1:
-            raise DLEError(f"agent config: n_step must be at least 1, got {self.n_step}")
-        if not 0.0 <= self.tau <= 1.0:
-            raise DLEError(f"agent config: tau must be in [0, 1], got {self.tau}")
+        check_fields(self, "agent config")
 
     def epsilon(self, step: int, total: int) -> float:
         span = max(1, int(self.eps_fraction * total))

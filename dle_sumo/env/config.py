@@ -10,9 +10,10 @@ from __future__ import annotations
 
 import dataclasses
 from dataclasses import asdict, dataclass, field
+from typing import ClassVar
 
-from dle_sumo.env.reward import REWARD_MODES, RewardConfig
-from dle_sumo.errors import DLEError
+from dle_sumo.env.reward import RewardConfig
+from dle_sumo.errors import DLEError, check_fields
 from dle_sumo.sim.session import SimConfig
 
 
@@ -24,12 +25,14 @@ class EnvConfig:
     window_ahead: float = 40.0  # m: the lane-node window is centred this far ahead of the ego
     junction_foe_range: float = 60.0  # m: junction foes this close may be held up by the ego
 
+    RANGES: ClassVar[dict] = {
+        "speed_levels": (2, None),
+        "window_ahead": (0.0, None),
+        "junction_foe_range": (0.0, None, True),
+    }
+
     def __post_init__(self):
-        if self.reward.mode not in REWARD_MODES:
-            raise DLEError(
-                f"env config: reward.mode must be one of {', '.join(REWARD_MODES)}, "
-                f"got {self.reward.mode!r}"
-            )
+        check_fields(self, "env config")
 
     def to_dict(self) -> dict:
         return asdict(self)

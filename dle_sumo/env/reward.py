@@ -13,6 +13,9 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass, fields
+from typing import ClassVar
+
+from dle_sumo.errors import DLEError, check_fields
 
 REWARD_MODES = ("mapped", "raw")
 
@@ -26,6 +29,19 @@ class RewardConfig:
     speed_range: tuple[float, float] = (0.0, 1.0)  # r_v's range, as fractions of the limit
     politeness_gap: float = 50.0  # m: vehicles farther than this are not held up by the ego
     mode: str = "mapped"  # "mapped": the paper's [0, 1] scale; "raw": the weighted sum
+
+    RANGES: ClassVar[dict] = {
+        **{w: (None, None) for w in ("collision", "speed", "lane_change", "politeness")},
+        "speed_range": (0.0, None),
+        "politeness_gap": (0.0, None, True),
+    }
+    CHOICES: ClassVar[dict] = {"mode": REWARD_MODES}
+
+    def __post_init__(self):
+        check_fields(self, "reward config")
+        low, high = self.speed_range
+        if not low < high:
+            raise DLEError(f"reward config: speed_range must rise, got {self.speed_range}")
 
 
 @dataclass(frozen=True)

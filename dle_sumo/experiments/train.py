@@ -28,6 +28,7 @@ import time
 from collections import deque
 from dataclasses import asdict, dataclass, field, fields, replace
 from pathlib import Path
+from typing import ClassVar
 
 import numpy as np
 import torch
@@ -40,13 +41,11 @@ from dle_sumo.agents.factory import AGENTS, make_agent
 from dle_sumo.env.config import EnvConfig
 from dle_sumo.errors import (
     DLEError,
-    cli_number,
-    nonneg_int,
-    positive_int,
     region_list,
     writable_dir,
 )
 from dle_sumo.experiments.evaluate import CURVE_SEED_BASE, evaluate_agent
+from dle_sumo.experiments.flags import add_config_flags, config_from_args, given_flags
 from dle_sumo.experiments.runner import run_episode
 from dle_sumo.experiments.setup import (
     check_device,
@@ -61,21 +60,33 @@ from dle_sumo.regions import distinct_regions
 @dataclass(frozen=True)
 class TrainConfig:
     agent: str  # dle | lm | gm
-    regions: tuple[str, ...]
+    regions: tuple[str, ...]  # comma-separated region names or folders, e.g. merge_1,merge_2
     steps: int  # env steps of training
-    out: str  # run directory
-    seed: int = 0
+    out: str  # run directory (created)
+    seed: int = 0  # seeds the agent, the loop's RNG and the episodes
     eval_every: int = 2_500  # env steps between evaluations (and one at step 0)
     eval_episodes: int = 10  # per region, as the paper's training curves
     # the test model is the best evaluation's (fewest collisions, then highest reward) from
     # this share of the run on: earlier policies can score well on a few seeds by luck
     select_after: float = 0.5
-    checkpoint_every: int = 2_500
-    device: str = "cpu"
+    checkpoint_every: int = 2_500  # env steps between checkpoints (resume points)
+    device: str = "cpu"  # cpu or cuda[:N]
     threads: int = 1  # torch threads: runs go in parallel, one per core
     progress: bool = True  # tqdm bar
     agent_config: AgentConfig = field(default_factory=AgentConfig)
     env_config: EnvConfig = field(default_factory=EnvConfig)  # the env it trains in
+
+    FLAT: ClassVar[tuple] = ("agent_config",)  # --lr, not --agent-config-lr (experiments.flags)
+    RANGES: ClassVar[dict] = {
+        "steps": (1, None),
+        "seed": (0, None),
+        "eval_every": (1, None),
+        "eval_episodes": (1, None),
+        "select_after": (0.0, 1.0),
+        "checkpoint_every": (1, None),
+        "threads": (1, None),
+    }
+    CHOICES: ClassVar[dict] = {"agent": tuple(AGENTS)}
 
     def to_dict(self) -> dict:
         d = asdict(self)
@@ -457,39 +468,17 @@ class Progress:
         self.bar.close()
 
 
-# options that shape a run: a resumed run takes them from its config.json, so giving one
-# with --resume would be silently ignored
-RUN_OPTIONS = (
-    "agent", "regions", "steps", "seed", "out", "eval_every", "eval_episodes",
-    "checkpoint_every", "select_after", "device",
-)  # fmt: skip
+# with --resume only these may be given: a resumed run keeps the rest from its config.json
+RESUME_OPTIONS = ("progress", "threads")
 
 
 def add_arguments(parser) -> None:
-    d = TrainConfig
-    parser.add_argument("--agent", choices=sorted(AGENTS), help="dle, lm or gm")
-    parser.add_argument("--regions", help="comma-separated region names, e.g. merge_1,merge_2")
-    parser.add_argument("--steps", type=positive_int, help="env steps of training")
-    parser.add_argument("--seed", type=nonneg_int, help=f"default {d.seed}")
-    parser.add_argument("--out", type=Path, help="run directory (created)")
     parser.add_argument("--resume", type=Path, metavar="DIR", help="continue the run in DIR")
-    parser.add_argument("--eval-every", type=positive_int, help=f"default {d.eval_every}")
-    parser.add_argument("--eval-episodes", type=positive_int, help=f"default {d.eval_episodes}")
-    parser.add_argument(
-        "--checkpoint-every", type=positive_int, help=f"default {d.checkpoint_every}"
-    )
-    parser.add_argument(
-        "--select-after",
-        type=cli_number(float, 0.0, 1.0),
-        help="share of the run from which evaluations may select the test model "
-        f"(default {d.select_after})",
-    )
-    parser.add_argument("--device", help="cpu (default) or cuda[:N]")
-    parser.add_argument("--no-progress", action="store_true", help="no tqdm bar")
+    add_config_flags(parser, TrainConfig)
 
 
 def _resume(args) -> int:
-    given = [f"--{n.replace('_', '-')}" for n in RUN_OPTIONS if getattr(args, n) is not None]
+    given = [f.option for f in given_flags(args, TrainConfig) if f.dest not in RESUME_OPTIONS]
     if given:
         raise DLEError(
             f"{', '.join(given)} cannot be used with --resume: a resumed run keeps the settings "
@@ -503,7 +492,8 @@ def _resume(args) -> int:
         cfg = TrainConfig.from_dict(json.loads(path.read_text()))
     except (json.JSONDecodeError, TypeError, KeyError) as exc:
         raise DLEError(f"{path}: malformed run config ({exc})") from None
-    cfg = TrainConfig(**{**cfg.__dict__, "out": str(args.resume), "progress": not args.no_progress})
+    cfg = replace(cfg, out=str(args.resume))
+    cfg = config_from_args(args, cfg)  # progress, threads
     train(cfg, resume=True)
     print(args.resume)
     return 0
@@ -515,18 +505,12 @@ def main(args) -> int:
     for name in ("agent", "regions", "steps", "out"):
         if getattr(args, name) is None:
             raise DLEError(f"--{name} is required (or --resume DIR)")
-    names = region_list(args.regions)
+    names = region_list(",".join(args.regions))
     distinct_regions(names)  # unknown, repeated or id-sharing regions fail before any work
     writable_dir(args.out)
-    given = {n: getattr(args, n) for n in RUN_OPTIONS if getattr(args, n) is not None}
-    given.pop("agent"), given.pop("regions"), given.pop("out")
-    cfg = TrainConfig(
-        agent=args.agent,
-        regions=tuple(names),
-        out=str(args.out),
-        progress=not args.no_progress,
-        **given,
-    )
+    base = TrainConfig(agent=args.agent, regions=tuple(names), steps=args.steps, out=args.out)
+    cfg = config_from_args(args, base)
+    cfg = replace(cfg, regions=tuple(names))
     train(cfg)
     print(args.out)
     return 0

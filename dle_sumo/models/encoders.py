@@ -10,11 +10,13 @@ cost of one forward pass.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import ClassVar
 
 import torch
 from torch import nn
 
 from dle_sumo import spec
+from dle_sumo.errors import check_fields
 from dle_sumo.models.graphsage import GraphSAGE
 
 
@@ -33,10 +35,17 @@ class NetSize:
     per-vehicle decision state (the flat state is N_VEHICLES * state); ``head``: the
     Q-network's two hidden layers."""
 
-    hidden: int = 32
-    state: int = 32
-    head: int = 128
-    sage_layers: int = 2
+    hidden: int = 32  # width of the encoders and GraphSAGE
+    state: int = 32  # per-vehicle decision state (the flat state is N_VEHICLES times it)
+    head: int = 128  # the Q-network's two hidden layers
+    sage_layers: int = 2  # GraphSAGE layers over the lane-node graph
+
+    RANGES: ClassVar[dict] = {
+        name: (1, None) for name in ("hidden", "state", "head", "sage_layers")
+    }
+
+    def __post_init__(self):
+        check_fields(self, "network size")
 
 
 class DecisionEncoder(nn.Module):

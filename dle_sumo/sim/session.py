@@ -19,11 +19,12 @@ import tempfile
 import weakref
 from dataclasses import dataclass
 from pathlib import Path
+from typing import ClassVar
 
 import libsumo
 import numpy as np
 
-from dle_sumo.errors import DLEError
+from dle_sumo.errors import DLEError, check_fields
 from dle_sumo.regions import Region
 
 EGO = "ego"
@@ -49,6 +50,15 @@ class SimConfig:
     extra_warmup: float = 5.0  # s: each episode runs 0..extra_warmup s of its own traffic first
     insert_attempts: int = 50  # steps to wait for the ego's insertion before re-sampling
     gui: bool = False  # show sumo-gui through TraCI instead of libsumo
+
+    RANGES: ClassVar[dict] = {
+        "warm_states": (1, None),
+        "extra_warmup": (0.0, None),
+        "insert_attempts": (1, None),
+    }
+
+    def __post_init__(self):
+        check_fields(self, "sim config")
 
 
 def sumo_args(region: Region, seed: int) -> list[str]:

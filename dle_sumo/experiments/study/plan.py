@@ -1,0 +1,126 @@
+"""What the study runs: Table II's policies per region pair, seeds and budgets, as jobs;
+and how its files are written (strict JSON, atomically)."""
+
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass
+from pathlib import Path
+from typing import ClassVar
+
+from dle_sumo.errors import DLEError, check_fields
+
+# Table II: policy -> (agent, indices of the pair's regions it trains on)
+POLICIES = {
+    "LM_1": ("lm", (0,)),
+    "LM_2": ("lm", (1,)),
+    "LM_12": ("lm", (0, 1)),
+    "GM": ("gm", (0, 1)),
+    "DLE": ("dle", (0, 1)),
+}
+
+
+CASE_POLICIES = ("LM_12", "DLE")  # the case study compares these two
+
+
+CASE_SEED = 3_000_000  # its one fixed episode seed
+
+
+CI_LEVEL = 0.9
+
+
+@dataclass(frozen=True)
+class StudyConfig:
+    """The full study's defaults; ``QUICK`` is the few-minutes preset."""
+
+    pairs: tuple[str, ...] = ()  # region pairs to study, e.g. merge,tjunction; none: all
+    seeds: int = 3  # training seeds per policy
+    steps: int = 40_000  # env steps of training per run
+    test_episodes: int = 100  # per policy, region and seed
+    eval_every: int = 5_000  # env steps between training-curve / validation evaluations ...
+    eval_episodes: int = 20  # ... of this many episodes per region (validation seeds)
+    jobs: int = 0  # parallel processes; 0: one per CPU core
+    out: str = "results/study"  # results folder (results/quick with --quick)
+    quick: bool = False  # the few-minutes preset (one seed, tiny budget: noise, not findings)
+
+    RANGES: ClassVar[dict] = {
+        "seeds": (1, None),
+        "steps": (1, None),
+        "test_episodes": (1, None),
+        "eval_every": (1, None),
+        "eval_episodes": (1, None),
+        "jobs": (0, None),
+    }
+    ALIASES: ClassVar[dict] = {"pairs": ("--pair",), "test_episodes": ("--episodes",)}
+
+    def __post_init__(self):
+        check_fields(self, "study config")
+
+
+QUICK = {"seeds": 1, "steps": 3_000, "test_episodes": 10, "eval_every": 1_000, "eval_episodes": 3}
+
+
+def pair_regions(pair: str) -> list[str]:
+    from dle_sumo.regions import regions_of_pair
+
+    regions = [r.id for r in regions_of_pair(pair)]
+    if len(regions) != 2:
+        raise DLEError(f"pair '{pair}' has {len(regions)} shipped regions; the study needs two")
+    return regions
+
+
+def jobs_of(cfg: StudyConfig) -> list[dict]:
+    jobs = []
+    for pair in cfg.pairs:
+        regions = pair_regions(pair)
+        for policy, (agent, used) in POLICIES.items():
+            for seed in range(cfg.seeds):
+                jobs.append(
+                    {
+                        "pair": pair,
+                        "regions": regions,
+                        "policy": policy,
+                        "agent": agent,
+                        "train_regions": [regions[i] for i in used],
+                        "seed": seed,
+                        "dir": str(Path(cfg.out) / pair / policy / f"seed_{seed}"),
+                        "steps": cfg.steps,
+                        "test_episodes": cfg.test_episodes,
+                        "eval_every": cfg.eval_every,
+                        "eval_episodes": cfg.eval_episodes,
+                    }
+                )
+    # the slowest runs (several regions, bigger models) first: better packing on few cores
+    jobs = sorted(jobs, key=lambda j: (-len(j["train_regions"]), j["agent"] == "lm"))
+    for pair in cfg.pairs:  # the scripted policies: no training, 400 episodes a pair
+        jobs.append(
+            {
+                "kind": "scripted",
+                "pair": pair,
+                "regions": pair_regions(pair),
+                "dir": str(Path(cfg.out) / pair),
+                "test_episodes": cfg.test_episodes,
+            }
+        )
+    return jobs
+
+
+def to_json(data) -> str:
+    """Strict JSON: NaN (a one-seed interval has no width) is written as null."""
+
+    def clean(x):
+        if isinstance(x, float) and x != x:
+            return None
+        if isinstance(x, dict):
+            return {k: clean(v) for k, v in x.items()}
+        if isinstance(x, list | tuple):
+            return [clean(v) for v in x]
+        return x
+
+    return json.dumps(clean(data), indent=2, allow_nan=False)
+
+
+def write(path: Path, text: str) -> None:
+    from dle_sumo.agents.checkpoint import write_text_atomic
+
+    write_text_atomic(path, text)

@@ -1,0 +1,198 @@
+"""One study job: train (or resume) a run, test it on the pair's regions, record its
+case-study episode; or the scripted policies of a pair. Each writes ``test.json`` /
+``scripted.json`` when done, so a rerun study reuses it."""
+
+from __future__ import annotations
+
+import json
+import shutil
+import time
+from pathlib import Path
+
+import numpy as np
+
+from dle_sumo.experiments.study.plan import CASE_POLICIES, CASE_SEED, to_json, write
+
+
+def run_job(job: dict) -> dict:
+    """Trains (or resumes) one run, tests it, records the case-study episode."""
+    from dle_sumo.experiments.setup import make_env
+    from dle_sumo.experiments.train import train
+
+    run_dir = Path(job["dir"])
+    done = _finished(run_dir / "test.json")
+    if done is not None:
+        return done
+    if job.get("kind") == "scripted":
+        return run_scripted(job)
+    cfg = _train_config(job, run_dir)
+    resume = (run_dir / "checkpoint.pt").is_file()
+    if run_dir.exists() and not resume:
+        shutil.rmtree(run_dir)  # killed before its first checkpoint: nothing to keep
+    start = time.perf_counter()
+    env = make_env(job["regions"], cfg.env_config)
+    try:
+        train(cfg, env=env, resume=resume)
+        tests = _test(job, run_dir, env)
+        if job["policy"] in CASE_POLICIES:
+            case = case_study(run_dir, job["regions"][-1], env)
+            (run_dir / "case_study.json").write_text(json.dumps(case))
+    finally:
+        env.close()
+    result = {
+        **{k: job[k] for k in ("pair", "policy", "agent", "train_regions", "seed", "steps")},
+        "params": tests["default"]["params"],
+        "best_step": tests["default"]["trained_steps"],
+        "wall_s": time.perf_counter() - start,
+        "tests": {
+            name: {r: _summary(v) for r, v in t["regions"].items()} for name, t in tests.items()
+        },
+        "decision_latency_ms_median": tests["default"]["decision_latency_ms_median"],
+        "curve": curve_end(run_dir / "evals.jsonl"),
+    }
+    write(run_dir / "test.json", to_json(result))
+    return result
+
+
+def _finished(done_file: Path) -> dict | None:
+    """The result of a run a previous invocation finished, if any."""
+    if not done_file.is_file():
+        return None
+    try:
+        result = json.loads(done_file.read_text())
+    except json.JSONDecodeError:
+        done_file.unlink()  # written atomically, so only a hand-edited file is broken
+        return None
+    if "curve" not in result:  # written before the curves' end was recorded
+        result["curve"] = curve_end(done_file.parent / "evals.jsonl")
+        write(done_file, to_json(result))
+    return result
+
+
+def _train_config(job: dict, run_dir: Path):
+    from dle_sumo.experiments.train import TrainConfig
+
+    return TrainConfig(
+        agent=job["agent"],
+        regions=tuple(job["train_regions"]),
+        steps=job["steps"],
+        out=str(run_dir),
+        seed=job["seed"],
+        eval_every=job["eval_every"],
+        eval_episodes=job["eval_episodes"],
+        checkpoint_every=job["eval_every"],
+        progress=False,
+    )
+
+
+def _test(job: dict, run_dir: Path, env) -> dict[str, dict]:
+    """The policy of the best validation evaluation on the test seeds, and the final
+    weights beside it (so the selection can be judged); DLE also without local data."""
+    from dle_sumo.experiments.evaluate import evaluate
+
+    def test(which: str, local: bool | None = None) -> dict:
+        return evaluate(run_dir, job["regions"], job["test_episodes"], local, env=env, which=which)
+
+    tests = {"default": test("best")}
+    selected_final = tests["default"]["trained_steps"] == job["steps"]
+    tests["final"] = tests["default"] if selected_final else test("final")
+    if job["agent"] == "dle":
+        tests["nolocal"] = test("best", local=False)
+    return tests
+
+
+def curve_end(evals_path: Path) -> dict:
+    """The training curve's end: its mean over the last quarter of the evaluations and
+    the change from the quarter before. A change within the noise is what "converged"
+    means in the results."""
+    rewards = [json.loads(line)["mean_reward"] for line in evals_path.read_text().splitlines()]
+    q = max(1, len(rewards) // 4)
+    last, before = rewards[-q:], rewards[-2 * q : -q] or rewards[-q:]
+    return {
+        "late_mean": float(np.mean(last)),
+        "late_change": float(np.mean(last) - np.mean(before)),
+    }
+
+
+def _summary(region_result: dict) -> dict:
+    keys = (
+        "mean_reward",
+        "collision_rate",
+        "rear_end_rate",
+        "crashes",
+        "mean_speed",
+        "lane_changes_per_episode",
+    )
+    return {k: region_result[k] for k in keys}
+
+
+def run_scripted(job: dict) -> dict:
+    """The region check's scripted policies on the study's test seeds: the safety bar
+    the learned drivers are held to."""
+    from dle_sumo.experiments.evaluate import EVAL_SEED_BASE
+    from dle_sumo.experiments.region_check import compare_policies
+    from dle_sumo.experiments.setup import make_env
+
+    path = Path(job["dir"]) / "scripted.json"
+    if path.is_file():
+        return json.loads(path.read_text())
+    start = time.perf_counter()
+    env = make_env(job["regions"])
+    try:
+        found = [
+            compare_policies(r, job["test_episodes"], EVAL_SEED_BASE, env=env)
+            for r in job["regions"]
+        ]
+    finally:
+        env.close()
+    result = {
+        "pair": job["pair"],
+        "policy": "scripted",
+        "regions": {r["region"]: r for r in found},
+        "wall_s": time.perf_counter() - start,
+    }
+    path.parent.mkdir(parents=True, exist_ok=True)
+    write(path, to_json(result))
+    return result
+
+
+def case_study(run_dir: Path, region: str, env) -> dict:
+    """One greedy episode on a fixed seed, step by step: the ego's path and decisions."""
+    from dle_sumo.experiments.evaluate import load_policy
+    from dle_sumo.experiments.runner import run_episode
+
+    agent, _ = load_policy(run_dir)
+    steps = []
+
+    def policy(obs, info):
+        return agent.act(obs, info, 0.0, None)
+
+    def record(info, action):
+        steps.append(
+            {
+                "t": info["step"],
+                "x": info["ego_position"][0],
+                "y": info["ego_position"][1],
+                "speed": info["speed"],
+                "heading": info["ego_heading"],
+                "lane": info["ego_lane"],
+                "action": action,
+                "crashed": info["crashed"],
+            }
+        )
+
+    def on_reset(obs, info):
+        record(info, None)
+
+    def on_step(obs, action, reward, next_obs, terminated, truncated, info):
+        record(info, int(action))
+
+    stats = run_episode(
+        env,
+        policy,
+        seed=CASE_SEED,
+        options={"region": region, "local_data": agent.use_local},
+        on_reset=on_reset,
+        on_step=on_step,
+    )
+    return {"region": region, "seed": CASE_SEED, "episode": stats.to_dict(), "steps": steps}

@@ -1,0 +1,353 @@
+"""The study's results: APR (two normalisations), R_c, rear-ends and the crash taxonomy
+per policy and test set with CIs over seeds, the issue's safety checks per seed, and the
+markdown table."""
+
+from __future__ import annotations
+
+from dataclasses import asdict
+
+import numpy as np
+
+from dle_sumo.experiments.metrics import apr
+from dle_sumo.experiments.study.plan import CI_LEVEL, POLICIES, StudyConfig, pair_regions
+
+
+# -- the table ---------------------------------------------------------------------------
+def summarise(cfg: StudyConfig, results: list[dict]) -> dict:
+    """APR (two normalisations), R_c, rear-ends and the crash taxonomy per policy and
+    test set, with CIs over seeds; the final weights' scores beside the selected ones;
+    the scripted policies' results; and the issue's safety checks per seed."""
+    scripted = {r["pair"]: r for r in results if r.get("policy") == "scripted"}
+    results = [r for r in results if r.get("policy") != "scripted"]
+    rows, taxonomy = [], []
+    for pair in cfg.pairs:
+        runs = [r for r in results if r["pair"] == pair]
+        pair_rows, pair_taxonomy = _pair(cfg, pair, runs)
+        rows += pair_rows
+        taxonomy += pair_taxonomy + _scripted_taxonomy(pair, scripted.get(pair, {}))
+    return {
+        "config": asdict(cfg),
+        "ci_level": CI_LEVEL,
+        "rows": rows,
+        "curves": _curves(cfg, results),
+        "taxonomy": taxonomy,
+        "scripted": scripted,
+        "checks": safety_checks(cfg, rows, scripted),
+    }
+
+
+def _per_seed(runs: list[dict], policy: str, test: str = "default") -> list[dict]:
+    """Per seed, in seed order: region -> that test's summary."""
+    chosen = sorted((r for r in runs if r["policy"] == policy), key=lambda r: r["seed"])
+    return [r["tests"][test] for r in chosen]
+
+
+def _pair(cfg: StudyConfig, pair: str, runs: list[dict]) -> tuple[list[dict], list[dict]]:
+    """The table's rows of one pair (each policy tested on both regions and on each) and
+    its crash taxonomy, summed over seeds."""
+    from dle_sumo.experiments.metrics import mean_ci
+
+    regions = pair_regions(pair)
+    own = {r: np.mean([t[r]["mean_reward"] for t in _per_seed(runs, POLICIES_OWN[i])])
+           for i, r in enumerate(regions)}  # fmt: skip
+    gm = {r: np.mean([t[r]["mean_reward"] for t in _per_seed(runs, "GM")]) for r in regions}
+    rows, taxonomy = [], []
+    for policy, test in [(p, "default") for p in POLICIES] + [("DLE", "nolocal")]:
+        name = policy if test == "default" else "DLE (no local data)"
+        per_seed = _per_seed(runs, policy, test)
+        trained = next(r["train_regions"] for r in runs if r["policy"] == policy)
+        for tested in (regions, *([r] for r in regions)):
+            values = _scores(per_seed, tested, own, gm)
+            row = {
+                "pair": pair,
+                "policy": name,
+                "trained_on": "&".join(_short(r, regions) for r in trained),
+                "tested_on": "&".join(_short(r, regions) for r in tested),
+                "seeds": len(per_seed),
+                **{k: mean_ci(v, CI_LEVEL) for k, v in values.items()},
+                "per_seed": values,
+                "params": next(r["params"] for r in runs if r["policy"] == policy),
+            }
+            if test == "default":  # the final weights, for judging the selection
+                final = _scores(_per_seed(runs, policy, "final"), tested, own, gm)
+                row["final"] = {k: mean_ci(v, CI_LEVEL) for k, v in final.items()}
+            rows.append(row)
+        taxonomy += [
+            {
+                "pair": pair,
+                "policy": name,
+                "tested_on": _short(region, regions),
+                "episodes": cfg.test_episodes * len(per_seed),
+                "crashes": _sum_tallies([t[region]["crashes"] for t in per_seed]),
+            }
+            for region in regions
+        ]
+    return rows, taxonomy
+
+
+def _scripted_taxonomy(pair: str, scripted: dict) -> list[dict]:
+    regions = pair_regions(pair)
+    return [
+        {
+            "pair": pair,
+            "policy": f"scripted {policy}",
+            "tested_on": _short(region, regions),
+            "episodes": res["episodes"],
+            "crashes": res["crashes"],
+        }
+        for region in regions
+        for policy, res in (scripted.get("regions", {}).get(region) or {})
+        .get("policies", {})
+        .items()
+    ]
+
+
+def _curves(cfg: StudyConfig, results: list[dict]) -> list[dict]:
+    """Each policy's training curve's end, over seeds."""
+    from dle_sumo.experiments.metrics import mean_ci
+
+    return [
+        {
+            "pair": pair,
+            "policy": policy,
+            "late_mean": mean_ci([r["curve"]["late_mean"] for r in chosen], CI_LEVEL),
+            "late_change": mean_ci([r["curve"]["late_change"] for r in chosen], CI_LEVEL),
+            "best_steps": [r.get("best_step") for r in chosen],
+        }
+        for pair in cfg.pairs
+        for policy in POLICIES
+        if (chosen := [r for r in results if r["pair"] == pair and r["policy"] == policy])
+    ]
+
+
+def _scores(tests: list[dict], tested: list[str], own: dict, gm: dict) -> dict:
+    """Per seed: APR (both normalisations), R_c, rear-end rate and mean reward over the
+    tested regions."""
+
+    def over(key):
+        return [float(np.mean([t[r][key] for r in tested])) for t in tests]
+
+    return {
+        "apr_own": [apr({r: t[r]["mean_reward"] for r in tested}, own) for t in tests],
+        "apr_gm": [apr({r: t[r]["mean_reward"] for r in tested}, gm) for t in tests],
+        "collision_rate": over("collision_rate"),
+        "rear_end_rate": over("rear_end_rate"),
+        "mean_reward": over("mean_reward"),
+    }
+
+
+SAFETY_MARGIN = 0.03  # R_c at most this much above the safer scripted policy
+
+
+REAR_END_BAR = 0.01  # rear-ends of an ordinary leader per test episode
+
+
+OWN_APR_BAR = 0.9  # no seed's own-region APR below this
+
+
+CI_BAR = 0.06  # APR half-width for the policies trained on both regions
+
+
+def safety_checks(cfg: StudyConfig, rows: list[dict], scripted: dict) -> list[dict]:
+    """The learned drivers against the bars of the study's acceptance criteria, per seed:
+    LM_i and GM in their own regions collide at most SAFETY_MARGIN more often than the
+    safer scripted policy there and rear-end a leader in at most REAR_END_BAR of the
+    episodes; no seed's own-region APR is below OWN_APR_BAR; LM_12, GM and DLE have an
+    APR half-width of at most CI_BAR."""
+    checks = []
+
+    def row_of(pair, policy, tested):
+        return next(
+            r for r in rows
+            if r["pair"] == pair and r["policy"] == policy and r["tested_on"] == tested
+        )  # fmt: skip
+
+    def add(pair, policy, tested, what, values, bar, upper=True):
+        for seed, value in enumerate(values):
+            ok = value <= bar + 1e-9 if upper else value >= bar - 1e-9
+            checks.append(
+                {"pair": pair, "policy": policy, "tested_on": tested, "check": what,
+                 "seed": seed, "value": value, "bar": bar, "ok": bool(ok)}
+            )  # fmt: skip
+
+    for pair in cfg.pairs:
+        regions = pair_regions(pair)
+        for i, region in enumerate(regions):
+            tested = _short(region, regions)
+            found = scripted.get(pair, {}).get("regions", {}).get(region)
+            safest = min(
+                (p["collision_rate"] for p in (found or {}).get("policies", {}).values()),
+                default=float("nan"),
+            )
+            for policy in (POLICIES_OWN[i], "GM"):
+                row = row_of(pair, policy, tested)
+                add(pair, policy, tested, "R_c", row["per_seed"]["collision_rate"],
+                    safest + SAFETY_MARGIN)  # fmt: skip
+                add(pair, policy, tested, "rear-end rate", row["per_seed"]["rear_end_rate"],
+                    REAR_END_BAR)  # fmt: skip
+            own_row = row_of(pair, POLICIES_OWN[i], tested)
+            add(pair, POLICIES_OWN[i], tested, "own-region APR", own_row["per_seed"]["apr_own"],
+                OWN_APR_BAR, upper=False)  # fmt: skip
+        both = "&".join(_short(r, regions) for r in regions)
+        for policy in ("LM_12", "GM", "DLE"):
+            row = row_of(pair, policy, both)
+            add(pair, policy, both, "own-region APR", row["per_seed"]["apr_own"], OWN_APR_BAR,
+                upper=False)  # fmt: skip
+            half = row["apr_own"][1]
+            checks.append(
+                {"pair": pair, "policy": policy, "tested_on": both, "check": "APR half-width",
+                 "seed": None, "value": half, "bar": CI_BAR,
+                 "ok": bool(half == half and half <= CI_BAR + 1e-9)}
+            )  # fmt: skip
+    return checks
+
+
+def _sum_tallies(tallies: list[dict]) -> dict:
+    out: dict[str, dict[str, int]] = {}
+    for t in tallies:
+        for kind, by_origin in t.items():
+            into = out.setdefault(kind, {})
+            for origin, n in by_origin.items():
+                into[origin] = into.get(origin, 0) + n
+    return out
+
+
+POLICIES_OWN = ("LM_1", "LM_2")  # the regions' own optimal policies, by region index
+
+
+def _short(region: str, regions: list[str]) -> str:
+    return str(regions.index(region) + 1)
+
+
+def _fmt(value: tuple[float, float | None], percent: bool = False) -> str:
+    mean, half = value
+    half = float("nan") if half is None else half
+    if percent:
+        return f"{100 * mean:.0f}%" + ("" if np.isnan(half) else f" ± {100 * half:.0f}")
+    return f"{mean:.2f}" + ("" if np.isnan(half) else f" ± {half:.2f}")
+
+
+def _kinds(crashes: dict) -> list[str]:
+    """One cell per crash kind: the count, and by the other vehicle's origin."""
+    from dle_sumo.env.crashes import KINDS
+
+    cells = []
+    for kind in KINDS:
+        by_origin = crashes.get(kind, {})
+        n = sum(by_origin.values())
+        detail = ", ".join(f"{o} {k}" for o, k in sorted(by_origin.items()))
+        cells.append(f"{n} ({detail})" if n else "0")
+    return cells
+
+
+def markdown(summary: dict) -> str:
+    """The study's tables: results, crashes by kind, safety checks, curves' ends."""
+    parts = [
+        _results_table(summary),
+        _taxonomy_table(summary.get("taxonomy", [])),
+        _checks_table(summary.get("checks", [])),
+        _curves_table(summary.get("curves", [])),
+    ]
+    return "\n".join(line for part in parts for line in part) + "\n"
+
+
+def _results_table(summary: dict) -> list[str]:
+    cfg = summary["config"]
+    head = (
+        f"Study: {cfg['seeds']} seed(s) x {cfg['steps']} training steps per run, "
+        f"{cfg['test_episodes']} test episodes per policy, region and seed; "
+        f"± is the {int(100 * summary['ci_level'])}% confidence half-width over seeds "
+        "(none with one seed). Each run is tested with the weights of its best validation "
+        "evaluation; the final weights' scores are in the last two columns.\n"
+    )
+    if cfg["quick"]:
+        head += "QUICK PRESET: tiny budget, one seed - the numbers are noise, not findings.\n"
+    lines = [
+        head,
+        "| pair | policy | trained on | tested on | APR (own-optimal) | APR (GM) | R_c "
+        "| rear-ends | mean reward | params | final weights: APR (own) | final weights: R_c |",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|",
+    ]
+    for row in summary["rows"]:
+        final = row.get("final")
+        lines.append(
+            f"| {row['pair']} | {row['policy']} | {row['trained_on']} | {row['tested_on']} "
+            f"| {_fmt(row['apr_own'])} | {_fmt(row['apr_gm'])} "
+            f"| {_fmt(row['collision_rate'], percent=True)} "
+            f"| {_fmt(row['rear_end_rate'], percent=True)} | {_fmt(row['mean_reward'])} "
+            f"| {row['params']:,} | {_fmt(final['apr_own']) if final else ''} "
+            f"| {_fmt(final['collision_rate'], percent=True) if final else ''} |"
+        )
+    return lines
+
+
+def _taxonomy_table(taxonomy: list[dict]) -> list[str]:
+    from dle_sumo.env.crashes import KINDS
+
+    lines = [
+        "",
+        "Crashes by kind (SUMO's collision records; summed over seeds), with the other "
+        "vehicle's origin: main = entered on the ego's route, joining = from a ramp or side "
+        "road onto it, crossing = never on it.",
+        "",
+        "| pair | policy | tested on | episodes | collisions | " + " | ".join(KINDS) + " |",
+        "|---|---|---|---|---|" + "---|" * len(KINDS),
+    ]
+    for row in taxonomy:
+        total = sum(sum(v.values()) for v in row["crashes"].values())
+        lines.append(
+            f"| {row['pair']} | {row['policy']} | {row['tested_on']} | {row['episodes']} "
+            f"| {total} | " + " | ".join(_kinds(row["crashes"])) + " |"
+        )
+    return lines
+
+
+def _checks_table(checks: list[dict]) -> list[str]:
+    if not checks:
+        return []
+    lines = [
+        "",
+        "Safety checks (per seed; the bar for R_c is the safer scripted policy's rate "
+        f"in that region + {100 * SAFETY_MARGIN:.0f} points):",
+        "",
+        "| pair | policy | tested on | check | values per seed | bar | passed |",
+        "|---|---|---|---|---|---|---|",
+    ]
+    groups: dict[tuple, list[dict]] = {}
+    for c in checks:
+        groups.setdefault((c["pair"], c["policy"], c["tested_on"], c["check"]), []).append(c)
+    for (pair, policy, tested, what), found in groups.items():
+        percent = what in ("R_c", "rear-end rate")
+        values = ", ".join(
+            "n/a" if c["value"] is None or c["value"] != c["value"]
+            else (f"{100 * c['value']:.0f}%" if percent else f"{c['value']:.2f}")
+            for c in found
+        )  # fmt: skip
+        bar = found[0]["bar"]
+        bar_text = f"{100 * bar:.0f}%" if percent else f"{bar:.2f}"
+        bound = "<=" if what != "own-region APR" else ">="
+        passed = sum(c["ok"] for c in found)
+        lines.append(
+            f"| {pair} | {policy} | {tested} | {what} | {values} | {bound} {bar_text} "
+            f"| {passed}/{len(found)} |"
+        )
+    return lines
+
+
+def _curves_table(curves: list[dict]) -> list[str]:
+    lines = [
+        "",
+        "Training curves' end (mean evaluation reward over the policy's training regions, "
+        "on the validation seeds): the last quarter of the evaluations, and its change from "
+        "the quarter before; the step of each seed's best validation evaluation.",
+        "",
+        "| pair | policy | curve, last quarter | change from the quarter before | best at step |",
+        "|---|---|---|---|---|",
+    ]
+    for row in curves:
+        best = ", ".join(str(b) for b in row.get("best_steps", []))
+        lines.append(
+            f"| {row['pair']} | {row['policy']} | {_fmt(row['late_mean'])} "
+            f"| {_fmt(row['late_change'])} | {best} |"
+        )
+    return lines
