@@ -64,3 +64,13 @@ def test_the_observation_contract_registers_no_env():
     code = "import gymnasium as gym, dle_sumo.spec; print('DLESumo-v0' in gym.registry)"
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == "False"
+
+
+def test_experiment_functions_read_in_one_screen():
+    """No function in experiments/ over 60 lines: the loop reads top to bottom."""
+    long = []
+    for path in (PACKAGE / "experiments").rglob("*.py"):
+        for node in ast.walk(ast.parse(path.read_text())):
+            if isinstance(node, ast.FunctionDef) and node.end_lineno - node.lineno + 1 > 60:
+                long.append(f"{path.name}:{node.lineno} {node.name}")
+    assert not long, long
