@@ -138,7 +138,10 @@ def layout() -> dict:
     return {
         "version": LAYOUT_VERSION,
         "actions": list(ACTIONS),
-        "shapes": {key: list(box.shape) for key, box in observation_space().spaces.items()},
+        "shapes": {
+            key: [int(n) for n in box.shape or ()]
+            for key, box in observation_space().spaces.items()
+        },
     }
 
 

@@ -23,13 +23,13 @@ import torch
 from fakes import FakeDLEEnv
 
 from dle_sumo import spec
-from dle_sumo.agents.checkpoint import write_text_atomic
 from dle_sumo.agents.config import AgentConfig
 from dle_sumo.env import ENV_ID
 from dle_sumo.env.config import EnvConfig
 from dle_sumo.env.dle_env import DLESumoEnv
 from dle_sumo.errors import DLEError
 from dle_sumo.experiments.train import TrainConfig, train
+from dle_sumo.files.atomic import write_text_atomic
 from dle_sumo.sim.session import EGO, STATE_DIR_PREFIX, SimConfig, SumoSession, reap_state_dirs
 
 torch.set_num_threads(1)

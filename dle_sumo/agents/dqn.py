@@ -20,6 +20,7 @@ from dle_sumo.agents.obs import to_torch
 from dle_sumo.agents.replay import ReplayBuffer
 from dle_sumo.models.graphsage import with_adjacency
 from dle_sumo.models.qnet import QNetwork, count_parameters
+from dle_sumo.spec import Observation, StepInfo
 
 
 class DQNLearner:
@@ -148,13 +149,15 @@ class DQNAgent(Agent):
     def n_params(self) -> int:
         return count_parameters(self.policy)
 
-    def begin_episode(self, obs: dict, info: dict, region: str) -> None:
+    def begin_episode(self, obs: Observation, info: StepInfo, region: str) -> None:
         self.learner.buffer.start_episode(obs)
 
-    def act(self, obs: dict, info: dict, epsilon: float, rng: np.random.Generator | None) -> int:
+    def act(
+        self, obs: Observation, info: StepInfo, epsilon: float, rng: np.random.Generator | None
+    ) -> int:
         return epsilon_greedy(self.learner.net, obs, epsilon, rng, self.device)
 
-    def store(self, action: int, reward: float, terminated: bool, next_obs: dict) -> None:
+    def store(self, action: int, reward: float, terminated: bool, next_obs: Observation) -> None:
         self.learner.buffer.add(action, reward, terminated, next_obs)
 
     def update(self, rng: np.random.Generator, beta: float) -> dict[str, float]:

@@ -16,6 +16,7 @@ from dle_sumo.agents.config import AgentConfig
 from dle_sumo.agents.dqn import DQNLearner, epsilon_greedy
 from dle_sumo.models.moe import MixtureOfExperts
 from dle_sumo.models.qnet import count_parameters
+from dle_sumo.spec import Observation, StepInfo
 
 
 class GMAgent(Agent):
@@ -39,16 +40,18 @@ class GMAgent(Agent):
     def n_params(self) -> int:
         return count_parameters(self.moe)
 
-    def begin_episode(self, obs: dict, info: dict, region: str) -> None:
+    def begin_episode(self, obs: Observation, info: StepInfo, region: str) -> None:
         self.moe.set_position(region, info["global_position"])
         self.current = self.regions.index(region)
         self.learners[self.current].buffer.start_episode(obs)
 
-    def act(self, obs: dict, info: dict, epsilon: float, rng: np.random.Generator | None) -> int:
+    def act(
+        self, obs: Observation, info: StepInfo, epsilon: float, rng: np.random.Generator | None
+    ) -> int:
         expert = self.moe.experts[self.moe.route(info["global_position"])]
         return epsilon_greedy(expert, obs, epsilon, rng, self.device)
 
-    def store(self, action: int, reward: float, terminated: bool, next_obs: dict) -> None:
+    def store(self, action: int, reward: float, terminated: bool, next_obs: Observation) -> None:
         self.learners[self.current].buffer.add(action, reward, terminated, next_obs)
 
     def update(self, rng: np.random.Generator, beta: float) -> dict[str, float]:

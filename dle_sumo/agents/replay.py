@@ -10,7 +10,7 @@ gives DLE the trajectory window y ending at s_k without a second copy of the sta
 
 from __future__ import annotations
 
-from typing import TypedDict
+from typing import Any, TypedDict, cast
 
 import numpy as np
 from gymnasium import spaces
@@ -33,10 +33,11 @@ class ReplayBuffer:
         """``space``: the env's observation space; each key is stored in the most compact
         dtype its box allows (``spec.storage_dtype``) and sampled back in the box's own."""
         self.capacity = capacity
-        self.dtypes = {key: box.dtype for key, box in space.spaces.items()}
+        boxes = {key: cast(spaces.Box, box) for key, box in space.spaces.items()}
+        self.dtypes = {key: box.dtype for key, box in boxes.items()}
         self.obs = {
             key: np.zeros((capacity, *box.shape), dtype=spec.storage_dtype(key, box))
-            for key, box in space.spaces.items()
+            for key, box in boxes.items()
         }
         self.action = np.zeros(capacity, dtype=np.int64)
         self.reward = np.zeros(capacity, dtype=np.float32)
@@ -149,7 +150,7 @@ class ReplayBuffer:
 
     def state_dict(self) -> dict:
         keys = ("action", "reward", "terminated", "has_step", "ep_step")
-        state = {f"obs/{k}": v for k, v in self.obs.items()}
+        state: dict[str, Any] = {f"obs/{k}": v for k, v in self.obs.items()}
         state.update({k: getattr(self, k) for k in keys})
         state.update(head=self.head, written=self.written, started=self.started)
         return state

@@ -11,6 +11,7 @@ from __future__ import annotations
 import argparse
 import json
 import time
+from typing import Any, cast
 
 import numpy as np
 
@@ -105,7 +106,7 @@ def bench_env(region_name: str, steps: int, seed: int, highway: float | None) ->
     # the bare loop without its resets: a ceiling even for an env whose resets cost nothing
     stepping_rate = steps / max(bare_time - reset_time, 1e-9)
     result = {
-        "region": env.unwrapped.regions[0].id,
+        "region": cast(Any, env.unwrapped).regions[0].id,
         "steps": steps,
         "env_steps_per_s": round(env_rate, 1),
         "bare_steps_per_s": round(bare_rate, 1),

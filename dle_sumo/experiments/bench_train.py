@@ -53,7 +53,7 @@ def benchmark(agent: str, region: str, steps: int, *, seed: int = 0, env=None) -
                 options={"region": region, "local_data": local},
                 on_reset=lambda o, i: learner.begin_episode(o, i, region),
                 on_step=on_step,
-                max_steps=steps - count["steps"],
+                max_steps=steps - int(count["steps"]),
             )
             if count["learn_steps"] > before:  # episode (partly) in the learning phase
                 wall_learning += time.perf_counter() - t0

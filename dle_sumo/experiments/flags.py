@@ -60,7 +60,8 @@ def field_comments(cls: type) -> dict[str, str]:
         if row in comments:
             out[name] = comments[row]
             continue
-        above, r = [], row - 1
+        above: list[str] = []
+        r = row - 1
         while r in comments and r not in names:  # a block comment above the field
             above.insert(0, comments[r])
             r -= 1
@@ -75,7 +76,7 @@ def flags(cls: type, path: tuple[str, ...] = (), prefix: str = "") -> list[Flag]
     out = []
     for f in dataclasses.fields(cls):
         kind = hints[f.name]
-        if dataclasses.is_dataclass(kind):
+        if isinstance(kind, type) and dataclasses.is_dataclass(kind):
             inner = f"{prefix}{f.name.removesuffix('_config')}-"
             inner = "" if f.name in getattr(cls, "FLAT", ()) else inner
             out += flags(kind, (*path, f.name), inner)

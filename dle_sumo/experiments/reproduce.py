@@ -43,7 +43,7 @@ def params_against_regions(max_regions: int = 8) -> dict:
     from dle_sumo.agents.config import AgentConfig
     from dle_sumo.agents.factory import make_agent
 
-    counts = {"n_s": [], "GM": [], "DLE": [], "LM": []}
+    counts: dict[str, list[int]] = {"n_s": [], "GM": [], "DLE": [], "LM": []}
     for n in range(1, max_regions + 1):
         regions = [f"region_{i}" for i in range(n)]
         counts["n_s"].append(n)
@@ -108,7 +108,7 @@ STUDY_FILES = (
 
 def _remove_stale_temps(out: Path, jobs: list[dict]) -> None:
     """The temporaries of writes a killed study cut short, in the folders it writes."""
-    from dle_sumo.agents.checkpoint import remove_stale_temps
+    from dle_sumo.files.atomic import remove_stale_temps
 
     for folder in {out, *(Path(job["dir"]) for job in jobs)}:
         remove_stale_temps(folder, STUDY_FILES)

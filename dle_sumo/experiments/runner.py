@@ -13,6 +13,7 @@ from dataclasses import asdict, dataclass, field
 import numpy as np
 
 from dle_sumo.env.reward import TERMS as REWARD_TERMS  # the reward's own list
+from dle_sumo.spec import Observation, StepInfo
 
 
 @dataclass
@@ -38,11 +39,11 @@ class EpisodeStats:
 
 def run_episode(
     env,
-    policy: Callable[[dict, dict], int],
+    policy: Callable[[Observation, StepInfo], int],
     *,
     seed: int | None = None,
     options: dict | None = None,
-    on_reset: Callable[[dict, dict], None] | None = None,
+    on_reset: Callable[[Observation, StepInfo], None] | None = None,
     on_step: Callable[..., None] | None = None,
     max_steps: int | None = None,
     time_policy: bool = False,

@@ -18,8 +18,6 @@ from __future__ import annotations
 
 import io
 import json
-import os
-import tempfile
 import zipfile
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -27,6 +25,7 @@ from pathlib import Path
 import numpy as np
 
 from dle_sumo.errors import DLEError
+from dle_sumo.files.atomic import write_atomic
 from dle_sumo.local.aggregate import GAP_CAP, SUMS
 from dle_sumo.local.schema import N_STATS, STAT_NAMES, STATS
 from dle_sumo.regions import Region
@@ -43,8 +42,8 @@ class Container:
     meta: dict
     node_keys: np.ndarray
     sums: dict[str, np.ndarray]
-    stats: np.ndarray = field(default=None)  # type: ignore[assignment]
-    valid: np.ndarray = field(default=None)  # type: ignore[assignment]
+    stats: np.ndarray = field(default=None)  # type: ignore[arg-type]
+    valid: np.ndarray = field(default=None)  # type: ignore[arg-type]
 
     def __post_init__(self) -> None:
         if self.stats is None or self.valid is None:
@@ -127,7 +126,7 @@ def non_yield_share(container: Container) -> tuple[float, int]:
 
 # -- storing ------------------------------------------------------------------------------
 def save_container(container: Container, path: str | Path) -> Path:
-    """Writes atomically: a temp file in the same folder, then os.replace."""
+    """Writes atomically (``files.atomic``): a temp file in the same folder, then renamed."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     arrays: dict[str, np.ndarray] = {
@@ -138,9 +137,9 @@ def save_container(container: Container, path: str | Path) -> Path:
     }
     arrays.update({name: np.asarray(v, dtype=np.float64) for name, v in container.sums.items()})
     check_values(path, arrays, "not written")  # never store what loading would refuse
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-    try:
-        with os.fdopen(fd, "wb") as raw, zipfile.ZipFile(raw, "w", zipfile.ZIP_DEFLATED) as zf:
+
+    def write(raw) -> None:
+        with zipfile.ZipFile(raw, "w", zipfile.ZIP_DEFLATED) as zf:
             for name in sorted(arrays):
                 buf = io.BytesIO()
                 np.lib.format.write_array(buf, arrays[name], allow_pickle=False)
@@ -148,18 +147,9 @@ def save_container(container: Container, path: str | Path) -> Path:
                 info.compress_type = zipfile.ZIP_DEFLATED
                 info.external_attr = 0o644 << 16
                 zf.writestr(info, buf.getvalue(), compresslevel=9)
-        os.chmod(tmp, 0o666 & ~_umask())  # mkstemp makes 0600; a container is a shared map
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
+
+    write_atomic(path, write)
     return path
-
-
-def _umask() -> int:
-    mask = os.umask(0)
-    os.umask(mask)
-    return mask
 
 
 def read_container(path: str | Path) -> Container:
@@ -248,11 +238,11 @@ def check_values(path: Path, arrays: dict[str, np.ndarray], rebuild: str) -> Non
         if name == "non_yield":
             bad |= values > arrays["entries"]
         if bad.any():
-            i = int(np.flatnonzero(bad)[0])
+            first = int(np.flatnonzero(bad)[0])
             rule = _rule(name, lo, count)
             raise DLEError(
-                f"{path}: array '{name}' must hold {rule}, node {i} has {float(values[i])!r}; "
-                f"{rebuild}"
+                f"{path}: array '{name}' must hold {rule}, node {first} has "
+                f"{float(values[first])!r}; {rebuild}"
             )
     stats, valid = derive_stats({k: arrays[k] for k in SUMS})
     for name, derived in (("valid", valid), ("stats", stats)):

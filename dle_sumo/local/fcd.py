@@ -41,7 +41,7 @@ def _timesteps(path: Path) -> Iterator[tuple[float, list[tuple]]]:
             for _event, elem in ET.iterparse(fh, events=("end",)):
                 if elem.tag != "timestep":
                     continue
-                rows = []
+                rows: list[tuple] = []
                 for v in elem.iter("vehicle"):
                     values = [v.get(name) for name in FIELDS]
                     if None in values:
@@ -50,7 +50,7 @@ def _timesteps(path: Path) -> Iterator[tuple[float, list[tuple]]]:
                             f"{path}: vehicle '{values[0]}' at time {elem.get('time')} lacks "
                             f"attribute '{missing}' (write FCD with lane, pos, speed, angle)"
                         )
-                    rows.append(values)
+                    rows.append(tuple(values))
                 yield _time(elem, path), rows
                 elem.clear()
     except ET.ParseError as exc:

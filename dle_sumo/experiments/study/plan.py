@@ -6,7 +6,7 @@ from __future__ import annotations
 import json
 from dataclasses import dataclass
 from pathlib import Path
-from typing import ClassVar
+from typing import Any, ClassVar
 
 from dle_sumo.errors import DLEError, check_fields
 
@@ -57,7 +57,13 @@ class StudyConfig:
         check_fields(self, "study config")
 
 
-QUICK = {"seeds": 1, "steps": 3_000, "test_episodes": 10, "eval_every": 1_000, "eval_episodes": 3}
+QUICK: dict[str, Any] = {
+    "seeds": 1,
+    "steps": 3_000,
+    "test_episodes": 10,
+    "eval_every": 1_000,
+    "eval_episodes": 3,
+}
 
 
 def pair_regions(pair: str) -> list[str]:
@@ -69,8 +75,8 @@ def pair_regions(pair: str) -> list[str]:
     return regions
 
 
-def jobs_of(cfg: StudyConfig) -> list[dict]:
-    jobs = []
+def jobs_of(cfg: StudyConfig) -> list[dict[str, Any]]:
+    jobs: list[dict[str, Any]] = []
     for pair in cfg.pairs:
         regions = pair_regions(pair)
         for policy, (agent, used) in POLICIES.items():
@@ -121,6 +127,6 @@ def to_json(data) -> str:
 
 
 def write(path: Path, text: str) -> None:
-    from dle_sumo.agents.checkpoint import write_text_atomic
+    from dle_sumo.files.atomic import write_text_atomic
 
     write_text_atomic(path, text)

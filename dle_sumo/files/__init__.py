@@ -1,0 +1,1 @@
+"""Files this package writes: atomically, so a kill never leaves a torn one."""
