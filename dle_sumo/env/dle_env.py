@@ -49,6 +49,19 @@ class _RegionData:
 
 
 class DLESumoEnv(gym.Env):
+    """An ego vehicle through one of the given SUMO regions per episode (``ENV_ID``).
+
+    :param region: a shipped region's name, a region folder, or a list of them (one is
+        drawn per episode); None: the first shipped region.
+    :param local_data: whether episodes get the region's local data by default.
+    :param render_mode: None or ``"rgb_array"`` (``env/render.py``'s top view).
+    :param config: reward, SUMO and observation settings (``EnvConfig``); a run records
+        them and evaluation rebuilds the env from them.
+
+    Observations follow ``spec.observation_space()`` (the layout in ``dle_sumo/spec.py``),
+    actions ``spec.ACTIONS``; ``info`` is a ``spec.StepInfo``.
+    """
+
     metadata = {"render_modes": ["rgb_array"], "render_fps": 10}
 
     def __init__(
@@ -148,6 +161,15 @@ class DLESumoEnv(gym.Env):
 
     # -- gymnasium API ---------------------------------------------------------------
     def reset(self, *, seed: int | None = None, options: dict | None = None):
+        """Starts an episode from a warmed-up traffic state of a region.
+
+        :param seed: seeds the episode (its region draw, warm state and SUMO's own seed):
+            the same seed gives the same episode.
+        :param options: ``{"region": name or folder}`` picks the region (else one is drawn);
+            ``{"local_data": bool}`` gives or withholds local data this episode (else the
+            env's ``local_data``).
+        :return: the first observation and its ``StepInfo``.
+        """
         super().reset(seed=seed)
         self._ended = True  # until this reset has worked
         options = options or {}

@@ -113,9 +113,20 @@ def evaluate(
     write: bool = True,
     which: str = "best",
 ) -> dict:
-    """Evaluates a run's policy; ``local=None`` means the agent's own choice (DLE: with
-    local data; LM and GM: without); ``which``: the best-validation or the final weights.
-    Writes ``evaluation_<which>_<local>_<regions>.json``."""
+    """Evaluates a run's policy greedily on fixed test seeds; writes
+    ``evaluation_<which>_<local>_<regions>.json`` into the run directory (unless ``write``
+    is False) and returns the same summary.
+
+    :param run_dir: a training run directory.
+    :param regions: region names or folders to test in.
+    :param episodes: test episodes per region, on seeds ``seed_base + i``.
+    :param local: give local data; None: the agent's own choice (DLE yes, LM and GM no).
+    :param env: an env to reuse; it must have the run's env settings (else it is refused).
+    :param device: ``"cpu"`` or ``"cuda[:N]"``.
+    :param seed_base: the first test seed (the study's: ``EVAL_SEED_BASE``).
+    :param write: write the JSON file.
+    :param which: ``"best"`` (the best validation evaluation's weights) or ``"final"``.
+    """
     set_threads(1)
     run_dir = Path(run_dir)
     agent, saved = load_policy(run_dir, device, which)
