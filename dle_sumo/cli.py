@@ -16,6 +16,10 @@ from dle_sumo.errors import DLEError
 SUBCOMMANDS = {
     "regions": ("dle_sumo.regions.cli", "list the regions found, with their manifest fields"),
     "build-net": ("dle_sumo.regions.build", "rebuild a region's .net.xml with netconvert"),
+    "make-regions": (
+        "dle_sumo.regions.generate",
+        "write N region folders of one family, sampled from documented ranges",
+    ),
     "check-regions": (
         "dle_sumo.experiments.region_check",
         "scripted ego policies per region: the ranking flip between regions of a pair",

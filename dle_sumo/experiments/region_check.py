@@ -7,18 +7,19 @@ region and policy, the mean episode return with its standard error, the collisio
 and the cut-ins per episode: merging or turning vehicles (whose route starts off the
 ego's route) that newly become the ego's leader on its lane within ``CUTIN_RANGE`` m.
 
-Policies (functions of ``(obs, info) -> action``):
+Policies (functions of ``(obs, info, region) -> action``):
 
 - ``keep_lane`` (policy A): keep the lane, cruise at the speed limit, brake only for the
   current leader (gap rule below).
 - ``anticipate`` (policy B): before the end of the region's conflict zone move to the
   leftmost lane when the gaps there allow it, then drive as A.
 
-Both read ``info["speed"]``, ``info["ego_lane"]``, ``info["ego_route_pos"]`` and
-``info["region"]``. The leader and the gaps in the left lane are not in ``info``; they
-are read from libsumo (one simulation per process, the env's own), which an env field
-``info["leader"] = (id, gap, speed)`` and ``info["left_gaps"] = (lead gap, lead speed,
-follow gap, follow speed)`` would replace.
+Both read ``info["speed"]``, ``info["ego_lane"]``, ``info["ego_route_pos"]`` and the
+region's manifest (passed in: a generated region's id names no shipped folder). The
+leader and the gaps in the left lane are not in ``info``; they are read from libsumo (one
+simulation per process, the env's own), which an env field ``info["leader"] = (id, gap,
+speed)`` and ``info["left_gaps"] = (lead gap, lead speed, follow gap, follow speed)``
+would replace.
 """
 
 from __future__ import annotations
@@ -27,7 +28,6 @@ import argparse
 import math
 import time
 from dataclasses import dataclass
-from functools import cache
 
 import libsumo
 import numpy as np
@@ -49,15 +49,9 @@ MIN_GAP, HEADWAY, BRAKE = 4.0, 1.2, 2.2
 SPEED_BAND = 1.4  # m/s: accelerate below limit - band
 
 
-@cache
-def _region(region_id: str) -> Region:
-    return load_region(region_id)
-
-
 # -- the two scripted policies ---------------------------------------------------------
-def follow_leader(info: dict) -> int:
+def follow_leader(info: dict, region: Region) -> int:
     """Cruise at the speed limit; brake only for the current leader on the ego's lane."""
-    region = _region(info["region"])
     v = float(info["speed"])
     leader = libsumo.vehicle.getLeader(EGO, LOOKAHEAD)
     if leader and leader[0]:
@@ -83,15 +77,14 @@ def _left_lane_free(v: float) -> bool:
     return True
 
 
-def keep_lane(obs, info: dict) -> int:
+def keep_lane(obs, info: dict, region: Region) -> int:
     """Policy A: keep the lane and the speed, brake only for the current leader."""
-    return follow_leader(info)
+    return follow_leader(info, region)
 
 
-def anticipate(obs, info: dict) -> int:
+def anticipate(obs, info: dict, region: Region) -> int:
     """Policy B: move to the leftmost lane before the end of the conflict zone, then as A."""
-    region = _region(info["region"])
-    action = follow_leader(info)
+    action = follow_leader(info, region)
     lane = int(info["ego_lane"])
     if lane < 0 or info["ego_route_pos"] >= region.ego.conflict_zone[1] or action == SLOWER:
         return action
@@ -165,7 +158,7 @@ def run_policy(env, region: Region, policy, episodes: int, seed: int) -> PolicyR
         counter.reset()
         total, done, n = 0.0, False, 0
         while not done:
-            obs, reward, terminated, truncated, info = env.step(policy(obs, info))
+            obs, reward, terminated, truncated, info = env.step(policy(obs, info, region))
             total += reward
             n += 1
             done = terminated or truncated

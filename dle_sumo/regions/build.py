@@ -68,22 +68,25 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("region", help="region name or folder")
 
 
+def run_netconvert(folder: Path, line: str, manifest: Path) -> None:
+    """Runs a manifest's netconvert line in ``folder`` (checked by netconvert_words)."""
+    words = [sumo_binary(PROGRAM), *netconvert_words(line, folder, manifest)]
+    try:
+        done = subprocess.run(words, cwd=folder, capture_output=True, text=True, timeout=TIMEOUT_S)
+    except subprocess.TimeoutExpired:
+        raise DLEError(f"netconvert for {folder} ran past {TIMEOUT_S} s") from None
+    except OSError as exc:
+        raise DLEError(f"cannot run {words[0]} for {folder}: {exc}") from None
+    if done.returncode != 0:
+        last = (done.stderr.strip().splitlines() or ["(no message)"])[-1]
+        raise DLEError(f"netconvert failed for {folder}: {last}")
+
+
 def main(args: argparse.Namespace) -> int:
     region = load_region(args.region)
     manifest = region.folder / MANIFEST
     if not region.netconvert:
         raise DLEError(f"{manifest}: no 'netconvert' field to rebuild from")
-    words = [sumo_binary(PROGRAM), *netconvert_words(region.netconvert, region.folder, manifest)]
-    try:
-        done = subprocess.run(
-            words, cwd=region.folder, capture_output=True, text=True, timeout=TIMEOUT_S
-        )
-    except subprocess.TimeoutExpired:
-        raise DLEError(f"netconvert for {region.folder} ran past {TIMEOUT_S} s") from None
-    except OSError as exc:
-        raise DLEError(f"cannot run {words[0]} for {region.folder}: {exc}") from None
-    if done.returncode != 0:
-        last = (done.stderr.strip().splitlines() or ["(no message)"])[-1]
-        raise DLEError(f"netconvert failed for {region.folder}: {last}")
+    run_netconvert(region.folder, region.netconvert, manifest)
     print(f"rebuilt {region.net_file}")
     return 0

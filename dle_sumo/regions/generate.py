@@ -1,0 +1,329 @@
+"""``dle-sumo make-regions``: N complete region folders of one family, sampled from ranges.
+
+Each region's geometry and driver style are drawn from the family's ranges
+(``ranges.py``) with a generator seeded by (seed, family, index), so region k is the same
+for any ``--count`` above k and a fresh clone rebuilds the folders byte for byte. A folder
+holds what a shipped one does: plain XML, the net (netconvert, its "generated on" date
+stripped so the file is reproducible), routes, manifest, local data (``collect``), and
+``sampled.json`` (the values drawn). ``--check-episodes`` runs check-regions' scripted
+policies on every region and writes the ranking beside the folders.
+
+Everything is written into a temporary folder beside ``--out`` and renamed into place
+when complete: a failure or a kill leaves ``--out`` as it was. ``--out`` must be new,
+empty, or an earlier make-regions output (which is replaced).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import re
+import shutil
+import time
+import uuid
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from dle_sumo.errors import DLEError, cli_number, nonneg_int, positive_int, writable_dir
+from dle_sumo.regions import MANIFEST, Region, load_region
+from dle_sumo.regions.build import run_netconvert
+from dle_sumo.regions.families import DECISION_PERIOD, DEPART_POS, HORIZON, WRITERS
+from dle_sumo.regions.ranges import FAMILIES, FamilyRanges
+
+MARKER = "generated.json"  # what make-regions wrote in --out; no marker, no replacing
+RANKING = ("ranking.json", "ranking.md")
+NETCONVERT = (
+    "netconvert --node-files plain.nod.xml --edge-files plain.edg.xml --connection-files "
+    "plain.con.xml --output-file net.net.xml --no-turnarounds true "
+    "--offset.disable-normalization true"
+)
+_NET_DATE = re.compile(rb"<!-- generated on \S+ by ")  # netconvert has no option to omit it
+MIN_SPACING_KM = 1.0  # between two generated regions' global positions
+MAX_COUNT = 10_000
+FAMILY_CODES = {"merge": 1, "tjunction": 2}  # part of each region's seed
+# local data: 4 runs of 600 s (a third of the shipped 8 x 900 s): 10-30 s a region here
+COLLECT_RUNS, COLLECT_SECONDS, COLLECT_SEED = 4, 600.0, 1
+CHECK_EPISODES, CHECK_SEED = 50, 0
+
+
+@dataclass(frozen=True)
+class GenerateConfig:
+    """One make-regions run."""
+
+    family: str
+    count: int
+    seed: int = 0
+    ranges: FamilyRanges | None = None  # None: the family's defaults
+    collect_runs: int = COLLECT_RUNS
+    collect_seconds: float = COLLECT_SECONDS
+    check_episodes: int = CHECK_EPISODES
+    ids: tuple[str, ...] = field(init=False)
+
+    def __post_init__(self):
+        if self.family not in FAMILIES:
+            raise DLEError(f"--family must be one of {', '.join(FAMILIES)}, got {self.family!r}")
+        if not 1 <= self.count <= MAX_COUNT:
+            raise DLEError(f"--count must be in [1, {MAX_COUNT}], got {self.count}")
+        if self.seed < 0:
+            raise DLEError(f"--seed must be >= 0, got {self.seed}")
+        if self.ranges is None:
+            object.__setattr__(self, "ranges", FAMILIES[self.family]())
+        elif type(self.ranges) is not FAMILIES[self.family]:
+            raise DLEError(f"ranges of {type(self.ranges).__name__} for family {self.family}")
+        width = max(3, len(str(self.count - 1)))
+        ids = tuple(f"{self.family}_s{self.seed}_{k:0{width}d}" for k in range(self.count))
+        object.__setattr__(self, "ids", ids)
+
+
+# -- one region -----------------------------------------------------------------------------
+def sample_values(cfg: GenerateConfig, k: int, taken: list[tuple[float, float]]) -> dict:
+    """Region k's values; its global position redrawn (same generator) while within
+    MIN_SPACING_KM of an earlier region's."""
+    assert cfg.ranges is not None
+    rng = np.random.default_rng([cfg.seed, FAMILY_CODES[cfg.family], k])
+    values = cfg.ranges.sample(rng)
+    for _ in range(1000):
+        g = (values["global_x"], values["global_y"])
+        if all(np.hypot(g[0] - x, g[1] - y) >= MIN_SPACING_KM for x, y in taken):
+            return values
+        again = cfg.ranges.sample(rng)
+        values["global_x"], values["global_y"] = again["global_x"], again["global_y"]
+    raise DLEError(
+        f"global_x / global_y ranges too small for {cfg.count} regions "
+        f"{MIN_SPACING_KM:g} km apart"
+    )
+
+
+def manifest_text(region_id: str, family: str, values: dict, files) -> str:
+    limit = values["speed_limit"]
+    speeds = [round(0.72 * limit, 2), round(0.9 * limit, 2)]  # shipped: 12-15 of 16.67
+    return "\n".join(
+        [
+            f'id = "{region_id}"',
+            f'name = "Generated {family} region {region_id}"',
+            f'pair = "{family}"',
+            f"global_position = [{float(values['global_x'])!r}, {float(values['global_y'])!r}]",
+            'net = "net.net.xml"',
+            'routes = "routes.rou.xml"',
+            f"speed_limit = {float(limit)!r}",
+            f"horizon = {HORIZON}",
+            f"decision_period = {DECISION_PERIOD!r}",
+            "step_length = 0.1",
+            "warmup = 60.0",
+            f'netconvert = "{NETCONVERT}"',
+            "",
+            "[ego]",
+            f"route = {json.dumps(list(files.ego_route))}",
+            f"depart_pos = {list(DEPART_POS)}",
+            f"depart_lanes = {list(files.depart_lanes)}",
+            f"depart_speed = {speeds}",
+            'vtype = "ego"',
+            f"conflict_zone = {[float(z) for z in files.conflict_zone]}",
+            "",
+        ]
+    )
+
+
+def write_region(folder: Path, region_id: str, family: str, values: dict) -> Region:
+    """A region folder without local data: files, manifest, the net (reproducible)."""
+    files = WRITERS[family](region_id, values)
+    folder.mkdir()
+    for name, text in files.files.items():
+        (folder / name).write_text(text)
+    (folder / MANIFEST).write_text(manifest_text(region_id, family, files.values, files))
+    (folder / "sampled.json").write_text(json.dumps(files.values, indent=1, sort_keys=True) + "\n")
+    run_netconvert(folder, NETCONVERT, folder / MANIFEST)
+    net = folder / "net.net.xml"
+    net.write_bytes(_NET_DATE.sub(b"<!-- generated by ", net.read_bytes(), count=1))
+    return load_region(folder)
+
+
+def collect_region(region: Region, cfg: GenerateConfig) -> None:
+    from dle_sumo.local.collect import collect_sumo
+    from dle_sumo.local.container import save_container
+
+    container, _ = collect_sumo(
+        region, runs=cfg.collect_runs, seconds=cfg.collect_seconds, seed=COLLECT_SEED,
+        progress=False,
+    )  # fmt: skip
+    save_container(container, region.local_data_file)
+
+
+# -- the ranking ----------------------------------------------------------------------------
+def rank_regions(regions: list[Region], episodes: int) -> list[dict]:
+    """check-regions' two scripted policies on every region (one env, paired seeds)."""
+    import gymnasium
+
+    import dle_sumo.env  # noqa: F401  (registers the env)
+    from dle_sumo.experiments.region_check import compare_policies
+
+    env = gymnasium.make("DLESumo-v0", region=[str(r.folder) for r in regions])
+    try:
+        return [compare_policies(r, episodes, CHECK_SEED, env=env) for r in regions]
+    finally:
+        env.close()
+
+
+def ranking_summary(results: list[dict]) -> str:
+    wins: dict[str, list[str]] = {}
+    for res in results:
+        wins.setdefault(res["winner"], []).append(res["region"])
+    parts = [f"{name} in {len(ids)} ({', '.join(ids)})" for name, ids in sorted(wins.items())]
+    verdict = "differs" if len(wins) > 1 else "does NOT differ"
+    return f"best scripted policy: {'; '.join(parts)}: it {verdict} between regions"
+
+
+def write_ranking(folder: Path, results: list[dict], episodes: int) -> str:
+    from dle_sumo.experiments.region_check import markdown_table
+
+    summary = ranking_summary(results)
+    data = {"episodes": episodes, "seed": CHECK_SEED, "results": results, "summary": summary}
+    (folder / RANKING[0]).write_text(json.dumps(data, indent=1, sort_keys=True) + "\n")
+    text = f"{markdown_table(results)}\n\n{summary} (seeds {CHECK_SEED}..{episodes - 1})\n"
+    (folder / RANKING[1]).write_text(text)
+    return text
+
+
+# -- --out: checked first, replaced last ------------------------------------------------------
+def check_out(out: Path) -> None:
+    """--out new, empty or an earlier make-regions output holding nothing else."""
+    writable_dir(out)
+    if not out.is_dir():
+        return
+    entries = sorted(p.name for p in out.iterdir())
+    if not entries:
+        return
+    known: set[str] = set()
+    try:
+        known = set(json.loads((out / MARKER).read_text())["files"])
+    except (OSError, ValueError, KeyError, TypeError):
+        pass
+    extra = [e for e in entries if e not in known]
+    if extra:
+        raise DLEError(
+            f"--out {out}: holds {extra[0]!r}, which make-regions did not write; give a new or "
+            f"empty folder, or an earlier make-regions output"
+        )
+
+
+def _swap_in(tmp: Path, out: Path) -> None:
+    """Renames the complete folder to --out, replacing an earlier output."""
+    if out.exists():
+        old = out.parent / f".{out.name}.{uuid.uuid4().hex[:8]}.old"
+        os.rename(out, old)
+        os.rename(tmp, out)
+        shutil.rmtree(old)
+    else:
+        os.rename(tmp, out)
+
+
+def generate(cfg: GenerateConfig, out: Path, log=print) -> dict:
+    """Writes cfg.count regions (and the ranking) to ``out``; returns timings and ranking."""
+    out = Path(out)
+    check_out(out)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    tmp = out.parent / f".{out.name}.{uuid.uuid4().hex[:8]}.tmp"
+    tmp.mkdir()
+    try:
+        report = _fill(cfg, tmp, log)
+        _swap_in(tmp, out)
+    except BaseException:
+        shutil.rmtree(tmp, ignore_errors=True)
+        raise
+    return report
+
+
+def _fill(cfg: GenerateConfig, tmp: Path, log) -> dict:
+    regions, taken, timings = [], [], {}
+    for k, region_id in enumerate(cfg.ids):
+        start = time.perf_counter()
+        values = sample_values(cfg, k, taken)
+        taken.append((values["global_x"], values["global_y"]))
+        region = write_region(tmp / region_id, region_id, cfg.family, values)
+        built = time.perf_counter()
+        collect_region(region, cfg)
+        done = time.perf_counter()
+        timings[region_id] = {"files_net_s": built - start, "local_data_s": done - built}
+        log(f"{region_id}: files and net {built - start:.1f} s, local data {done - built:.1f} s")
+        regions.append(region)
+    results, ranking = [], ""
+    files = [*cfg.ids, MARKER]
+    if cfg.check_episodes > 0:
+        start = time.perf_counter()
+        results = rank_regions(regions, cfg.check_episodes)
+        ranking = write_ranking(tmp, results, cfg.check_episodes)
+        files += RANKING
+        log(f"ranking: {cfg.check_episodes} episodes per policy and region, "
+            f"{time.perf_counter() - start:.0f} s")  # fmt: skip
+    marker = {
+        "family": cfg.family,
+        "count": cfg.count,
+        "seed": cfg.seed,
+        "ranges": asdict(cfg.ranges) if cfg.ranges else {},
+        "collect": {"runs": cfg.collect_runs, "seconds": cfg.collect_seconds,
+                    "seed": COLLECT_SEED},  # fmt: skip
+        "check_episodes": cfg.check_episodes,
+        "regions": list(cfg.ids),
+        "files": sorted(files),
+    }
+    (tmp / MARKER).write_text(json.dumps(marker, indent=1, sort_keys=True) + "\n")
+    return {"timings": timings, "results": results, "ranking": ranking}
+
+
+# -- the command ----------------------------------------------------------------------------
+def parse_range(text: str) -> tuple[str, tuple[float, float]]:
+    """``NAME=LOW,HIGH``."""
+    name, eq, rest = text.partition("=")
+    parts = rest.split(",")
+    try:
+        if not eq or len(parts) != 2:
+            raise ValueError
+        return name.strip(), (float(parts[0]), float(parts[1]))
+    except ValueError:
+        raise DLEError(f"--range {text!r}: expected NAME=LOW,HIGH (two numbers)") from None
+
+
+def add_arguments(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--family", required=True, choices=sorted(FAMILIES), help="region family")
+    p.add_argument("--count", required=True, type=positive_int, help="regions to write")
+    p.add_argument("--seed", type=nonneg_int, default=0, help="seed of the sampling (default 0)")
+    p.add_argument("--out", required=True, type=Path, help="folder for the region folders")
+    p.add_argument(
+        "--range", action="append", default=[], metavar="NAME=LOW,HIGH",
+        help="replace one sampling range (see dle_sumo/regions/ranges.py); repeatable",
+    )  # fmt: skip
+    p.add_argument(
+        "--check-episodes", type=nonneg_int, default=CHECK_EPISODES,
+        help=f"scripted-policy episodes per policy and region for the ranking, 0 to skip "
+        f"(default {CHECK_EPISODES})",
+    )  # fmt: skip
+    p.add_argument(
+        "--collect-runs", type=positive_int, default=COLLECT_RUNS,
+        help=f"local data: seeded runs per region (default {COLLECT_RUNS})",
+    )  # fmt: skip
+    p.add_argument(
+        "--collect-seconds", type=cli_number(float, 0.0, 86_400.0, lo_open=True),
+        default=COLLECT_SECONDS,
+        help=f"local data: simulated s per run (default {COLLECT_SECONDS:g})",
+    )  # fmt: skip
+
+
+def main(args: argparse.Namespace) -> int:
+    overrides = dict(parse_range(text) for text in args.range)
+    ranges = FAMILIES[args.family]().with_overrides(overrides)
+    cfg = GenerateConfig(
+        family=args.family, count=args.count, seed=args.seed, ranges=ranges,
+        collect_runs=args.collect_runs, collect_seconds=args.collect_seconds,
+        check_episodes=args.check_episodes,
+    )  # fmt: skip
+    start = time.perf_counter()
+    report = generate(cfg, args.out)
+    if report["ranking"]:
+        print()
+        print(report["ranking"])
+    took = time.perf_counter() - start
+    print(f"wrote {cfg.count} {cfg.family} regions to {args.out} ({took:.0f} s)")
+    return 0
