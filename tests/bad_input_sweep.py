@@ -28,7 +28,8 @@ import numpy as np
 TESTS = Path(__file__).resolve().parent
 REPO = TESTS.parent
 TIMEOUT_S = 120.0
-FAST_COMMANDS = {"regions", "build-net", "collect"}  # no torch import, under a second each
+# no torch import, under a second each
+FAST_COMMANDS = {"regions", "build-net", "collect", "make-regions"}
 
 
 @dataclass(frozen=True)
@@ -251,6 +252,12 @@ def _cast(name: str, dtype):
 
 
 # -- command-line values ---------------------------------------------------------------------
+MAKE_REGIONS = (
+    "make-regions", "--family", "merge", "--count", "2", "--out", "{work}/gen",
+    "--check-episodes", "0", "--collect-runs", "1", "--collect-seconds", "5",
+)  # fmt: skip
+
+
 def cli(*argv: str):
     """A command line; ``{work}`` and ``{file}`` (an existing file) are filled in."""
 
@@ -496,6 +503,34 @@ CASES: list[Case] = [
     Case("bench steps 0", cli("bench", "env", "--steps", "0"), r"--steps"),
     Case("check-regions seed -1", cli("check-regions", "--seed", "-1"), r"--seed"),
     Case("regions unknown option", cli("regions", "--bogus"), r"unrecognized arguments"),
+    # make-regions: bad ranges and outputs, refused before anything is written
+    *[
+        Case(f"make-regions {name}", cli(*MAKE_REGIONS, *extra), expect, nothing_at("gen"))
+        for name, extra, expect in [
+            ("empty interval", ("--range", "tau=1.8,1.2"), r"tau = \(1.8, 1.2\) is empty"),
+            ("lane count 0", ("--range", "main_lanes=0,2"), r"main_lanes .*\[1, 5\], got 0"),
+            ("ramp longer", ("--range", "ramp_length=200,600"), r"ramp longer than the road"),
+            ("nan range", ("--range", "speed_limit=nan,15"), r"speed_limit .*finite.*nan"),
+            ("inf range", ("--range", "main_vph=100,inf"), r"main_vph .*finite.*inf"),
+            ("limit above maxSpeed", ("--range", "speed_limit=15,25"), r"\[5, 20\], got 25"),
+            ("unknown range", ("--range", "bogus=1,2"), r"no such merge range"),
+            ("range syntax", ("--range", "tau=1"), r"NAME=LOW,HIGH"),
+            ("count 0", ("--count", "0"), r"--count"),
+            ("family unknown", ("--family", "roundabout"), r"--family"),
+        ]
+    ],
+    Case(
+        "make-regions side road longer",
+        cli(*MAKE_REGIONS, "--family", "tjunction", "--range", "side_length=100,600"),
+        r"side road longer than the road",
+        nothing_at("gen"),
+    ),  # fmt: skip
+    Case("make-regions out a file", cli(*MAKE_REGIONS, "--out", "{file}"), r"is a file"),
+    Case(
+        "make-regions out not generated",
+        cli(*MAKE_REGIONS, "--out", "{work}/region"),
+        r"make-regions did not write",
+    ),  # fmt: skip
     # run directories of the wrong shape
     Case(
         "resume config.json a list",

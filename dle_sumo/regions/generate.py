@@ -92,8 +92,7 @@ def sample_values(cfg: GenerateConfig, k: int, taken: list[tuple[float, float]])
         again = cfg.ranges.sample(rng)
         values["global_x"], values["global_y"] = again["global_x"], again["global_y"]
     raise DLEError(
-        f"global_x / global_y ranges too small for {cfg.count} regions "
-        f"{MIN_SPACING_KM:g} km apart"
+        f"global_x / global_y ranges too small for {cfg.count} regions {MIN_SPACING_KM:g} km apart"
     )
 
 
@@ -263,8 +262,11 @@ def _fill(cfg: GenerateConfig, tmp: Path, log) -> dict:
         "count": cfg.count,
         "seed": cfg.seed,
         "ranges": asdict(cfg.ranges) if cfg.ranges else {},
-        "collect": {"runs": cfg.collect_runs, "seconds": cfg.collect_seconds,
-                    "seed": COLLECT_SEED},  # fmt: skip
+        "collect": {
+            "runs": cfg.collect_runs,
+            "seconds": cfg.collect_seconds,
+            "seed": COLLECT_SEED,
+        },  # fmt: skip
         "check_episodes": cfg.check_episodes,
         "regions": list(cfg.ids),
         "files": sorted(files),

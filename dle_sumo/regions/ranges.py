@@ -2,9 +2,16 @@
 
 Every field is a (low, high) pair, sampled uniformly (``INTEGER`` fields: an integer in
 [low, high]; ``LOG`` fields: log-uniformly, for parameters whose effect is by orders of
-magnitude). Each range spans the two shipped regions of its family (networks/README.md:
-the parameters found to carry a region's style) and some way beyond, so that regions of
-one family call for different driving; the comment on each field says why its bounds.
+magnitude). Driver-style fields (``STYLE``) are coupled through one per-region draw,
+``aggression``: each sits at aggression +- ``JITTER`` of the way along its range (from its
+polite end to its pushy end, the direction in ``STYLE``). Drawn independently, the
+corner that makes keeping the lane win (main-road drivers that do not keep right *and*
+ramp drivers that cut across, networks/README.md: both are needed) came up too rarely:
+four regions per family all ranked "anticipate" first.
+
+Each range spans the two shipped regions of its family (networks/README.md: the
+parameters found to carry a region's style) and some way beyond, so that regions of one
+family call for different driving; the comment on each field says why its bounds.
 ``BOUNDS`` holds what SUMO and the env can mean; a config outside them, an empty
 interval (low > high) or a cross-field contradiction (a ramp longer than the road) is
 refused in one line when the config is made.
@@ -35,10 +42,15 @@ class FamilyRanges:
     # km: the region's global position g, far from the shipped (0-10 km) ones
     global_x: Range = (20.0, 1000.0)
     global_y: Range = (20.0, 1000.0)
+    # the region's driver style, 0 polite (merge_1, tjunction_1) to 1 pushy (the _2s)
+    aggression: Range = (0.0, 1.0)
 
     INTEGER: ClassVar[frozenset[str]] = frozenset()
     LOG: ClassVar[frozenset[str]] = frozenset()
+    STYLE: ClassVar[dict[str, int]] = {}  # field -> +1 (pushy at high) or -1 (at low)
+    JITTER: ClassVar[float] = 0.25  # a style field's spread around the aggression
     BOUNDS: ClassVar[dict[str, Range]] = {
+        "aggression": (0.0, 1.0),
         "speed_limit": (5.0, MAX_SPEED),
         "tau": (0.5, 5.0),
         "speed_mean": (0.5, 1.1),
@@ -85,17 +97,28 @@ class FamilyRanges:
         return replace(self, **overrides)
 
     def sample(self, rng) -> dict[str, float]:
-        """One region's values, in field order (the draw order, so a seed fixes them)."""
+        """One region's values: one uniform draw per field in field order (so a seed fixes
+        them), style fields pulled towards the region's aggression."""
+        u = {f.name: float(rng.uniform()) for f in fields(self)}
+        lo, hi = self.aggression
+        a = (lo + (hi - lo) * u["aggression"] - lo) / (hi - lo) if hi > lo else lo
         values: dict[str, float] = {}
         for f in fields(self):
-            lo, hi = getattr(self, f.name)
-            if f.name in self.INTEGER:
-                values[f.name] = int(rng.integers(int(lo), int(hi) + 1))
-            elif f.name in self.LOG and lo > 0:
-                values[f.name] = round(math.exp(rng.uniform(math.log(lo), math.log(hi))), 3)
-            else:
-                values[f.name] = round(float(rng.uniform(lo, hi)), 3)
+            w = u[f.name]
+            if f.name in self.STYLE:
+                w = min(1.0, max(0.0, a + self.JITTER * (2 * w - 1)))
+                w = w if self.STYLE[f.name] > 0 else 1 - w
+            values[f.name] = self._at(f.name, w)
         return values
+
+    def _at(self, name: str, w: float) -> float:
+        """The value a fraction w along the field's range."""
+        lo, hi = getattr(self, name)
+        if name in self.INTEGER:
+            return int(min(hi, lo + math.floor(w * (hi - lo + 1))))
+        if name in self.LOG and lo > 0:
+            return round(math.exp(math.log(lo) + w * (math.log(hi) - math.log(lo))), 3)
+        return round(lo + w * (hi - lo), 3)
 
 
 def _not_longer(ranges: FamilyRanges, branch: str, road: str, what: str) -> None:
@@ -146,6 +169,11 @@ class MergeRanges(FamilyRanges):
 
     INTEGER: ClassVar[frozenset[str]] = frozenset({"main_lanes", "main_vph", "ramp_vph"})
     LOG: ClassVar[frozenset[str]] = frozenset({"ramp_speed_gain", "main_speed_gain"})
+    STYLE: ClassVar[dict[str, int]] = {
+        "main_keep_right": -1, "ramp_keep_right": -1, "ramp_speed_gain": 1,
+        "ramp_cooperative": -1, "ramp_assertive": 1, "ramp_impatience": 1,
+        "ramp_strategic": 1, "ramp_left_share": 1,
+    }  # fmt: skip
     BOUNDS: ClassVar[dict[str, Range]] = {
         "main_lanes": (1, 5),
         "upstream_length": (100.0, 5000.0),
@@ -193,10 +221,12 @@ class TJunctionRanges(FamilyRanges):
     # side-road speed / limit: shipped 13.89 / 16.67 = 0.83
     side_speed: Range = (0.7, 0.9)
     # through drivers: lcKeepRight 0 and speedGain 0.5 in both shipped regions; the share
-    # of them entering the left lane carries the flip (tjunction_1 0.2, tjunction_2 0.85)
-    main_keep_right: Range = (0.0, 1.0)
+    # of them entering the left lane carries the flip (tjunction_1 0.2, tjunction_2 0.85).
+    # lcKeepRight up to 0.5 only: above it through traffic drifts right whatever lane it
+    # entered, which erases that lane habit (a first draw up to 1 ranked B first everywhere)
+    main_keep_right: Range = (0.0, 0.5)
     main_speed_gain: Range = (0.2, 1.0)
-    left_share: Range = (0.1, 0.9)
+    left_share: Range = (0.1, 0.95)
     # side-road gap acceptance: tjunction_1 (timegap 1, impatience 0, sigma 0) to
     # tjunction_2 (0, 1, 1, ignoring the foe with probability 0.05); 0.1 at most (at 0.3
     # cars pulled out too late for any ego to react, the findings)
@@ -213,6 +243,10 @@ class TJunctionRanges(FamilyRanges):
     INTEGER: ClassVar[frozenset[str]] = frozenset(
         {"main_lanes", "opp_lanes", "main_vph", "opp_vph", "left_vph", "right_vph"}
     )
+    STYLE: ClassVar[dict[str, int]] = {
+        "main_keep_right": -1, "left_share": 1, "side_timegap": -1, "side_impatience": 1,
+        "side_sigma": 1, "side_ignore_foe": 1,
+    }  # fmt: skip
     BOUNDS: ClassVar[dict[str, Range]] = {
         "main_lanes": (1, 5),
         "opp_lanes": (1, 5),
