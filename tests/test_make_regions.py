@@ -209,6 +209,14 @@ def test_default_ranges_span_the_shipped_styles():
         assert t.__getattribute__(name)[0] <= value <= t.__getattribute__(name)[1], name
 
 
+def test_local_data_is_collected_as_for_the_shipped_regions():
+    from dle_sumo.local import collect
+
+    assert (gen.COLLECT_RUNS, gen.COLLECT_SECONDS, gen.COLLECT_SEED) == (
+        collect.DEFAULT_RUNS, collect.DEFAULT_SECONDS, collect.DEFAULT_SEED,
+    )  # fmt: skip
+
+
 def test_cli_refuses_a_foreign_out_and_writes_nothing(tmp_path, capsys):
     (tmp_path / "mine.txt").write_text("keep me")
     argv = ["make-regions", "--family", "merge", "--count", "1", "--out", str(tmp_path),

@@ -44,9 +44,10 @@ _NET_DATE = re.compile(rb"<!-- generated on \S+ by ")  # netconvert has no optio
 MIN_SPACING_KM = 1.0  # between two generated regions' global positions
 MAX_COUNT = 10_000
 FAMILY_CODES = {"merge": 1, "tjunction": 2}  # part of each region's seed
-# local data: 4 runs of 600 s (a third of the shipped 8 x 900 s): 10-30 s a region here
-COLLECT_RUNS, COLLECT_SECONDS, COLLECT_SEED = 4, 600.0, 1
+# local data: collect's defaults, as the shipped regions (8 runs of 900 s, seeds 1..8)
+COLLECT_RUNS, COLLECT_SECONDS, COLLECT_SEED = 8, 900.0, 1
 CHECK_EPISODES, CHECK_SEED = 50, 0
+CLEAR = 2.0  # standard errors of the paired difference for a win to count as clear
 
 
 @dataclass(frozen=True)
@@ -167,10 +168,18 @@ def rank_regions(regions: list[Region], episodes: int) -> list[dict]:
 
 
 def ranking_summary(results: list[dict]) -> str:
+    """Which policy wins where, and how many of those wins are clear (the paired
+    difference beyond CLEAR standard errors; the others are within noise)."""
     wins: dict[str, list[str]] = {}
+    clear: dict[str, int] = {}
     for res in results:
         wins.setdefault(res["winner"], []).append(res["region"])
-    parts = [f"{name} in {len(ids)} ({', '.join(ids)})" for name, ids in sorted(wins.items())]
+        sure = abs(res["diff"]) > CLEAR * res["diff_se"]
+        clear[res["winner"]] = clear.get(res["winner"], 0) + int(sure)
+    parts = [
+        f"{name} in {len(ids)} ({', '.join(ids)}; {clear[name]} by > {CLEAR:g} s.e.)"
+        for name, ids in sorted(wins.items())
+    ]
     verdict = "differs" if len(wins) > 1 else "does NOT differ"
     return f"best scripted policy: {'; '.join(parts)}: it {verdict} between regions"
 
