@@ -245,7 +245,9 @@ def generate(cfg: GenerateConfig, out: Path, log=print) -> dict:
 
 
 def _fill(cfg: GenerateConfig, tmp: Path, log) -> dict:
-    regions, taken, timings = [], [], {}
+    regions: list[Region] = []
+    taken: list[tuple[float, float]] = []
+    timings: dict[str, dict] = {}
     for k, region_id in enumerate(cfg.ids):
         start = time.perf_counter()
         values = sample_values(cfg, k, taken)
