@@ -22,6 +22,10 @@ SUBCOMMANDS = {
     "collect": ("dle_sumo.local.collect", "build a region's local-data container"),
     "train": ("dle_sumo.experiments.train", "train a DLE, LM or GM policy"),
     "evaluate": ("dle_sumo.experiments.evaluate", "evaluate a trained policy"),
+    "play": (
+        "dle_sumo.experiments.play",
+        "watch a policy drive: sumo-gui, a video, or a trace of every scene",
+    ),
     "reproduce": ("dle_sumo.experiments.reproduce", "the paper's study: Table III and figures"),
     "bench": ("dle_sumo.experiments.bench", "speed benchmarks (env, train)"),
 }

@@ -31,13 +31,16 @@ from dle_sumo.env import crashes
 from dle_sumo.env.config import EnvConfig
 from dle_sumo.env.observation import ObservationBuilder, VehicleState
 from dle_sumo.env.reward import TERMS, held_up_loss, scalar, speed_term
+from dle_sumo.env.scene import Scene, SceneVehicle
 from dle_sumo.errors import DLEError
 from dle_sumo.regions import Region, load_region, shipped_region_folders
 from dle_sumo.road.lane_graph import LaneGraph, build_lane_graph
+from dle_sumo.road.route_line import RouteLine
 from dle_sumo.sim.session import EGO, SumoSession, check_free, heading_from_sumo_angle
 
 LEFT_BLINKER, RIGHT_BLINKER = 2, 1  # SUMO signal bits
 LEADER_RANGE = 100.0  # m: the ego's leader is tracked this far ahead (crash taxonomy)
+SCENE_RADIUS = 160.0  # m: a scene holds the vehicles this close to the ego (render, traces)
 
 
 @dataclass
@@ -46,6 +49,7 @@ class _RegionData:
     graph: LaneGraph
     allowed_lanes: dict[str, tuple[int, ...]]  # route edge -> lanes that lead on along the route
     route_length: float
+    route_line: RouteLine
     local: tuple[np.ndarray, np.ndarray] | None = None
 
 
@@ -134,7 +138,7 @@ class DLESumoEnv(gym.Env):
                     f"{manifest}: field 'ego.{key}' = {[lo, hi]} must lie in [0, {limit:.2f}] "
                     f"({where})"
                 )
-        return _RegionData(region, graph, allowed, length)
+        return _RegionData(region, graph, allowed, length, RouteLine.from_net(net, route))
 
     def _local(self, data: _RegionData) -> tuple[np.ndarray, np.ndarray]:
         if data.local is None:
@@ -173,6 +177,8 @@ class DLESumoEnv(gym.Env):
         self._level = int(np.argmin(np.abs(self._levels - speed)))
         self._session.sumo.vehicle.setSpeed(EGO, float(self._levels[self._level]))
         self._steps = 0
+        self._origins: dict[str, str] = {}  # vehicle id -> crashes.origin, per episode
+        self._action, self._crash_record = None, None  # what the last scene shows
         if region.id not in self._builders:
             self._builders[region.id] = ObservationBuilder(data.graph, self.config.window_ahead)
         self._builder = self._builders[region.id]
@@ -222,6 +228,7 @@ class DLESumoEnv(gym.Env):
         truncated = not terminated and (lost is not None or self._steps >= region.horizon)
         info = self._info(terms, crashed, passed, lane_changed, seen)
         info["crash"], info["ego_lost"] = crash, lost
+        self._action, self._crash_record = spec.ACTIONS[action], crash
         self._ended = terminated or truncated
         obs = self._obs if seen else {k: v.copy() for k, v in self._obs.items()}  # new data
         return obs, float(reward), terminated, truncated, info
@@ -408,12 +415,57 @@ class DLESumoEnv(gym.Env):
         }
 
     # -- rendering, closing ----------------------------------------------------------
+    @property
+    def sumo(self):
+        """The running simulation's TraCI API: libsumo, or traci under sumo-gui
+        (``SimConfig.gui``); scripted policies read the traffic through it."""
+        return self._session.sumo
+
+    def scene(self, radius: float = SCENE_RADIUS) -> Scene:
+        """The ego and every vehicle within ``radius`` m of it, with their origins and
+        positions along the ego's route, after the last reset or step."""
+        if self._current is None:
+            raise DLEError("scene() called before reset()")
+        data, vehicle = self._current, self._session.sumo.vehicle
+        route = list(data.region.ego.route)
+        ego = self._ego
+        found = []
+        for vid in vehicle.getIDList():
+            if vid == EGO:
+                continue
+            x, y = vehicle.getPosition(vid)
+            if abs(x - ego.position[0]) > radius or abs(y - ego.position[1]) > radius:
+                continue
+            if vid not in self._origins:
+                self._origins[vid] = crashes.origin(list(vehicle.getRoute(vid)), route)
+            heading = heading_from_sumo_angle(vehicle.getAngle(vid))
+            found.append((vid, x, y, heading, vehicle.getSpeed(vid), self._origins[vid]))
+        xy = np.array([ego.position, *((f[1], f[2]) for f in found)])
+        s, d = data.route_line.project(xy)
+        ego_v = SceneVehicle(
+            EGO, *ego.position, ego.heading, ego.speed, "ego", float(s[0]), float(d[0])
+        )
+        others = tuple(
+            SceneVehicle(*f[:5], f[5], float(s[i + 1]), float(d[i + 1]))
+            for i, f in enumerate(found)
+        )
+        return Scene(
+            region=data.region.id,
+            step=self._steps,
+            ego=ego_v,
+            others=others,
+            action=self._action,
+            target_speed=float(self._levels[self._level]),
+            crash=self._crash_record,
+            conflict_zone=tuple(data.region.ego.conflict_zone),
+        )
+
     def render(self):
         if self.render_mode != "rgb_array":
             return None
         from dle_sumo.env.render import draw_scene
 
-        return draw_scene(self._current.graph, self._ego, self._others)
+        return draw_scene(self._current.graph, self.scene())
 
     def close(self):
         self._session.close()

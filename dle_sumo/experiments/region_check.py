@@ -16,7 +16,8 @@ Policies (functions of ``(obs, info) -> action``):
 
 Both read ``info["speed"]``, ``info["ego_lane"]``, ``info["ego_route_pos"]`` and
 ``info["region"]``. The leader and the gaps in the left lane are not in ``info``; they
-are read from libsumo (one simulation per process, the env's own), which an env field
+are read from the env's simulation (libsumo, one per process, or traci under sumo-gui:
+``DLESumoEnv.sumo``, passed as ``sumo``), which an env field
 ``info["leader"] = (id, gap, speed)`` and ``info["left_gaps"] = (lead gap, lead speed,
 follow gap, follow speed)`` would replace.
 """
@@ -55,13 +56,13 @@ def _region(region_id: str) -> Region:
 
 
 # -- the two scripted policies ---------------------------------------------------------
-def follow_leader(info: dict) -> int:
+def follow_leader(info: dict, sumo=libsumo) -> int:
     """Cruise at the speed limit; brake only for the current leader on the ego's lane."""
     region = _region(info["region"])
     v = float(info["speed"])
-    leader = libsumo.vehicle.getLeader(EGO, LOOKAHEAD)
+    leader = sumo.vehicle.getLeader(EGO, LOOKAHEAD)
     if leader and leader[0]:
-        gap, v_lead = leader[1], libsumo.vehicle.getSpeed(leader[0])
+        gap, v_lead = leader[1], sumo.vehicle.getSpeed(leader[0])
         needed = MIN_GAP + HEADWAY * v + max(0.0, v * v - v_lead * v_lead) / (2 * BRAKE)
         if gap < needed:
             return SLOWER
@@ -72,31 +73,31 @@ def follow_leader(info: dict) -> int:
     return IDLE
 
 
-def _left_lane_free(v: float) -> bool:
+def _left_lane_free(v: float, sumo=libsumo) -> bool:
     """Gaps to the nearest leader and follower in the lane to the left are safe."""
-    for vid, gap in libsumo.vehicle.getNeighbors(EGO, 2):  # mode 2: left leaders
-        if gap < 8.0 + 1.6 * max(0.0, v - libsumo.vehicle.getSpeed(vid)):
+    for vid, gap in sumo.vehicle.getNeighbors(EGO, 2):  # mode 2: left leaders
+        if gap < 8.0 + 1.6 * max(0.0, v - sumo.vehicle.getSpeed(vid)):
             return False
-    for vid, gap in libsumo.vehicle.getNeighbors(EGO, 0):  # mode 0: left followers
-        if gap < 8.0 + 2.0 * max(0.0, libsumo.vehicle.getSpeed(vid) - v):
+    for vid, gap in sumo.vehicle.getNeighbors(EGO, 0):  # mode 0: left followers
+        if gap < 8.0 + 2.0 * max(0.0, sumo.vehicle.getSpeed(vid) - v):
             return False
     return True
 
 
-def keep_lane(obs, info: dict) -> int:
+def keep_lane(obs, info: dict, sumo=libsumo) -> int:
     """Policy A: keep the lane and the speed, brake only for the current leader."""
-    return follow_leader(info)
+    return follow_leader(info, sumo)
 
 
-def anticipate(obs, info: dict) -> int:
+def anticipate(obs, info: dict, sumo=libsumo) -> int:
     """Policy B: move to the leftmost lane before the end of the conflict zone, then as A."""
     region = _region(info["region"])
-    action = follow_leader(info)
+    action = follow_leader(info, sumo)
     lane = int(info["ego_lane"])
     if lane < 0 or info["ego_route_pos"] >= region.ego.conflict_zone[1] or action == SLOWER:
         return action
-    edge = libsumo.vehicle.getRoadID(EGO)
-    if lane < libsumo.edge.getLaneNumber(edge) - 1 and _left_lane_free(float(info["speed"])):
+    edge = sumo.vehicle.getRoadID(EGO)
+    if lane < sumo.edge.getLaneNumber(edge) - 1 and _left_lane_free(float(info["speed"]), sumo):
         return LANE_LEFT
     return action
 

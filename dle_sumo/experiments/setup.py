@@ -26,12 +26,14 @@ def check_device(device: str) -> str:
     return device
 
 
-def make_env(regions, config: EnvConfig | None = None):
+def make_env(regions, config: EnvConfig | None = None, render_mode: str | None = None):
     """The real env over the given regions (one per process: libsumo's limit)."""
     import gymnasium
 
     try:
-        return gymnasium.make(ENV_ID, region=list(regions), config=config or EnvConfig())
+        return gymnasium.make(
+            ENV_ID, region=list(regions), config=config or EnvConfig(), render_mode=render_mode
+        )
     except gymnasium.error.Error as exc:
         raise DLEError(f"cannot make env {ENV_ID}: {exc}") from None
 

@@ -32,6 +32,8 @@ EGO_ROUTE = "ego_route"
 # acceleration limits; it never changes lanes on its own.
 EGO_SPEED_MODE = 0b00110
 EGO_LANE_CHANGE_MODE = 0
+GUI_VIEW, GUI_ZOOM = "View #0", 400.0  # sumo-gui's first view; zoom in % (about 250 m wide)
+EGO_COLOUR = (255, 0, 0, 255)
 STATE_DIR_PREFIX = "dle_sumo_states_pid"  # + "<pid>_<random>": the process that made it
 
 # The session holding this process's one libsumo simulation, as (pid, weak reference).
@@ -105,7 +107,8 @@ class SumoSession:
 
             from dle_sumo.sim.binaries import sumo_binary
 
-            traci.start([sumo_binary("sumo-gui"), *args])
+            # --start: run without waiting for the play button; --quit-on-end: close with it
+            traci.start([sumo_binary("sumo-gui"), "--start", "--quit-on-end", *args])
             self.sumo = traci
         else:
             self.sumo.start(["sumo", *args])
@@ -184,9 +187,19 @@ class SumoSession:
                     vehicle.setSpeedMode(EGO, EGO_SPEED_MODE)
                     vehicle.setLaneChangeMode(EGO, EGO_LANE_CHANGE_MODE)
                     vehicle.setSpeed(EGO, speed)
+                    if self.config.gui:
+                        self._show_ego()
                     return
             vehicle.remove(EGO)
         raise DLEError(f"{region.folder}: the ego could not be inserted on {spec.route[0]}")
+
+    def _show_ego(self) -> None:
+        """sumo-gui: the ego red and ringed, the view following it (set again each
+        episode: a reload forgets them)."""
+        self.sumo.vehicle.setColor(EGO, EGO_COLOUR)
+        self.sumo.vehicle.highlight(EGO, EGO_COLOUR)
+        self.sumo.gui.trackVehicle(GUI_VIEW, EGO)
+        self.sumo.gui.setZoom(GUI_VIEW, GUI_ZOOM)
 
     def advance(self, seconds: float) -> tuple[bool, bool]:
         """Runs one decision period; stops early on the ego's collision or arrival.
