@@ -41,5 +41,6 @@ class RouteLine:
         best = np.argmin(dist, axis=1)
         rows = np.arange(len(xy))
         s = self._start[best] + t[rows, best] * self._len[best]
-        side = np.sign(np.cross(self._seg[best], rel[rows, best]))
+        seg, r = self._seg[best], rel[rows, best]
+        side = np.sign(seg[:, 0] * r[:, 1] - seg[:, 1] * r[:, 0])
         return s, dist[rows, best] * np.where(side == 0, 1.0, side)
