@@ -1,4 +1,5 @@
-"""All of the study's figures from a results folder (written results only, no training).
+"""All of the study's figures from a results folder (written results only, no training;
+the case study plays one greedy episode of each of its two saved policies).
 
 usage: python analysis/make_figures.py RESULTS_DIR
 """
@@ -10,7 +11,10 @@ import subprocess
 import sys
 from pathlib import Path
 
-from _common import results_dir
+from _common import results_dir, run_dirs
+
+from dle_sumo.experiments.reproduce import CASE_POLICIES, CASE_SEED
+from dle_sumo.regions import regions_of_pair
 
 HERE = Path(__file__).resolve().parent
 
@@ -19,9 +23,16 @@ def main() -> None:
     path = results_dir(sys.argv)
     pairs = json.loads((path / "results.json").read_text())["config"]["pairs"]
     scripts = [["plot_training_curves.py"], ["plot_table.py"], ["plot_params.py"]]
-    scripts += [["plot_case_study.py", pair] for pair in pairs]
     for script, *extra in scripts:
         subprocess.run([sys.executable, str(HERE / script), str(path), *extra], check=True)
+    for pair in pairs:  # the paper's case study: LM_12 against DLE, on the pair's region 2
+        runs = [run_dirs(path, pair, policy) for policy in CASE_POLICIES]
+        if not all(runs):
+            sys.exit(f"error: no {' or '.join(CASE_POLICIES)} run under {path / pair}")
+        region = regions_of_pair(pair)[-1].id
+        case = ["--region", region, "--seed", str(CASE_SEED), "--out", str(path)]
+        command = [str(HERE / "plot_case_study.py"), *(str(r[0]) for r in runs), *case]
+        subprocess.run([sys.executable, *command, "--name", f"case_study_{pair}"], check=True)
 
 
 if __name__ == "__main__":

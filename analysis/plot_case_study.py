@@ -1,69 +1,204 @@
-"""The paper's Fig. "Test results in a specific region": one fixed-seed episode at the
-T-junction, LM_12 above DLE: the ego's path on the road drawing, its speed, its steering
-(heading change per decision) and its decisions over time.
+"""The paper's Fig. "Test results in a specific region", as a reader can read it: one
+episode of two policies from the same traffic state, side by side.
 
-usage: python analysis/plot_case_study.py RESULTS_DIR [PAIR]
+Top: space-time diagrams (position along the ego's route against time) of the ego and the
+vehicles near its route, coloured by where they came from, the region's conflict zone
+shaded, each decision of the ego marked and a collision crossed. Below: the scene at the
+three moments the two episodes differ most, for both policies (rendered as the env's
+video frames are). "Differ most": the largest gaps between the two egos' distances to
+their nearest vehicle (how close traffic is to each), at least MIN_APART s apart, the
+collision (if one) among them.
+
+Each policy (A, B) is a trace written by ``dle-sumo play --trace FILE.json``, a training
+run directory or a scripted policy of the region check (keep_lane, anticipate); the ones
+not given as traces are played here (one greedy episode each, no training) and their
+traces written beside the figure, so it can be redrawn from them.
+
+usage: python analysis/plot_case_study.py A B --region R [--seed S] [--out DIR] [--name N]
 """
 
 from __future__ import annotations
 
+import argparse
 import json
 import sys
+from pathlib import Path
 
 import numpy as np
-from _common import POLICY_COLOURS, plt, results_dir, run_dirs, save
+from _common import plt, save
 
+from dle_sumo.env.render import COLOURS, UNKNOWN_COLOUR, draw_on, legend_handles
+from dle_sumo.env.scene import Scene
+from dle_sumo.errors import DLEError
 from dle_sumo.regions import load_region
 from dle_sumo.road.lane_graph import build_lane_graph
-from dle_sumo.spec import ACTIONS
+
+NEAR_ROUTE = 12.0  # m: vehicles this close to the ego's route line are in the diagram
+MIN_APART = 4  # s between two snapshots
+GAP_CAP = 60.0  # m: "no vehicle near" beyond this
+SNAPSHOT_VIEW = 55.0  # m either side of the ego in a snapshot
+LEFT_OF_LANE_0 = 1.6  # m: an ego further left of its route's right lane is in the next lane
+MARKERS = {  # the ego's decisions in the diagram (idle: unmarked): marker, size, label
+    "lane_left": ("^", 8, "lane left"),
+    "lane_right": ("v", 8, "lane right"),
+    "faster": ("P", 4.5, "faster"),
+    "slower": ("o", 4.5, "slower"),
+}
 
 
-def main() -> None:
-    path = results_dir(sys.argv)
-    pair = sys.argv[2] if len(sys.argv) > 2 else "tjunction"
-    cases = {}
-    for policy in ("LM_12", "DLE"):
-        runs = [r / "case_study.json" for r in run_dirs(path, pair, policy)]
-        runs = [r for r in runs if r.is_file()]
-        if not runs:
-            sys.exit(f"error: no case_study.json for {policy} under {path / pair}")
-        cases[policy] = json.loads(runs[0].read_text())
-    region = load_region(cases["DLE"]["region"])
+def trace_of(source: str, region: str, seed: int, out: Path, name: str) -> dict:
+    """One episode's trace: read from a trace file, or played from a run or a rule."""
+    path = Path(source)
+    if path.is_file():
+        data = json.loads(path.read_text())
+        episodes = [e for e in data["episodes"] if e["seed"] == seed] or data["episodes"][:1]
+        return {**data, "episode": episodes[0]}
+    from dle_sumo.experiments import play
+    from dle_sumo.experiments.setup import make_env
+
+    if source in play.SCRIPTED:
+        driver = play.scripted_driver(source)
+    else:
+        driver = play.run_driver(path)
+    env = make_env([region], driver.env_config)
+    try:
+        (episode,) = play.play(env, driver, region, [seed], trace=True)
+    finally:
+        env.close()
+    data = {"policy": driver.label, "region": region, "local_data": driver.local}
+    (out / "figures").mkdir(parents=True, exist_ok=True)
+    target = out / "figures" / f"{name}_{path.name}.json"
+    target.write_text(json.dumps({**data, "episodes": [episode]}))
+    print(target)
+    return {**data, "episode": episode}
+
+
+def nearest_gap(scene: Scene) -> float:
+    if not scene.others:
+        return GAP_CAP
+    xy = np.array([(v.x, v.y) for v in scene.others])
+    gap = np.hypot(*(xy - np.array([scene.ego.x, scene.ego.y])).T).min()
+    return float(min(gap, GAP_CAP))
+
+
+def moments(a: list[Scene], b: list[Scene], k: int = 3) -> list[int]:
+    """The k steps the two episodes differ most in how near traffic is to the ego."""
+    n = min(len(a), len(b))
+    score = np.array([abs(nearest_gap(a[t]) - nearest_gap(b[t])) for t in range(n)])
+    crashed = [t for t in range(n) if a[t].crash is not None or b[t].crash is not None]
+    score[crashed] = np.inf  # a collision is the moment that differs most
+    chosen: list[int] = []
+    for t in np.argsort(-score, kind="stable"):
+        if all(abs(int(t) - c) >= MIN_APART for c in chosen):
+            chosen.append(int(t))
+        if len(chosen) == k:
+            break
+    return sorted(chosen)
+
+
+def space_time(ax, scenes: list[Scene], title: str, marks: list[int]) -> None:
+    lo, hi = scenes[0].conflict_zone
+    if hi > lo:
+        ax.axhspan(lo, hi, color="gold", alpha=0.18, lw=0, label="conflict zone")
+    tracks: dict[str, list[tuple[int, float, str]]] = {}
+    for sc in scenes:
+        for v in sc.others:
+            oncoming = np.cos(v.heading - sc.ego.heading) < -0.5
+            if abs(v.d) <= NEAR_ROUTE and not oncoming:
+                tracks.setdefault(v.id, []).append((sc.step, v.s, v.origin))
+    for points in tracks.values():
+        t, s, origin = zip(*points, strict=True)
+        colour = COLOURS.get(origin[0], UNKNOWN_COLOUR)
+        ax.plot(t, s, "-", color=colour, lw=1.0, alpha=0.7, marker=".", ms=2.5)
+    t = np.array([sc.step for sc in scenes])
+    s = np.array([sc.ego.s for sc in scenes])
+    left = np.array([sc.ego.d > LEFT_OF_LANE_0 for sc in scenes])
+    for lane_left, style in ((False, "-"), (True, "--")):  # a segment per lane, its end kept
+        keep = (left == lane_left) | np.r_[left[1:] == lane_left, False]
+        ax.plot(t, np.where(keep, s, np.nan), style, color=COLOURS["ego"], lw=2.6, zorder=4)
+    for action, (marker, size, _label) in MARKERS.items():
+        hits = [(sc.step, sc.ego.s) for sc in scenes if sc.action == action]
+        if hits:
+            ax.plot(*zip(*hits, strict=True), marker, ls="", ms=size, mfc="white",
+                    mec="black", mew=0.8, zorder=5)  # fmt: skip
+    crash = [sc for sc in scenes if sc.crash is not None]
+    if crash:
+        ax.plot(crash[0].step, crash[0].ego.s, "X", ms=15, color="black", zorder=6)
+    for letter, m in zip("abc", marks, strict=False):
+        ax.axvline(m, color="0.3", ls=":", lw=1)
+        ax.text(m, 1.0, f"({letter})", transform=ax.get_xaxis_transform(), ha="center",
+                va="bottom", fontsize=9)  # fmt: skip
+    ax.set_title(title, fontsize=10, pad=14)
+    ax.set_xlabel("time (s)")
+    ax.grid(alpha=0.3)
+
+
+def title_of(trace: dict) -> str:
+    stats = trace["episode"]["episode"]
+    end = "collision" if stats["crashed"] else "no collision"
+    return f"{trace['policy']}: return {stats['reward']:.1f}, {end}"
+
+
+def main(argv: list[str] | None = None) -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("a", help="trace JSON, run directory, or keep_lane / anticipate")
+    parser.add_argument("b", help="the same for the second policy")
+    parser.add_argument("--region", required=True)
+    parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--out", type=Path, default=Path("."), help="figures go to OUT/figures")
+    parser.add_argument("--name", default="case_study")
+    args = parser.parse_args(argv)
+    try:
+        traces = [
+            trace_of(s, args.region, args.seed, args.out, args.name) for s in (args.a, args.b)
+        ]
+    except DLEError as exc:
+        sys.exit(f"error: {exc}")
+    scenes = [[Scene.from_dict(d) for d in tr["episode"]["scenes"]] for tr in traces]
+    if {tr["episode"]["seed"] for tr in traces} != {traces[0]["episode"]["seed"]}:
+        sys.exit("error: the two traces are of different seeds, so of different traffic")
+    region = load_region(scenes[0][0].region)
     graph = build_lane_graph(region.net_file)
-    fig, axes = plt.subplots(2, 4, figsize=(18, 6), gridspec_kw={"width_ratios": [2, 1, 1, 1]})
-    for row, (policy, case) in zip(axes, cases.items(), strict=True):
-        steps = case["steps"]
-        t = np.array([s["t"] for s in steps])
-        x, y = np.array([s["x"] for s in steps]), np.array([s["y"] for s in steps])
-        colour = POLICY_COLOURS[policy]
-        ax = row[0]
-        ax.scatter(graph.position[:, 0], graph.position[:, 1], s=1, c="0.75")
-        ax.plot(x, y, "-", color=colour, lw=2)
-        crashed = [s for s in steps if s["crashed"]]
-        if crashed:
-            ax.plot(crashed[0]["x"], crashed[0]["y"], "kx", ms=12, mew=3, label="collision")
-            ax.legend()
-        ax.set_aspect("equal")
-        ax.set_title(f"{policy} on {case['region']}, seed {case['seed']}: path")
-        row[1].plot(t, [s["speed"] for s in steps], color=colour)
-        row[1].set_title("speed (m/s)")
-        heading = np.unwrap(np.array([s["heading"] for s in steps]))
-        row[2].plot(t[1:], np.degrees(np.diff(heading)), color=colour)
-        row[2].set_title("steering: heading change (deg per step); lane dashed")
-        # SUMO's LC2013 lane changes are instantaneous, so the heading barely moves: the
-        # lane index shows the lateral decisions
-        lane = row[2].twinx()
-        lane.step(t, [s["lane"] for s in steps], where="post", color="0.4", ls="--")
-        lane.set_ylabel("lane index (-1: on a junction)")
-        actions = [s["action"] for s in steps[1:]]
-        row[3].step(t[1:], actions, where="post", color=colour)
-        row[3].set_yticks(range(len(ACTIONS)), ACTIONS)
-        row[3].set_title("decisions")
-        for ax in row[1:]:
-            ax.set_xlabel("decision step (s)")
-            ax.grid(alpha=0.3)
-    fig.tight_layout()
-    save(fig, path, f"case_study_{pair}")
+    marks = moments(*scenes)
+
+    fig = plt.figure(figsize=(8.0, 8.2))
+    outer = fig.add_gridspec(2, 1, height_ratios=[3.3, 2.2], hspace=0.2, left=0.09,
+                             right=0.99, top=0.87, bottom=0.01)  # fmt: skip
+    upper = outer[0].subgridspec(1, 2, wspace=0.06)
+    lower = outer[1].subgridspec(len(marks), 2, wspace=0.06, hspace=0.45)
+    top = [fig.add_subplot(upper[0, 0])]
+    top.append(fig.add_subplot(upper[0, 1], sharey=top[0], sharex=top[0]))
+    for ax, tr, sc in zip(top, traces, scenes, strict=True):
+        space_time(ax, sc, title_of(tr), marks)
+    top[0].set_ylabel("position along the ego's route (m)")
+    top[1].tick_params(labelleft=False)
+    for row, (letter, t) in enumerate(zip("abc", marks, strict=False), start=1):
+        for col, sc in enumerate(scenes):
+            ax = fig.add_subplot(lower[row - 1, col])
+            scene = sc[min(t, len(sc) - 1)]
+            draw_on(ax, graph, scene, view=SNAPSHOT_VIEW, text=False)
+            what = scene.action or "start"
+            speed = scene.ego.speed * 3.6
+            note = " COLLISION" if scene.crash is not None else ""
+            ax.set_title(f"({letter}) t = {scene.step} s: {what}, {speed:.0f} km/h{note}",
+                         fontsize=9, loc="left")  # fmt: skip
+    decisions = [
+        plt.Line2D([], [], marker=m, ls="", mfc="white", mec="black", label=label)
+        for m, _size, label in MARKERS.values()
+    ]
+    lanes = [
+        plt.Line2D([], [], ls=style, color=COLOURS["ego"], lw=2, label=f"ego, {lane}")
+        for style, lane in (("-", "right lane"), ("--", "left lane"))
+    ]
+    zone = plt.Rectangle((0, 0), 1, 1, color="gold", alpha=0.3, label="conflict zone")
+    crash = plt.Line2D([], [], marker="X", ls="", color="black", ms=9, label="collision")
+    fig.legend(handles=[*legend_handles()[1:], *lanes, zone, *decisions, crash], loc="upper center",
+               ncols=6, fontsize=8, frameon=False, bbox_to_anchor=(0.5, 0.975))  # fmt: skip
+    seed = traces[0]["episode"]["seed"]
+    fig.suptitle(f"{region.id}, seed {seed}: the same traffic, two policies", y=0.998,
+                 fontsize=11)  # fmt: skip
+    args.out.mkdir(parents=True, exist_ok=True)
+    save(fig, args.out, args.name)
 
 
 if __name__ == "__main__":

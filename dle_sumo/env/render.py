@@ -19,6 +19,7 @@ VIEW = 120.0  # m shown on each side of the ego
 FRAME_INCHES, FRAME_DPI = (8.0, 3.0), 100  # 800 x 300 px: even sides, as mp4 encoders want
 COLOURS = {"ego": "tab:red", "main": "tab:blue", "joining": "tab:orange", "crossing": "tab:green"}
 UNKNOWN_COLOUR = "0.45"
+LANE_FILL = 0.88  # share of a lane's width drawn: the white rest shows the lanes apart
 CAR_LENGTH, CAR_WIDTH = 4.5, 1.9  # m, the drawn box (SUMO's position is the front bumper)
 
 
@@ -50,7 +51,7 @@ def draw_on(ax, graph: LaneGraph, scene: Scene, view: float = VIEW, text: bool =
     ax.add_collection(
         LineCollection(
             pos[links], colors="0.85", capstyle="round", zorder=1,
-            linewidths=np.maximum(0.5, graph.width[links[:, 0]] * points_per_m),
+            linewidths=np.maximum(0.5, LANE_FILL * graph.width[links[:, 0]] * points_per_m),
         )
     )  # fmt: skip
     for vehicle in scene.vehicles:
@@ -62,7 +63,7 @@ def draw_on(ax, graph: LaneGraph, scene: Scene, view: float = VIEW, text: bool =
         colour = COLOURS.get(vehicle.origin, UNKNOWN_COLOUR)
         ax.add_patch(Polygon(box, closed=True, fc=colour, ec="black", lw=0.4, zorder=3))
     if scene.crash is not None:
-        ax.plot(ex, ey, marker="x", ms=18, mew=4, c="black", zorder=4)
+        ax.plot(ex, ey, marker="x", ms=18, mew=3, c="black", alpha=0.6, zorder=4)
     if text:
         ax.text(0.01, 0.97, caption(scene), transform=ax.transAxes, va="top", fontsize=9)
         if scene.crash is not None:
@@ -84,7 +85,7 @@ def legend_handles():
     from matplotlib.patches import Patch
 
     names = {"ego": "ego", "main": "from the ego's road", "joining": "joining its road",
-             "crossing": "crossing it"}  # fmt: skip
+             "crossing": "crossing it or oncoming"}  # fmt: skip
     return [Patch(fc=COLOURS[k], ec="black", lw=0.4, label=v) for k, v in names.items()]
 
 
