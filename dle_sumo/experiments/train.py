@@ -47,6 +47,7 @@ from dle_sumo.errors import (
 )
 from dle_sumo.experiments.evaluate import CURVE_SEED_BASE, evaluate_agent
 from dle_sumo.experiments.runner import run_episode
+from dle_sumo.experiments.scalars import ScalarLogger
 from dle_sumo.experiments.setup import (
     check_device,
     check_env_config,
@@ -152,15 +153,22 @@ def restore_log(path: Path, size: int, out: Path) -> None:
 
 
 def train(
-    cfg: TrainConfig, *, env=None, resume: bool = False, stop_after_steps: int | None = None
+    cfg: TrainConfig,
+    *,
+    env=None,
+    resume: bool = False,
+    stop_after_steps: int | None = None,
+    tensorboard: Path | None = None,
 ) -> Path:
     """Trains (or, with ``resume``, continues) a run; returns its directory.
 
     ``env``: an env instance to use instead of making DLESumo-v0 (tests, the study).
     ``stop_after_steps``: return right after the first checkpoint at or past this step,
     as if the process were killed there (for testing resume).
+    ``tensorboard``: a folder to log each metrics line's scalars to as well (``scalars.py``).
     """
     validate(cfg)
+    scalars = ScalarLogger(tensorboard) if tensorboard is not None else None
     set_threads(cfg.threads)
     out = Path(cfg.out)
     ckpt_path, model_path = out / "checkpoint.pt", out / "model.pt"
@@ -350,6 +358,8 @@ def train(
             }
             with open(metrics_path, "a") as f:
                 f.write(json.dumps(line) + "\n")
+            if scalars is not None:
+                scalars.log(line)
             if bar is not None:
                 bar.update(stats.steps)
                 bar.set_postfix(
@@ -358,6 +368,8 @@ def train(
                     eps=f"{ep['epsilon']:.2f}",
                 )
     finally:
+        if scalars is not None:
+            scalars.close()
         if bar is not None:
             bar.close()
         if own_env:
@@ -394,6 +406,9 @@ def add_arguments(parser) -> None:
     )
     parser.add_argument("--device", help="cpu (default) or cuda[:N]")
     parser.add_argument("--no-progress", action="store_true", help="no tqdm bar")
+    parser.add_argument(
+        "--tensorboard", type=Path, metavar="DIR", help="also log metrics.jsonl's scalars to DIR"
+    )
 
 
 def _resume(args) -> int:
@@ -412,7 +427,7 @@ def _resume(args) -> int:
     except (json.JSONDecodeError, TypeError, KeyError) as exc:
         raise DLEError(f"{path}: malformed run config ({exc})") from None
     cfg = TrainConfig(**{**cfg.__dict__, "out": str(args.resume), "progress": not args.no_progress})
-    train(cfg, resume=True)
+    train(cfg, resume=True, tensorboard=args.tensorboard)
     print(args.resume)
     return 0
 
@@ -435,6 +450,6 @@ def main(args) -> int:
         progress=not args.no_progress,
         **given,
     )
-    train(cfg)
+    train(cfg, tensorboard=args.tensorboard)
     print(args.out)
     return 0
