@@ -50,16 +50,28 @@ def trace_of(source: str, region: str, seed: int, out: Path, name: str) -> dict:
     """One episode's trace: read from a trace file, or played from a run or a rule."""
     path = Path(source)
     if path.is_file():
-        data = json.loads(path.read_text())
-        episodes = [e for e in data["episodes"] if e["seed"] == seed] or data["episodes"][:1]
-        return {**data, "episode": episodes[0]}
+        try:
+            data = json.loads(path.read_text())
+            seeds = [e["seed"] for e in data["episodes"]]
+        except (json.JSONDecodeError, UnicodeDecodeError, KeyError, TypeError) as exc:
+            raise DLEError(f"{path}: not a trace of 'dle-sumo play --trace' ({exc})") from None
+        if data.get("region") != region:
+            raise DLEError(f"{path}: a trace of {data.get('region')!r}, not of --region {region}")
+        if seed not in seeds:
+            raise DLEError(f"{path}: holds no episode of --seed {seed} (seeds {seeds})")
+        return {**data, "episode": data["episodes"][seeds.index(seed)]}
     from dle_sumo.experiments import play
     from dle_sumo.experiments.setup import make_env
 
     if source in play.SCRIPTED:
         driver = play.scripted_driver(source)
-    else:
+    elif path.is_dir():
         driver = play.run_driver(path)
+    else:
+        raise DLEError(
+            f"{source}: neither a trace file, a run directory nor a scripted policy "
+            f"({', '.join(play.SCRIPTED)})"
+        )
     env = make_env([region], driver.env_config)
     try:
         (episode,) = play.play(env, driver, region, [seed], trace=True)
