@@ -164,3 +164,26 @@ def test_route_line_positions_and_sides():
     s, d = line.project([[30.0, 2.0], [30.0, -3.0], [103.0, 20.0], [-5.0, 0.0]])
     np.testing.assert_allclose(s, [30.0, 30.0, 120.0, 0.0])
     np.testing.assert_allclose(d, [2.0, -3.0, -3.0, 5.0])  # + left of the travel direction
+
+
+def test_scene_positions_follow_sumos_route_distance():
+    """The route line's position of the ego is SUMO's own distance along its route (to
+    the few metres a junction's internal lane adds), so the others' share its axis."""
+    from dle_sumo.experiments.setup import make_env
+
+    env = make_env(["tjunction_2"])
+    try:
+        _, info = env.reset(seed=1)
+        gaps = []
+        for _ in range(40):
+            scene = env.unwrapped.scene()
+            gaps.append(abs(scene.ego.s - info["ego_route_pos"]))
+            _, _, terminated, truncated, info = env.step(1)
+            if terminated or truncated:
+                break
+        assert len(gaps) > 20 and max(gaps) < 3.0, max(gaps)
+        assert scene.others and all(
+            abs(v.x - scene.ego.x) <= 160 and abs(v.y - scene.ego.y) <= 160 for v in scene.others
+        )
+    finally:
+        env.close()
