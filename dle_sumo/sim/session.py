@@ -34,6 +34,7 @@ EGO_SPEED_MODE = 0b00110
 EGO_LANE_CHANGE_MODE = 0
 GUI_VIEW, GUI_ZOOM = "View #0", 400.0  # sumo-gui's first view; zoom in % (about 250 m wide)
 EGO_COLOUR = (255, 0, 0, 255)
+GUI_START_RETRIES = 10
 STATE_DIR_PREFIX = "dle_sumo_states_pid"  # + "<pid>_<random>": the process that made it
 
 # The session holding this process's one libsumo simulation, as (pid, weak reference).
@@ -98,7 +99,8 @@ class SumoSession:
         except Exception as exc:  # libsumo raises TraCIException / FatalTraCIError
             self._started = False
             message = _sumo_error(captured.text) or str(exc).strip() or type(exc).__name__
-            raise DLEError(f"SUMO failed to start for {region.folder}: {message}") from None
+            what = "sumo-gui (is the display running?)" if self.config.gui else "SUMO"
+            raise DLEError(f"{what} failed to start for {region.folder}: {message}") from None
         self.region = region
 
     def _start(self, args: list[str]) -> None:
@@ -108,7 +110,10 @@ class SumoSession:
             from dle_sumo.sim.binaries import sumo_binary
 
             # --start: run without waiting for the play button; --quit-on-end: close with it
-            traci.start([sumo_binary("sumo-gui"), "--start", "--quit-on-end", *args])
+            # retries relaunch sumo-gui: a few do for a small net; 60 (traci's) take a minute
+            # to report a display that cannot open
+            command = [sumo_binary("sumo-gui"), "--start", "--quit-on-end", *args]
+            traci.start(command, numRetries=GUI_START_RETRIES)
             self.sumo = traci
         else:
             self.sumo.start(["sumo", *args])
