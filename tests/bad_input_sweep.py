@@ -490,6 +490,32 @@ CASES: list[Case] = [
         cli("evaluate", "{file}", "--regions", "merge_1"),
         r"not a directory",
     ),  # fmt: skip
+    Case("play no policy", cli("play", "--region", "merge_1"), r"run directory or --policy"),
+    Case(
+        "play run dir a file",
+        cli("play", "{file}", "--region", "merge_1"),
+        r"not a directory",
+    ),  # fmt: skip
+    Case(
+        "play video avi",
+        cli("play", "--policy", "keep_lane", "--region", "merge_1", "--video", "{work}/v.avi"),
+        r"must end in \.mp4 or \.gif",
+    ),  # fmt: skip
+    Case(
+        "play video a directory",
+        cli("play", "--policy", "keep_lane", "--region", "merge_1", "--video", "{work}"),
+        r"must end in|is a directory",
+    ),  # fmt: skip
+    Case(
+        "play trace a directory",
+        cli("play", "--policy", "keep_lane", "--region", "merge_1", "--trace", "{work}"),
+        r"is a directory",
+    ),  # fmt: skip
+    Case(
+        "play delay -1",
+        cli("play", "--policy", "keep_lane", "--region", "merge_1", "--delay", "-1"),
+        r"--delay",
+    ),  # fmt: skip
     Case("reproduce jobs -1", cli("reproduce", "--jobs", "-1"), r"--jobs"),
     Case("reproduce seeds 0", cli("reproduce", "--seeds", "0"), r"--seeds"),
     Case("reproduce out a file", cli("reproduce", "--quick", "--out", "{file}"), r"is a file"),
