@@ -47,6 +47,7 @@ from dle_sumo.errors import (
 from dle_sumo.experiments.evaluate import CURVE_SEED_BASE, evaluate_agent
 from dle_sumo.experiments.flags import add_config_flags, config_from_args, given_flags
 from dle_sumo.experiments.runner import run_episode
+from dle_sumo.experiments.scalars import ScalarLogger
 from dle_sumo.experiments.setup import (
     check_device,
     check_env_config,
@@ -384,7 +385,12 @@ def past(step: int, due: int, every: int) -> int:
 
 
 def train(
-    cfg: TrainConfig, *, env=None, resume: bool = False, stop_after_steps: int | None = None
+    cfg: TrainConfig,
+    *,
+    env=None,
+    resume: bool = False,
+    stop_after_steps: int | None = None,
+    tensorboard: Path | None = None,
 ) -> Path:
     """Trains (or continues) a run; returns its directory.
 
@@ -394,8 +400,11 @@ def train(
     :param resume: continue the run in ``cfg.out`` from its last checkpoint.
     :param stop_after_steps: return right after the first checkpoint at or past this
         step, as if the process were killed there (for testing resume).
+    :param tensorboard: a folder to log each metrics line's scalars to as well (the
+        optional ``tensorboard`` extra; ``experiments/scalars.py``).
     """
     validate(cfg)
+    scalars = ScalarLogger(tensorboard) if tensorboard is not None else None
     set_threads(cfg.threads)
     files = RunFiles(Path(cfg.out))
     if not resume:
@@ -428,9 +437,13 @@ def train(
                 break
             line = train_episode(env, agent, cfg, loop, rng)
             append_line(files.metrics, line)
+            if scalars:
+                scalars.log(line)
             if bar:
                 bar.trained(line)
     finally:
+        if scalars:
+            scalars.close()
         if bar:
             bar.close()
         if own_env:
@@ -474,6 +487,9 @@ RESUME_OPTIONS = ("progress", "threads")
 
 def add_arguments(parser) -> None:
     parser.add_argument("--resume", type=Path, metavar="DIR", help="continue the run in DIR")
+    parser.add_argument(
+        "--tensorboard", type=Path, metavar="DIR", help="also log metrics.jsonl's scalars to DIR"
+    )
     add_config_flags(parser, TrainConfig)
 
 
@@ -494,7 +510,7 @@ def _resume(args) -> int:
         raise DLEError(f"{path}: malformed run config ({exc})") from None
     cfg = replace(cfg, out=str(args.resume))
     cfg = config_from_args(args, cfg)  # progress, threads
-    train(cfg, resume=True)
+    train(cfg, resume=True, tensorboard=args.tensorboard)
     print(args.resume)
     return 0
 
@@ -511,6 +527,6 @@ def main(args) -> int:
     base = TrainConfig(agent=args.agent, regions=tuple(names), steps=args.steps, out=args.out)
     cfg = config_from_args(args, base)
     cfg = replace(cfg, regions=tuple(names))
-    train(cfg)
+    train(cfg, tensorboard=args.tensorboard)
     print(args.out)
     return 0
