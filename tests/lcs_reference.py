@@ -1,11 +1,18 @@
 """Fingerprints of the LCS on the shipped regions, to prove a rewrite changes nothing.
 
 ``python tests/lcs_reference.py`` writes ``tests/data/lcs_reference.json``: per shipped
-region, the sha256 of the full (n, n) tables of LCS offsets (s and l, float32, NaN where
-unlinked) and of every observation of a few seeded episodes with fixed actions, with and
+region, the sha256 of the (n, n) tables of LCS offsets (s and l, float32, NaN where
+unlinked) over the node pairs within LCS_RADIUS of each other in a straight line (the
+LCS's reach; beyond it the old tables held zigzag walks the rewrite no longer takes),
+and of every observation of a few seeded episodes with fixed actions, with and
 without local data. The committed file was written by the dense-table lane graph of
-commit d9a80f2 (before the lazy rows); ``test_lcs_reference.py`` recomputes the same
-fingerprints with the current code and asserts they match to the bit.
+commit d9a80f2 (before the lazy rows), as
+
+    git archive d9a80f2 dle_sumo networks | tar -x -C /tmp/old
+    PYTHONPATH=/tmp/old python tests/lcs_reference.py
+
+and ``test_lcs_reference.py`` recomputes the same fingerprints with the current code and
+asserts they match to the bit.
 """
 
 from __future__ import annotations
@@ -23,9 +30,16 @@ STEPS = 60  # the shipped horizon: whole episodes
 
 
 def dense_tables(graph) -> tuple[np.ndarray, np.ndarray]:
-    """The (n, n) s and l tables, NaN where the graph links no offset."""
+    """The (n, n) s and l tables, NaN where the graph links no offset or the nodes lie
+    further than LCS_RADIUS apart."""
+    from dle_sumo.road.lane_graph import LCS_RADIUS
+
+    d = graph.position[:, None, :] - graph.position[None, :, :]
+    far = np.hypot(d[..., 0], d[..., 1]) > LCS_RADIUS
     if hasattr(graph, "s_between"):  # the dense-table code the reference was made with
-        return graph.s_between, graph.l_between
+        s, lat = graph.s_between.copy(), graph.l_between.copy()
+        s[far] = lat[far] = np.nan
+        return s, lat
     n = graph.n_nodes
     s = np.full((n, n), np.nan, dtype=np.float32)
     lat = np.full((n, n), np.nan, dtype=np.float32)
@@ -33,6 +47,7 @@ def dense_tables(graph) -> tuple[np.ndarray, np.ndarray]:
         nodes, s_row, l_row = graph.lcs_row(ref)
         s[ref, nodes] = s_row
         lat[ref, nodes] = l_row
+    s[far] = lat[far] = np.nan
     return s, lat
 
 
