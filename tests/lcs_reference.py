@@ -44,7 +44,7 @@ def dense_tables(graph) -> tuple[np.ndarray, np.ndarray]:
     s = np.full((n, n), np.nan, dtype=np.float32)
     lat = np.full((n, n), np.nan, dtype=np.float32)
     for ref in range(n):
-        nodes, s_row, l_row = graph.lcs_row(ref)
+        nodes, s_row, l_row = graph.lcs.row(ref)
         s[ref, nodes] = s_row
         lat[ref, nodes] = l_row
     s[far] = lat[far] = np.nan

@@ -57,7 +57,9 @@ def test_along_graph_offsets_cross_the_junction(road_region):
     ahead = graph.node_at("BC_0", 50.0)
     left = graph.node_at("BC_1", 50.0)
     dist = graph.offset[ahead] + 300.0 - graph.offset[ref]
-    assert graph.s_between[ref, ahead] == pytest.approx(dist, abs=1.0)
-    assert graph.l_between[ref, ahead] == pytest.approx(0.0)
-    assert graph.l_between[ref, left] == pytest.approx(3.2)
-    assert graph.s_between[ahead, ref] == pytest.approx(-dist, abs=1.0)
+    s, lat = graph.lcs_at(ref, [ahead, left])
+    assert s[0] == pytest.approx(dist, abs=1.0)
+    assert lat[0] == pytest.approx(0.0)
+    assert lat[1] == pytest.approx(3.2)
+    back, _ = graph.lcs_at(ahead, [ref])
+    assert back[0] == pytest.approx(-dist, abs=1.0)

@@ -60,9 +60,9 @@ class ObservationBuilder:
         straight-line (opposite lanes, nodes beyond the LCS radius)."""
         g = self.graph
         along, across = self.straight_lcs(ref, g.position[nodes])
-        s_graph = g.s_between[ref, nodes]
+        s_graph, l_graph = g.lcs_at(ref, nodes)
         linked = ~np.isnan(s_graph)
-        return np.where(linked, s_graph, along), np.where(linked, g.l_between[ref, nodes], across)
+        return np.where(linked, s_graph, along), np.where(linked, l_graph, across)
 
     def window(self, ref: int) -> _Window:
         cached = self._windows.get(ref)
@@ -127,8 +127,7 @@ class ObservationBuilder:
             [(v.lane_pos, v.lateral_pos, *v.position, v.speed, v.lateral_speed, v.heading)
              for v in vehicles]
         )  # fmt: skip
-        s_graph = g.s_between[ref, v_nodes]
-        l_graph = g.l_between[ref, v_nodes]
+        s_graph, l_graph = g.lcs_at(ref, v_nodes)
         veh = np.zeros((spec.N_VEHICLES, spec.VEHICLE_FEATURES), dtype=np.float32)
         veh[:n_v, 0] = s_graph + values[:, 0] - g.offset[v_nodes]
         veh[:n_v, 1] = l_graph + values[:, 1]

@@ -92,7 +92,7 @@ class _NetTables:
 
     def __init__(self, net_file, graph: LaneGraph):
         net = sumolib.net.readNet(str(net_file), withInternal=True)
-        index = {lane_id: i for i, lane_id in enumerate(graph.lane_ids)}
+        index = graph.lanes_by_id
         n = len(graph.lane_ids)
         self.edge = np.full(n, -1, dtype=np.int64)  # -1 for internal lanes
         self.side = np.zeros(n, dtype=np.int64)  # lane index on its edge
@@ -145,7 +145,7 @@ class Aggregator:
     def __init__(self, net_file, graph: LaneGraph):
         self.graph = graph
         self.net = _NetTables(net_file, graph)
-        self._lookup = {lane_id: i for i, lane_id in enumerate(graph.lane_ids)}
+        self._lookup = graph.lanes_by_id
         n = graph.n_nodes
         self.sums = {name: np.zeros(n) for name in SUMS}
         self.sums["gap_min"][:] = GAP_CAP

@@ -3,29 +3,27 @@
 Lane nodes lie on every lane's centre line (internal junction lanes included), spaced
 half the distance driven in one second at the lane's speed limit. Each node links to its
 predecessor, across junction connections too. Works on any SUMO net, not only the
-shipped ones.
-
-The lane coordinate system (LCS) needs distances *along* the graph: ``s_between`` and
-``l_between`` hold, for every pair of nodes within ``LCS_RADIUS`` of each other along the
-graph, the signed longitudinal distance (+ downstream) and the lateral offset (+ left),
-found once by a breadth-first walk over successor, predecessor and side-by-side links.
+shipped ones: nothing here is (n, n), and the lane coordinate system's offsets along the
+graph are walked per reference node when first needed (``lcs.py``).
 """
 
 from __future__ import annotations
 
 import math
-from collections import deque
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
+from types import MappingProxyType
 
 import numpy as np
 import sumolib
 from sumolib.geomhelper import positionAtShapeOffset, rotationAtShapeOffset
 
 from dle_sumo.errors import DLEError
+from dle_sumo.road.lcs import LCS_RADIUS, LcsRows, lcs_links
+
+__all__ = ["LCS_RADIUS", "NODE_TIME_SPACING", "LaneGraph", "build_lane_graph"]
 
 NODE_TIME_SPACING = 0.5  # s: nodes lie half the distance driven in 1 s apart
-LCS_RADIUS = 300.0  # m: the LCS is defined this far along the graph from a node
 
 
 @dataclass
@@ -42,22 +40,24 @@ class LaneGraph:
     width: np.ndarray  # (n,) m
     edges: np.ndarray  # (e, 2) predecessor -> successor node indices
     successor: np.ndarray  # (n,) first successor node, -1 at a dead end
-    s_between: np.ndarray  # (n, n) float32, NaN where unrelated
-    l_between: np.ndarray  # (n, n) float32, NaN where unrelated
+    lcs: LcsRows = field(repr=False)  # offsets along the graph, per reference node
+    lanes_by_id: MappingProxyType = field(repr=False)  # lane id -> index into lane_ids
 
     @property
     def n_nodes(self) -> int:
         return len(self.offset)
 
     def lane_index(self, lane_id: str) -> int:
-        return self._lane_lookup[lane_id]
+        return self.lanes_by_id[lane_id]
 
-    def __post_init__(self) -> None:
-        self._lane_lookup = {lane_id: i for i, lane_id in enumerate(self.lane_ids)}
+    def lcs_at(self, ref: int, nodes: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """s (+ downstream) and l (+ left) of ``nodes`` from ``ref`` along the graph, NaN
+        where the LCS does not reach (opposite lanes, beyond LCS_RADIUS)."""
+        return self.lcs.at(ref, np.asarray(nodes))
 
     def node_at(self, lane_id: str, lane_pos: float) -> int:
         """The lane node nearest a position on a lane (the vehicle's reference node)."""
-        i = self._lane_lookup[lane_id]
+        i = self.lanes_by_id[lane_id]
         k = int(lane_pos / self.lane_spacing[i] + 0.5)
         return int(self.lane_first[i] + min(max(k, 0), self.lane_count[i] - 1))
 
@@ -120,72 +120,28 @@ def build_lane_graph(net_file: str | Path) -> LaneGraph:
 
     n = len(off)
     successor = np.full(n, -1, dtype=np.int64)
-    for a, b in edges_a[::-1]:
-        successor[a] = b  # the first listed successor wins
+    heads, first_listed = np.unique(edges_a[:, 0], return_index=True)
+    successor[heads] = edges_a[first_listed, 1]  # the first listed successor wins
     offsets = np.array(off)
-    s_between, l_between = _lcs_tables(lanes, index, first_a, count_a, offsets, edges_a, width)
+    lane_a = np.array(lane_of, dtype=np.int64)
+    position = np.array(pos)
+    links = lcs_links(lanes, index, lane_a, first_a, count_a, offsets, edges_a)
     return LaneGraph(
         lane_ids=lane_ids,
         lane_first=first_a,
         lane_count=count_a,
         lane_spacing=np.array(spacing),
-        position=np.array(pos),
+        position=position,
         heading=np.array(head),
-        lane=np.array(lane_of),
+        lane=lane_a,
         offset=offsets,
         speed_limit=np.array(vmax),
         width=np.array(width),
         edges=edges_a,
         successor=successor,
-        s_between=s_between,
-        l_between=l_between,
+        lcs=LcsRows(links, position),
+        lanes_by_id=MappingProxyType(index),
     )
-
-
-def _lcs_tables(lanes, index, first, count, offsets, edges, width):
-    """Signed along-graph (s) and lateral (l) offsets between nodes, by breadth-first walk."""
-    n = len(offsets)
-    links: list[list[tuple[int, float, float]]] = [[] for _ in range(n)]
-    for a, b in edges:
-        gap = (
-            offsets[b] - offsets[a]
-            if _same_lane(a, b, first, count)
-            else _lane_gap(a, lanes, first, count, offsets)
-        )
-        links[a].append((b, gap, 0.0))
-        links[b].append((a, -gap, 0.0))
-    for lane in lanes:
-        edge = lane.getEdge()
-        left = next((x for x in edge.getLanes() if x.getIndex() == lane.getIndex() + 1), None)
-        if left is None:
-            continue
-        i, j = index[lane.getID()], index[left.getID()]
-        lateral = (lane.getWidth() + left.getWidth()) / 2
-        for k in range(count[i]):
-            a = first[i] + k
-            b = first[j] + int(
-                np.argmin(np.abs(offsets[first[j] : first[j] + count[j]] - offsets[a]))
-            )
-            ds = offsets[b] - offsets[a]
-            links[a].append((b, ds, lateral))
-            links[b].append((a, -ds, -lateral))
-    s_tab = np.full((n, n), np.nan, dtype=np.float32)
-    l_tab = np.full((n, n), np.nan, dtype=np.float32)
-    for src in range(n):
-        s_row = s_tab[src]
-        l_row = l_tab[src]
-        s_row[src] = 0.0
-        l_row[src] = 0.0
-        queue = deque([src])
-        while queue:
-            a = queue.popleft()
-            sa, la = s_row[a], l_row[a]
-            for b, ds, dl in links[a]:
-                if np.isnan(s_row[b]) and abs(sa + ds) <= LCS_RADIUS:
-                    s_row[b] = sa + ds
-                    l_row[b] = la + dl
-                    queue.append(b)
-    return s_tab, l_tab
 
 
 def _clean_shape(shape):
@@ -197,14 +153,3 @@ def _clean_shape(shape):
     if len(clean) == 1:
         clean.append((clean[0][0] + 1e-3, clean[0][1]))
     return clean
-
-
-def _same_lane(a: int, b: int, first, count) -> bool:
-    lane = np.searchsorted(first, a, side="right") - 1
-    return first[lane] <= b < first[lane] + count[lane]
-
-
-def _lane_gap(a, lanes, first, count, offsets) -> float:
-    """Distance from node a (the last of its lane) to the start of the next lane."""
-    lane = np.searchsorted(first, a, side="right") - 1
-    return float(lanes[lane].getLength() - offsets[a])
