@@ -1,5 +1,8 @@
 """``dle-sumo bench env|train``: speed figures as ratios against a baseline run alongside.
 
+``graph NET``: the lane graph of a net file (or a region's): build time, peak memory,
+time to the first LCS row (``bench_graph.py``).
+
 ``env``: env decision steps per second under random actions (resets included) against
 the bare SUMO loop the env drives (the same resets through the same session, the same
 simulated seconds, no observation and no reward), and, when highway-env is installed
@@ -20,7 +23,8 @@ from dle_sumo.sim.session import EGO
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
-    p.add_argument("what", choices=["env", "train"], help="what to time")
+    p.add_argument("what", choices=["env", "train", "graph"], help="what to time")
+    p.add_argument("net", nargs="?", help="for 'graph': a .net.xml file or a region")
     p.add_argument("--region", help="one region (default: every shipped region)")
     p.add_argument(
         "--steps", type=positive_int, default=3000, help="decision steps per measurement"
@@ -125,6 +129,8 @@ def bench_env(region_name: str, steps: int, seed: int, highway: float | None) ->
 def main(args: argparse.Namespace) -> int:
     if args.steps <= 0:
         raise DLEError(f"--steps must be positive, got {args.steps}")
+    if args.what == "graph":
+        return _graph(args)
     names = [args.region] if args.region else [r.id for r in shipped_regions()]
     if args.what == "train":
         from dle_sumo.experiments.bench_train import benchmark
@@ -135,4 +141,19 @@ def main(args: argparse.Namespace) -> int:
     highway = highway_merge(min(args.steps, 1000), args.seed)
     for name in names:
         print(json.dumps(bench_env(name, args.steps, args.seed, highway)), flush=True)
+    return 0
+
+
+def _graph(args: argparse.Namespace) -> int:
+    from pathlib import Path
+
+    from dle_sumo.experiments.bench_graph import bench_graph
+    from dle_sumo.regions import load_region
+
+    if not args.net:
+        raise DLEError("bench graph: name a .net.xml file or a region (dle-sumo bench graph NET)")
+    net = Path(args.net)
+    is_net = net.is_file() or net.name.endswith((".xml", ".xml.gz"))  # else a region
+    net_file = net if is_net else load_region(args.net).net_file
+    print(json.dumps(bench_graph(net_file, seed=args.seed)), flush=True)
     return 0

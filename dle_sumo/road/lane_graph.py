@@ -32,6 +32,7 @@ class LaneGraph:
     lane_first: np.ndarray  # (lanes,) index of each lane's first node
     lane_count: np.ndarray  # (lanes,) nodes on each lane
     lane_spacing: np.ndarray  # (lanes,) m between nodes on each lane
+    lane_length: np.ndarray  # (lanes,) m
     position: np.ndarray  # (n, 2) m
     heading: np.ndarray  # (n,) rad, mathematical (0 = east, counter-clockwise)
     lane: np.ndarray  # (n,) index into lane_ids
@@ -125,12 +126,14 @@ def build_lane_graph(net_file: str | Path) -> LaneGraph:
     offsets = np.array(off)
     lane_a = np.array(lane_of, dtype=np.int64)
     position = np.array(pos)
-    links = lcs_links(lanes, index, lane_a, first_a, count_a, offsets, edges_a)
+    length = np.array([lane.getLength() for lane in lanes])
+    links = lcs_links(lanes, index, lane_a, first_a, count_a, offsets, edges_a, length)
     return LaneGraph(
         lane_ids=lane_ids,
         lane_first=first_a,
         lane_count=count_a,
         lane_spacing=np.array(spacing),
+        lane_length=length,
         position=position,
         heading=np.array(head),
         lane=lane_a,

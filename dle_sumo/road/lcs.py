@@ -39,17 +39,15 @@ class LcsLinks:
     rounded: np.ndarray  # (m,) bool: ds is float32-valued, the sum is checked rounded
 
 
-def lcs_links(lanes, index, lane_of, first, count, offsets, edges) -> LcsLinks:
+def lcs_links(lanes, index, lane_of, first, count, offsets, edges, length) -> LcsLinks:
     """The steps of the walk from the graph's links and each lane's left neighbour.
 
     ``lanes`` are sumolib lanes in graph order, ``index`` the graph's lane id -> index,
-    ``lane_of`` each node's lane index. The
-    order of the steps decides which path reaches a node first, so it is the dense
-    tables' order: each link forwards then backwards, links in order, then side links by
-    lane and node."""
+    ``lane_of`` each node's lane index, ``length`` each lane's. The order of the steps
+    decides which path reaches a node first, so it is the dense tables' order: each link
+    forwards then backwards, links in order, then side links by lane and node."""
     a, b = edges[:, 0], edges[:, 1]
     same = lane_of[a] == lane_of[b]
-    length = np.array([lane.getLength() for lane in lanes])
     gap = np.where(same, offsets[b] - offsets[a], length[lane_of[a]] - offsets[a])
     # a junction step: numpy added a Python float to a float32 sum in float32
     gap = np.where(same, gap, gap.astype(np.float32).astype(np.float64))
@@ -91,8 +89,10 @@ class LcsRows:
     """The LCS rows of one graph, walked on first use and cached (least recently used out)."""
 
     def __init__(self, links: LcsLinks, position: np.ndarray, cache: int = ROW_CACHE):
+        self.links = links
         self.position = position
         self.cache = cache
+        self.n_steps = len(links.target)
         self._rows: OrderedDict[int, tuple[np.ndarray, np.ndarray, np.ndarray]] = OrderedDict()
         target, ds = links.target.tolist(), links.ds.tolist()
         dl, rounded = links.dl.tolist(), links.rounded.tolist()
