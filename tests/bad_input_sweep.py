@@ -90,6 +90,28 @@ def env_with(key: str, value: str):
     return make
 
 
+def routed_by(origin: str | None, destination: str | None, command: str | None = "regions"):
+    """The region's ego given by origin and destination instead of its route (None: left
+    out); run through ``command``, or loaded by the env when ``command`` is None."""
+
+    def make(work: Path):
+        path = work / "region" / "region.toml"
+        lines = [line for line in path.read_text().splitlines() if not line.startswith("route")]
+        lines += [f"{k} = {v}" for k, v in (("origin", origin), ("destination", destination)) if v]
+        path.write_text("\n".join(lines) + "\n")
+        if command is not None:
+            return [command, str(work / "region")]
+
+        def call():
+            from dle_sumo.env.dle_env import DLESumoEnv
+
+            DLESumoEnv(region=str(work / "region")).close()
+
+        return call
+
+    return make
+
+
 def netconvert_line(line: str):
     def make(work: Path) -> list[str]:
         folder = manifest(work / "region", "netconvert", repr_toml(line))
@@ -338,6 +360,18 @@ CASES: list[Case] = [
     Case("global_position inf", region_with("global_position", "[0.0, -inf]"), "global_pos"),
     Case("sumo_options not strings", region_with("sumo_options", "[1, 2]"), "sumo_options"),
     Case("ego route empty", region_with("ego.route", "[]"), "ego.route"),
+    Case("begin nan", region_with("begin", "nan"), r"'begin'.*nan"),
+    Case("begin negative", region_with("begin", "-60.0"), r"'begin'.*\[0, 604800\]"),
+    Case("begin past a week", region_with("begin", "1e9"), r"'begin'.*\[0, 604800\]"),
+    Case("begin a string", region_with("begin", '"7:00"'), r"'begin' must be float"),
+    Case("begin in sumo_options", region_with("sumo_options", '["-b", "0"]'), r"'begin' field"),
+    Case("study not a bool", region_with("study", "1"), r"'study' must be bool"),
+    Case("origin and route", region_with("ego.origin", '"AB"'), r"not both"),
+    Case("origin alone", routed_by('"AB"', None), r"'ego.origin' needs 'ego.destination'"),
+    Case("destination alone", routed_by(None, '"BC"'), r"'ego.destination' needs"),
+    Case("origin internal", routed_by('":B_0"', '"BC"'), r"'ego.origin' must be the id"),
+    Case("origin a number", routed_by("3", '"BC"'), r"'ego.origin' must be the id"),
+    Case("no route, no ends", routed_by(None, None), r"missing field 'ego.route'"),
     # region folder sandbox: id, files named by the manifest, duplicate ids
     Case("id with ..", region_with("id", '"../../x"'), r"'id' must be a plain name"),
     Case("id with a slash", region_with("id", '"a/b"'), r"'id'"),
@@ -358,6 +392,8 @@ CASES: list[Case] = [
     Case("depart_pos past the edge", env_with("ego.depart_pos", "[5.0, 5000.0]"), "length"),
     Case("conflict_zone past route", env_with("ego.conflict_zone", "[0.0, 1e5]"), "route"),
     Case("depart lane not on edge", env_with("ego.depart_lanes", "[0, 5]"), "lane 5"),
+    Case("origin not in net", routed_by('"XY"', '"BC"', None), r"'ego.origin' = 'XY' is not an"),
+    Case("no route to destination", routed_by('"BC"', '"AB"', None), r"no route for a"),
     # build-net runs only netconvert, inside the folder
     Case(
         "build-net other program",

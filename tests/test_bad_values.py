@@ -39,7 +39,7 @@ def one_line(excinfo, *parts: str) -> str:
 # -- manifest ---------------------------------------------------------------------------------
 def test_shipped_regions_still_load():
     assert [r.id for r in shipped_regions()] == [
-        "merge_1", "merge_2", "tjunction_1", "tjunction_2",
+        "merge_1", "merge_2", "tjunction_1", "tjunction_2", "urban_1",
     ]  # fmt: skip
 
 
@@ -51,6 +51,14 @@ def test_shipped_regions_still_load():
         ("decision_period", "nan", ("'decision_period'", "(0, 60]")),
         ("decision_period", "0.25", ("whole multiple", "step_length = 0.1")),
         ("warmup", "1e9", ("'warmup'", "[0, 3600]", "1000000000.0")),
+        ("begin", "nan", ("'begin'", "[0, 604800]", "nan")),
+        ("begin", "-1.0", ("'begin'", "[0, 604800]", "-1.0")),
+        ("begin", "1e12", ("'begin'", "[0, 604800]")),
+        ("begin", '"7:00"', ("'begin' must be float", "'7:00'")),
+        ("study", '"no"', ("'study' must be bool", "'no'")),
+        ("sumo_options", '["--begin", "25200"]', ("may not hold --begin", "'begin' field")),
+        ("sumo_options", '["-b=5"]', ("may not hold -b", "'begin' field")),
+        ("ego.origin", '"AB"', ("either 'ego.route' or 'ego.origin'", "not both")),
         ("horizon", "0", ("'horizon'", "[1, 100000]")),
         ("ego.depart_speed", "[8.0, 30.0]", ("'ego.depart_speed'", "[0, 25.005]", "30.0")),
         ("ego.depart_pos", "[-1.0, 4.0]", ("'ego.depart_pos'", ">= 0", "-1.0")),
@@ -109,7 +117,10 @@ def test_env_refuses_windows_past_the_net(region_copy):
 
 # -- build-net --------------------------------------------------------------------------------
 def test_shipped_netconvert_lines_are_accepted():
-    for region in shipped_regions():
+    # urban_1 has none: its net is cut from a generated city (networks/make_urban_example.py)
+    built = [r for r in shipped_regions() if r.netconvert]
+    assert [r.id for r in built] == ["merge_1", "merge_2", "tjunction_1", "tjunction_2"]
+    for region in built:
         words = netconvert_words(region.netconvert, region.folder, region.folder / "x")
         assert "--output-file" in words
 

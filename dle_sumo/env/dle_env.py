@@ -34,6 +34,7 @@ from dle_sumo.env.reward import TERMS, held_up_loss, scalar, speed_term
 from dle_sumo.errors import DLEError
 from dle_sumo.regions import Region, load_region, shipped_region_folders
 from dle_sumo.road.lane_graph import LaneGraph, build_lane_graph
+from dle_sumo.sim.routing import routed
 from dle_sumo.sim.session import EGO, SumoSession, check_free, heading_from_sumo_angle
 
 LEFT_BLINKER, RIGHT_BLINKER = 2, 1  # SUMO signal bits
@@ -92,6 +93,8 @@ class DLESumoEnv(gym.Env):
         graph = build_lane_graph(region.net_file)
         net = sumolib.net.readNet(str(region.net_file))
         manifest = region.folder / "region.toml"
+        if not region.ego.route:  # given by origin and destination: routed on this net
+            region = routed(region, net)
         route = region.ego.route
         allowed: dict[str, tuple[int, ...]] = {}
         length = 0.0

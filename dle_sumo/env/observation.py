@@ -8,12 +8,15 @@ reused; per step only the vehicles are new.
 from __future__ import annotations
 
 import math
+from collections import OrderedDict
 from dataclasses import dataclass
 
 import numpy as np
 
 from dle_sumo import spec
 from dle_sumo.road.lane_graph import LaneGraph
+
+WINDOW_CACHE = 4096  # reference nodes whose windows are kept (~8 kB each)
 
 
 @dataclass(slots=True)
@@ -44,7 +47,7 @@ class ObservationBuilder:
     def __init__(self, graph: LaneGraph, window_ahead: float = 40.0):
         self.graph = graph
         self.window_ahead = window_ahead
-        self._windows: dict[int, _Window] = {}
+        self._windows: OrderedDict[int, _Window] = OrderedDict()  # least recently used out
         self._scratch = np.full(graph.n_nodes, -1, dtype=np.int64)
         self.space = spec.observation_space()
 
@@ -67,6 +70,7 @@ class ObservationBuilder:
     def window(self, ref: int) -> _Window:
         cached = self._windows.get(ref)
         if cached is not None:
+            self._windows.move_to_end(ref)
             return cached
         g = self.graph
         heading = g.heading[ref]
@@ -108,6 +112,8 @@ class ObservationBuilder:
         edge_mask[: len(e)] = 1.0
         cached = _Window(nodes, features, node_mask, edges, edge_mask)
         self._windows[ref] = cached
+        if len(self._windows) > WINDOW_CACHE:
+            self._windows.popitem(last=False)
         return cached
 
     def build(

@@ -3,6 +3,9 @@
 ``graph NET``: the lane graph of a net file (or a region's): build time, peak memory,
 time to the first LCS row (``bench_graph.py``).
 
+``memory``: the env process's resident memory over ``--episodes`` episodes
+(``bench_memory.py``).
+
 ``env``: env decision steps per second under random actions (resets included) against
 the bare SUMO loop the env drives (the same resets through the same session, the same
 simulated seconds, no observation and no reward), and, when highway-env is installed
@@ -23,7 +26,7 @@ from dle_sumo.sim.session import EGO
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
-    p.add_argument("what", choices=["env", "train", "graph"], help="what to time")
+    p.add_argument("what", choices=["env", "train", "graph", "memory"], help="what to time")
     p.add_argument("net", nargs="?", help="for 'graph': a .net.xml file or a region")
     p.add_argument("--region", help="one region (default: every shipped region)")
     p.add_argument(
@@ -31,6 +34,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     )
     p.add_argument("--seed", type=nonneg_int, default=0)
     p.add_argument("--agent", default="lm", choices=["lm", "dle", "gm"], help="for 'train'")
+    p.add_argument("--episodes", type=positive_int, default=200, help="for 'memory'")
 
 
 def bare_loop(env, episodes: list[int], rng: np.random.Generator) -> tuple[float, float, list]:
@@ -131,6 +135,12 @@ def main(args: argparse.Namespace) -> int:
         raise DLEError(f"--steps must be positive, got {args.steps}")
     if args.what == "graph":
         return _graph(args)
+    if args.what == "memory":
+        from dle_sumo.experiments.bench_memory import bench_memory
+
+        for name in names_of(args):
+            print(json.dumps(bench_memory(name, args.episodes, args.seed)), flush=True)
+        return 0
     names = [args.region] if args.region else [r.id for r in shipped_regions()]
     if args.what == "train":
         from dle_sumo.experiments.bench_train import benchmark
@@ -142,6 +152,10 @@ def main(args: argparse.Namespace) -> int:
     for name in names:
         print(json.dumps(bench_env(name, args.steps, args.seed, highway)), flush=True)
     return 0
+
+
+def names_of(args: argparse.Namespace) -> list[str]:
+    return [args.region] if args.region else [r.id for r in shipped_regions()]
 
 
 def _graph(args: argparse.Namespace) -> int:

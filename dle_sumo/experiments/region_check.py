@@ -158,6 +158,8 @@ class PolicyResult:
 
 
 def run_policy(env, region: Region, policy, episodes: int, seed: int) -> PolicyResult:
+    # the env's copy of the region: its ego route is filled in where the manifest routes it
+    region = next((r for r in env.unwrapped.regions if r.id == region.id), region)
     counter = CutInCounter(region)
     returns, crashed, cutins, steps, records = [], [], [], [], []
     for k in range(episodes):
@@ -279,8 +281,12 @@ def main(args: argparse.Namespace) -> int:
         found = check_pair(pair, args.episodes, args.seed, config)
         results += found
         winners = {r["winner"] for r in found}
-        flip = "flips" if len(winners) == len(found) > 1 else "does NOT flip"
-        print(f"pair {pair}: the ranking {flip} between {', '.join(r['region'] for r in found)}")
+        names = ", ".join(r["region"] for r in found)
+        if len(found) == 1:
+            print(f"pair {pair}: one region ({names}), no ranking to flip")
+            continue
+        flip = "flips" if len(winners) == len(found) else "does NOT flip"
+        print(f"pair {pair}: the ranking {flip} between {names}")
     print()
     print(markdown_table(results))
     print(

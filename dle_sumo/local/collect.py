@@ -116,7 +116,7 @@ def collect_sumo(
                 raise DLEError(f"SUMO failed to start for {region.folder}: {exc}") from None
             try:
                 if warmup > 0:
-                    libsumo.simulationStep(warmup)
+                    libsumo.simulationStep(region.begin + warmup)
                 agg.new_run()
                 start = time.perf_counter()
                 for step in range(steps):

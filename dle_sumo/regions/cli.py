@@ -22,9 +22,11 @@ def main(args: argparse.Namespace) -> int:
         if args.json:
             print(json.dumps(asdict(r), default=str))
             continue
+        route = ">".join(r.ego.route) or f"{r.ego.origin}..{r.ego.destination} (routed)"
+        extra = (f" begin={r.begin:g}s" if r.begin else "") + ("" if r.study else " (not in study)")
         print(
             f"{r.id:<14} pair={r.pair:<10} g={r.global_position} horizon={r.horizon} "
-            f"period={r.decision_period}s limit={r.speed_limit}m/s "
-            f"ego_route={'>'.join(r.ego.route)}  {r.name}"
+            f"period={r.decision_period}s limit={r.speed_limit}m/s{extra} "
+            f"ego_route={route}  {r.name}"
         )
     return 0

@@ -21,7 +21,10 @@ NETWORKS_DIR = Path(__file__).resolve().parents[2] / "networks"
 
 @dataclass(frozen=True)
 class EgoSpec:
-    """Where and how the ego enters: sampled uniformly from these windows at each reset."""
+    """Where and how the ego enters: sampled uniformly from these windows at each reset.
+
+    ``route`` is either given edge by edge or empty, with ``origin`` and ``destination``
+    edges the env routes between (shortest by length, sumolib) when it loads the net."""
 
     route: tuple[str, ...]
     depart_pos: tuple[float, float] = (10.0, 60.0)
@@ -29,6 +32,8 @@ class EgoSpec:
     depart_speed: tuple[float, float] = (10.0, 14.0)
     vtype: str = "ego"
     conflict_zone: tuple[float, float] = (0.0, 0.0)
+    origin: str = ""
+    destination: str = ""
 
 
 @dataclass(frozen=True)
@@ -48,6 +53,8 @@ class Region:
     ego: EgoSpec
     netconvert: str = ""
     sumo_options: tuple[str, ...] = field(default_factory=tuple)
+    begin: float = 0.0  # s: SUMO's start time; warm-up counts from it
+    study: bool = True  # one of the paper study's pairs (shipped_pairs)
 
     @property
     def local_data_file(self) -> Path:
@@ -94,6 +101,7 @@ MAX_SPEED_LIMIT = 100.0  # m/s (360 km/h)
 MIN_STEP_LENGTH, MAX_STEP_LENGTH = 0.001, 10.0  # s per SUMO step (SUMO's resolution is 1 ms)
 MAX_DECISION_PERIOD = 60.0  # s per decision
 MAX_WARMUP = 3600.0  # s simulated before each episode (1e9 hangs the first reset)
+MAX_BEGIN = 7 * 86400.0  # s: a week of recorded demand (SUMO's clock runs in ms)
 MAX_HORIZON = 100_000  # decisions per episode
 DEPART_SPEED_FACTOR = 1.5  # the ego may enter at up to this times the speed limit
 _PLAIN_NAME = re.compile(r"[A-Za-z0-9_.-]+")
@@ -148,6 +156,10 @@ _WRITING_OPTION = re.compile(
 )
 
 
+# the start time is the manifest's 'begin': given to SUMO here, warm-up would count from 0
+_BEGIN_OPTION = re.compile(r"^--?(b|begin)$")
+
+
 def _sumo_options(data: dict, path: Path) -> tuple[str, ...]:
     options = _get(data, "sumo_options", list, path, [])
     if not all(isinstance(o, str) for o in options):
@@ -158,6 +170,11 @@ def _sumo_options(data: dict, path: Path) -> tuple[str, ...]:
             raise DLEError(
                 f"{path}: field 'sumo_options' may not hold {name} (SUMO options that write "
                 f"files or read a configuration are not allowed in a region folder)"
+            )
+        if _BEGIN_OPTION.match(name):
+            raise DLEError(
+                f"{path}: field 'sumo_options' may not hold {name}: set the manifest's "
+                f"'begin' field instead (the warm-up counts from it)"
             )
     return tuple(options)
 
@@ -175,9 +192,7 @@ def load_region(name_or_path: str | Path) -> Region:
     except (OSError, UnicodeDecodeError) as exc:
         raise DLEError(f"{path}: cannot read manifest ({exc})") from None
     ego = _get(data, "ego", dict, path)
-    route = _get(ego, "route", list, path)
-    if not route or not all(isinstance(e, str) and e for e in route):
-        raise DLEError(f"{path}: field 'ego.route' must be a non-empty list of edge ids")
+    route = _route(ego, path)
     speed_limit = number(
         f"{path}: field 'speed_limit'", _get(data, "speed_limit", float, path),
         0.0, MAX_SPEED_LIMIT, lo_open=True,
@@ -202,12 +217,43 @@ def load_region(name_or_path: str | Path) -> Region:
         ego=_ego(ego, route, speed_limit, path),
         netconvert=_get(data, "netconvert", str, path, ""),
         sumo_options=_sumo_options(data, path),
+        begin=number(
+            f"{path}: field 'begin'", _get(data, "begin", float, path, 0.0), 0.0, MAX_BEGIN
+        ),
+        study=_get(data, "study", bool, path, True),
     )
     for kind, file in (("net", region.net_file), ("routes", region.route_file)):
         if not file.is_file():
             raise DLEError(f"{path}: {kind} file {file} does not exist")
     _check_timing(region, path)
     return region
+
+
+def _route(ego: dict, path: Path) -> list[str]:
+    """The ego's edges, or [] when it is to be routed from ego.origin to ego.destination."""
+    ends = [k for k in ("origin", "destination") if k in ego]
+    if "route" in ego and ends:
+        raise DLEError(
+            f"{path}: give either 'ego.route' or 'ego.origin' and 'ego.destination', not both"
+        )
+    if ends:
+        if len(ends) == 1:
+            other = "destination" if ends[0] == "origin" else "origin"
+            raise DLEError(f"{path}: field 'ego.{ends[0]}' needs 'ego.{other}' too")
+        for key in ends:
+            value = ego[key]
+            if not isinstance(value, str) or not value or value.startswith(":"):
+                raise DLEError(
+                    f"{path}: field 'ego.{key}' must be the id of a (non-internal) edge, "
+                    f"got {value!r}"
+                )
+        return []
+    if "route" not in ego:
+        raise DLEError(f"{path}: missing field 'ego.route' (or 'ego.origin' and 'ego.destination')")
+    route = _get(ego, "route", list, path)
+    if not route or not all(isinstance(e, str) and e for e in route):
+        raise DLEError(f"{path}: field 'ego.route' must be a non-empty list of edge ids")
+    return route
 
 
 def _ego(ego: dict, route: list[str], speed_limit: float, path: Path) -> EgoSpec:
@@ -225,6 +271,8 @@ def _ego(ego: dict, route: list[str], speed_limit: float, path: Path) -> EgoSpec
         ),
         vtype=_get(ego, "vtype", str, path, "ego"),
         conflict_zone=_window(path, "ego.conflict_zone", zone, 0.0),
+        origin=ego.get("origin", ""),
+        destination=ego.get("destination", ""),
     )
 
 
@@ -308,13 +356,16 @@ def distinct_regions(names: list[str], what: str = "--regions") -> list[Region]:
 
 
 def shipped_pairs() -> list[str]:
-    """The pairs (``pair`` field) of the shipped regions, sorted."""
-    return sorted({r.pair for r in shipped_regions()})
+    """The pairs (``pair`` field) of the shipped regions in the study, sorted: an example
+    region (``study = false``) is left out of ``reproduce`` and ``check-regions --pair all``."""
+    return sorted({r.pair for r in shipped_regions() if r.study})
 
 
 def regions_of_pair(pair: str) -> list[Region]:
     """The shipped regions of one pair (merge, tjunction), ordered by id."""
-    found = [r for r in shipped_regions() if r.pair == pair]
+    shipped = shipped_regions()
+    found = [r for r in shipped if r.pair == pair]
     if not found:
-        raise DLEError(f"unknown pair '{pair}' (known: {', '.join(shipped_pairs())})")
+        known = ", ".join(sorted({r.pair for r in shipped}))
+        raise DLEError(f"unknown pair '{pair}' (known: {known})")
     return sorted(found, key=lambda r: r.id)

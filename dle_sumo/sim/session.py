@@ -62,6 +62,7 @@ def sumo_args(region: Region, seed: int) -> list[str]:
         "--collision.action", "warn",
         "--collision.check-junctions", "true",
         "--collision.mingap-factor", "0",
+        *(["--begin", str(region.begin)] if region.begin else []),
         *region.sumo_options,
     ]  # fmt: skip
 
@@ -131,7 +132,7 @@ class SumoSession:
         states = []
         for k in range(self.config.warm_states):
             self._load(sumo_args(region, seed=10_000 + k), region)
-            self.sumo.simulationStep(region.warmup)
+            self.sumo.simulationStep(region.begin + region.warmup)
             path = folder / f"warm_{k}.xml"
             self.sumo.simulation.saveState(str(path))
             states.append(path)
