@@ -14,6 +14,11 @@ in a straight line. Sums are rounded to float32 at every node, with junction ste
 lateral steps rounded to float32 before the add, as numpy did in the dense tables this
 replaces: the offsets within the radius are those tables' to the bit
 (tests/test_lcs_reference.py).
+
+The walk is a plain queue over per-node step tuples: 1.8 ms a row (median, about 1,750
+nodes) on a 158 lane-km grid of 29,000 nodes (``dle-sumo bench graph``). scipy's csgraph
+was not used: its searches cannot stop on the path-dependent |s| bound, and its shortest
+paths would sum the offsets along other paths (other values, other float32 bits).
 """
 
 from __future__ import annotations
