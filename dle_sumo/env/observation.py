@@ -8,12 +8,15 @@ reused; per step only the vehicles are new.
 from __future__ import annotations
 
 import math
+from collections import OrderedDict
 from dataclasses import dataclass
 
 import numpy as np
 
 from dle_sumo import spec
 from dle_sumo.road.lane_graph import LaneGraph
+
+WINDOW_CACHE = 4096  # reference nodes whose windows are kept (~8 kB each)
 
 
 @dataclass(slots=True)
@@ -44,7 +47,7 @@ class ObservationBuilder:
     def __init__(self, graph: LaneGraph, window_ahead: float = 40.0):
         self.graph = graph
         self.window_ahead = window_ahead
-        self._windows: dict[int, _Window] = {}
+        self._windows: OrderedDict[int, _Window] = OrderedDict()  # least recently used out
         self._scratch = np.full(graph.n_nodes, -1, dtype=np.int64)
         self.space = spec.observation_space()
 
@@ -60,13 +63,14 @@ class ObservationBuilder:
         straight-line (opposite lanes, nodes beyond the LCS radius)."""
         g = self.graph
         along, across = self.straight_lcs(ref, g.position[nodes])
-        s_graph = g.s_between[ref, nodes]
+        s_graph, l_graph = g.lcs_at(ref, nodes)
         linked = ~np.isnan(s_graph)
-        return np.where(linked, s_graph, along), np.where(linked, g.l_between[ref, nodes], across)
+        return np.where(linked, s_graph, along), np.where(linked, l_graph, across)
 
     def window(self, ref: int) -> _Window:
         cached = self._windows.get(ref)
         if cached is not None:
+            self._windows.move_to_end(ref)
             return cached
         g = self.graph
         heading = g.heading[ref]
@@ -108,6 +112,8 @@ class ObservationBuilder:
         edge_mask[: len(e)] = 1.0
         cached = _Window(nodes, features, node_mask, edges, edge_mask)
         self._windows[ref] = cached
+        if len(self._windows) > WINDOW_CACHE:
+            self._windows.popitem(last=False)
         return cached
 
     def build(
@@ -127,8 +133,7 @@ class ObservationBuilder:
             [(v.lane_pos, v.lateral_pos, *v.position, v.speed, v.lateral_speed, v.heading)
              for v in vehicles]
         )  # fmt: skip
-        s_graph = g.s_between[ref, v_nodes]
-        l_graph = g.l_between[ref, v_nodes]
+        s_graph, l_graph = g.lcs_at(ref, v_nodes)
         veh = np.zeros((spec.N_VEHICLES, spec.VEHICLE_FEATURES), dtype=np.float32)
         veh[:n_v, 0] = s_graph + values[:, 0] - g.offset[v_nodes]
         veh[:n_v, 1] = l_graph + values[:, 1]
