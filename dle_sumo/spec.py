@@ -38,6 +38,8 @@ from gymnasium import spaces
 from dle_sumo.local.schema import N_STATS
 
 N_VEHICLES = 8  # the ego and its 7 nearest vehicles
+# the columns of a ``vehicles`` row
+V_S, V_L, V_SPEED, V_LAT_SPEED, V_HEADING, V_IS_EGO = range(6)
 VEHICLE_FEATURES = 6
 N_NODES = 64
 NODE_GEOMETRY = 8

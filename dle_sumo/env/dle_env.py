@@ -218,6 +218,13 @@ class DLESumoEnv(gym.Env):
         self._ended = False
         return self._obs, info
 
+    @property
+    def _now(self) -> _RegionData:
+        """The current episode's region (set by ``reset``; ``step`` checks it first)."""
+        if self._current is None:
+            raise DLEError("the env has no episode yet: call reset() first")
+        return self._current
+
     def step(self, action):
         if self._current is None:
             raise DLEError("step() called before reset()")
@@ -230,7 +237,7 @@ class DLESumoEnv(gym.Env):
         action = int(action)
         if not 0 <= action < len(spec.ACTIONS):
             raise DLEError(f"action must be in 0..{len(spec.ACTIONS) - 1}, got {action}")
-        region = self._current.region
+        region = self._now.region
         lane_changed, crashed, passed, lost = self._drive(action)
         self._steps += 1
         crash = self._crash(lane_changed, lost) if crashed else None
@@ -261,7 +268,7 @@ class DLESumoEnv(gym.Env):
     def _reach(self) -> float:
         """Metres the ego can cover in one decision, with a wide margin: a move further
         than this is no drive."""
-        region = self._current.region
+        region = self._now.region
         return 2.0 * max(region.speed_limit, self._ego.speed) * region.decision_period + 10.0
 
     def _drive(self, action: int) -> tuple[bool, bool, bool, str | None]:
@@ -269,7 +276,7 @@ class DLESumoEnv(gym.Env):
         if not self._session.ego_present():  # removed between steps (by TraCI)
             return False, False, False, "removed"
         lane_changed = self._apply(action, self._session.sumo.vehicle)
-        crashed, arrived = self._session.advance(self._current.region.decision_period)
+        crashed, arrived = self._session.advance(self._now.region.decision_period)
         lost = self._lost(arrived)
         return lane_changed, crashed, arrived and lost is None, lost
 
@@ -280,7 +287,7 @@ class DLESumoEnv(gym.Env):
         if self._session.lost:
             return self._session.lost
         if arrived:
-            short = self._current.route_length - self._route_pos > self._reach()
+            short = self._now.route_length - self._route_pos > self._reach()
             return "removed" if short else None
         if not self._session.ego_present():
             return "removed"
@@ -293,8 +300,8 @@ class DLESumoEnv(gym.Env):
             lane_id = self._ego.lane_id
             edge_id, _, index = lane_id.rpartition("_")
             target = int(index) + (1 if action == spec.LANE_LEFT else -1)
-            if target in self._current.allowed_lanes.get(edge_id, ()):
-                vehicle.changeLane(EGO, target, self._current.region.decision_period)
+            if target in self._now.allowed_lanes.get(edge_id, ()):
+                vehicle.changeLane(EGO, target, self._now.region.decision_period)
                 return True
             return False
         if action == spec.FASTER:
@@ -345,7 +352,7 @@ class DLESumoEnv(gym.Env):
         """The ego's collision classified (``crashes.py``) from SUMO's record."""
         record = self._session.collision
         vehicle = self._session.sumo.vehicle
-        route = list(self._current.region.ego.route)
+        route = list(self._now.region.ego.route)
         if record is None:
             speed = self._ego.speed if lost else vehicle.getSpeed(EGO)
             return crashes.Crash("unrecorded", "", "", "", "", "", speed, 0.0).to_dict()
@@ -413,7 +420,7 @@ class DLESumoEnv(gym.Env):
     def _info(
         self, terms, crashed: bool, passed: bool, lane_changed: bool, seen: bool = True
     ) -> spec.StepInfo:
-        region = self._current.region
+        region = self._now.region
         vehicle = self._session.sumo.vehicle
         ego = self._ego
         if seen:
@@ -432,7 +439,7 @@ class DLESumoEnv(gym.Env):
             "ego_lane": int(index) if not edge_id.startswith(":") else -1,
             "ego_lane_id": ego.lane_id,
             "ego_route_pos": float(route_pos),
-            "ego_position": tuple(float(x) for x in ego.position),
+            "ego_position": (float(ego.position[0]), float(ego.position[1])),
             "ego_heading": float(ego.heading),
             "local_data": self._episode_local,
             "step": self._steps,
@@ -483,7 +490,7 @@ class DLESumoEnv(gym.Env):
             action=self._action,
             target_speed=float(self._levels[self._level]),
             crash=self._crash_record,
-            conflict_zone=tuple(data.region.ego.conflict_zone),
+            conflict_zone=(data.region.ego.conflict_zone[0], data.region.ego.conflict_zone[1]),
         )
 
     def render(self):
@@ -491,7 +498,7 @@ class DLESumoEnv(gym.Env):
             return None
         from dle_sumo.env.render import draw_scene
 
-        return draw_scene(self._current.graph, self.scene())
+        return draw_scene(self._now.graph, self.scene())
 
     def close(self):
         self._session.close()

@@ -85,7 +85,7 @@ class ObservationBuilder:
         dx, dy = self.straight_lcs(ref, g.position[nodes])
         dh = g.heading[nodes] - heading
         features = np.zeros((spec.N_NODES, spec.NODE_FEATURES), dtype=np.float32)
-        features[:k, :8] = np.stack(
+        features[:k, : spec.NODE_GEOMETRY] = np.stack(
             [
                 ds / spec.POS_SCALE,
                 dl / spec.POS_SCALE,
@@ -129,30 +129,35 @@ class ObservationBuilder:
         vehicles = [ego, *others[: spec.N_VEHICLES - 1]]
         n_v = len(vehicles)
         v_nodes = np.array([g.node_at(v.lane_id, v.lane_pos) for v in vehicles])
+        # per vehicle: lane_pos, lateral_pos, x, y, speed, lateral_speed, heading
         values = np.array(
             [(v.lane_pos, v.lateral_pos, *v.position, v.speed, v.lateral_speed, v.heading)
              for v in vehicles]
         )  # fmt: skip
+        lane_pos, lateral_pos, xy = values[:, 0], values[:, 1], values[:, 2:4]
+        speed, lateral_speed, heading = values[:, 4], values[:, 5], values[:, 6]
         s_graph, l_graph = g.lcs_at(ref, v_nodes)
         veh = np.zeros((spec.N_VEHICLES, spec.VEHICLE_FEATURES), dtype=np.float32)
-        veh[:n_v, 0] = s_graph + values[:, 0] - g.offset[v_nodes]
-        veh[:n_v, 1] = l_graph + values[:, 1]
+        veh[:n_v, spec.V_S] = s_graph + lane_pos - g.offset[v_nodes]
+        veh[:n_v, spec.V_L] = l_graph + lateral_pos
         unlinked = np.isnan(s_graph)
         if unlinked.any():  # off the graph's reach: straight-line offsets instead
-            straight_s, straight_l = self.straight_lcs(ref, values[unlinked, 2:4])
-            veh[:n_v, 0][unlinked] = straight_s
-            veh[:n_v, 1][unlinked] = straight_l
-        veh[:n_v, 2] = values[:, 4]
-        veh[:n_v, 3] = values[:, 5]
+            straight_s, straight_l = self.straight_lcs(ref, xy[unlinked])
+            veh[:n_v, spec.V_S][unlinked] = straight_s
+            veh[:n_v, spec.V_L][unlinked] = straight_l
+        veh[:n_v, spec.V_SPEED] = speed
+        veh[:n_v, spec.V_LAT_SPEED] = lateral_speed
         # heading: the ego's relative to its lane; the others' relative to the ego's own,
         # so a car crossing the ego's path (a left-turner) shows as one
-        veh[0, 4] = values[0, 6] - g.heading[v_nodes[0]]
-        veh[1:n_v, 4] = values[1:, 6] - values[0, 6]
-        veh[:n_v, 4] = (veh[:n_v, 4] + np.pi) % (2 * np.pi) - np.pi
-        veh[1:n_v, :3] -= veh[0, :3]  # the others relative to the ego (highway-env's way)
-        veh[:n_v, :5] /= _VEHICLE_SCALES
-        veh[0, 2] *= spec.DV_SCALE / spec.V_SCALE  # the ego's own speed on its own scale
-        veh[0, 5] = 1.0
+        h = spec.V_HEADING
+        veh[0, h] = heading[0] - g.heading[v_nodes[0]]
+        veh[1:n_v, h] = heading[1:] - heading[0]
+        veh[:n_v, h] = (veh[:n_v, h] + np.pi) % (2 * np.pi) - np.pi
+        # the others' s, l and speed relative to the ego's (highway-env's way)
+        veh[1:n_v, _RELATIVE] -= veh[0, _RELATIVE]
+        veh[:n_v, : spec.V_IS_EGO] /= _VEHICLE_SCALES
+        veh[0, spec.V_SPEED] *= spec.DV_SCALE / spec.V_SCALE  # the ego's speed on its own scale
+        veh[0, spec.V_IS_EGO] = 1.0
         np.clip(veh, -spec.BOUND, spec.BOUND, out=veh)
         v_mask = np.zeros(spec.N_VEHICLES, dtype=np.float32)
         v_mask[:n_v] = 1.0
@@ -187,6 +192,8 @@ class ObservationBuilder:
         return obs, ref
 
 
+# the scales of the vehicle columns before V_IS_EGO, and the columns taken relative to the ego
 _VEHICLE_SCALES = np.array(
     [spec.S_SCALE, spec.L_SCALE, spec.DV_SCALE, spec.VLAT_SCALE, math.pi], dtype=np.float32
 )
+_RELATIVE = [spec.V_S, spec.V_L, spec.V_SPEED]

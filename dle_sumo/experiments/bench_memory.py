@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import resource
 import sys
+from typing import Any
 
 import numpy as np
 
@@ -45,7 +46,7 @@ def bench_memory(region: str, episodes: int, seed: int) -> dict:
                 done = terminated or truncated
             if k in CHECKPOINTS or k == episodes:
                 marks[str(k)] = round(rss_mb(), 1)
-        inner = env.unwrapped
+        inner: Any = env.unwrapped  # the env's own caches, read for the report
         graph = inner._current.graph
         builder = inner._builder
         caches = {

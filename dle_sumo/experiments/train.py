@@ -404,7 +404,7 @@ def train(
         optional ``tensorboard`` extra; ``experiments/scalars.py``).
     """
     validate(cfg)
-    scalars = ScalarLogger(tensorboard) if tensorboard is not None else None
+    monitor = Monitor(cfg, tensorboard)  # a missing tensorboard extra fails before any work
     set_threads(cfg.threads)
     files = RunFiles(Path(cfg.out))
     if not resume:
@@ -419,14 +419,13 @@ def train(
     own_env = env is None
     env = make_env(cfg.regions, cfg.env_config) if own_env else env
     check_env_config(env, cfg.env_config, f"run {files.out}")
-    bar = Progress(cfg, loop.step) if cfg.progress else None
+    monitor.start(loop.step)
     try:
         while True:
             if loop.step >= loop.next_eval:
                 line = evaluate_and_select(env, agent, cfg, loop, files)
                 loop.next_eval = past(loop.step, loop.next_eval, cfg.eval_every)
-                if bar:
-                    bar.evaluated(line)
+                monitor.evaluated(line)
             finished = loop.step >= cfg.steps
             if finished or loop.step >= loop.next_ckpt:
                 loop.next_ckpt = past(loop.step, loop.next_ckpt, cfg.checkpoint_every)
@@ -437,48 +436,57 @@ def train(
                 break
             line = train_episode(env, agent, cfg, loop, rng)
             append_line(files.metrics, line)
-            if scalars:
-                scalars.log(line)
-            if bar:
-                bar.trained(line)
+            monitor.trained(line)
     finally:
-        if scalars:
-            scalars.close()
-        if bar:
-            bar.close()
+        monitor.close()
         if own_env:
             env.close()
     return files.out
 
 
-class Progress:
-    """The tqdm bar: steps, with the recent mean reward, collision rate and epsilon."""
+class Monitor:
+    """What a person watching the run sees: the tqdm bar (steps, the mean reward of the
+    last 10 episodes, the collision rate of the last 100, epsilon; evaluations as lines)
+    and, optionally, TensorBoard scalars of every metrics line."""
 
-    def __init__(self, cfg: TrainConfig, step: int):
-        from tqdm import tqdm
-
-        self.bar = tqdm(total=cfg.steps, initial=step, desc=f"{cfg.agent} {'+'.join(cfg.regions)}")
+    def __init__(self, cfg: TrainConfig, tensorboard: Path | None):
+        self.cfg, self.bar = cfg, None
+        self.scalars = ScalarLogger(tensorboard) if tensorboard is not None else None
         self.crashes: deque[bool] = deque(maxlen=100)
         self.rewards: deque[float] = deque(maxlen=10)
 
+    def start(self, step: int) -> None:
+        if self.cfg.progress:
+            from tqdm import tqdm
+
+            desc = f"{self.cfg.agent} {'+'.join(self.cfg.regions)}"
+            self.bar = tqdm(total=self.cfg.steps, initial=step, desc=desc)
+
     def trained(self, line: dict) -> None:
+        if self.scalars:
+            self.scalars.log(line)
         self.crashes.append(line["crashed"])
         self.rewards.append(line["reward"])
-        self.bar.update(line["steps"])
-        self.bar.set_postfix(
-            reward=f"{np.mean(self.rewards):.2f}",
-            collisions=f"{np.mean(self.crashes):.0%}",
-            eps=f"{line['epsilon']:.2f}",
-        )
+        if self.bar:
+            self.bar.update(line["steps"])
+            self.bar.set_postfix(
+                reward=f"{np.mean(self.rewards):.2f}",
+                collisions=f"{np.mean(self.crashes):.0%}",
+                eps=f"{line['epsilon']:.2f}",
+            )
 
     def evaluated(self, line: dict) -> None:
-        self.bar.write(
-            f"eval @ {line['step']}: reward {line['mean_reward']:.3f}, "
-            f"collisions {line['collision_rate']:.0%}"
-        )
+        if self.bar:
+            self.bar.write(
+                f"eval @ {line['step']}: reward {line['mean_reward']:.3f}, "
+                f"collisions {line['collision_rate']:.0%}"
+            )
 
     def close(self) -> None:
-        self.bar.close()
+        if self.scalars:
+            self.scalars.close()
+        if self.bar:
+            self.bar.close()
 
 
 # with --resume only these may be given: a resumed run keeps the rest from its config.json

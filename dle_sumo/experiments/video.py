@@ -10,6 +10,7 @@ import contextlib
 import os
 import uuid
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -49,7 +50,8 @@ class VideoWriter:
         self.frames = 0
         self._stack = contextlib.ExitStack()
         self._tmp = self.path.parent / f".{self.path.stem}.{uuid.uuid4().hex[:8]}{self.path.suffix}"
-        self._writer = self._image = None
+        self._writer: Any = None  # a matplotlib animation writer, set by the first frame
+        self._image: Any = None
 
     def __enter__(self) -> VideoWriter:
         return self
@@ -69,9 +71,9 @@ class VideoWriter:
         self._image = ax.imshow(frame, interpolation="none")
         if self.path.suffix.lower() == ".mp4":
             self._stack.enter_context(matplotlib.rc_context({"animation.ffmpeg_path": _ffmpeg()}))
-            writer = animation.FFMpegWriter(fps=self.fps, codec="h264", bitrate=-1)
+            writer: Any = animation.FFMpegWriter(fps=self.fps, codec="h264", bitrate=-1)  # type: ignore[arg-type]
         else:
-            writer = animation.PillowWriter(fps=self.fps)
+            writer = animation.PillowWriter(fps=self.fps)  # type: ignore[arg-type]
         writer.setup(fig, str(self._tmp), dpi=dpi)
         self._writer = writer
 

@@ -79,7 +79,8 @@ def build_lane_graph(net_file: str | Path) -> LaneGraph:
         raise DLEError(f"{net_file}: net has no lanes")
     lane_ids = [lane.getID() for lane in lanes]
     first, count, spacing = [], [], []
-    pos, head, lane_of, off, vmax, width = [], [], [], [], [], []
+    pos, head, lane_of, vmax, width = [], [], [], [], []
+    off: list[float] = []
     for i, lane in enumerate(lanes):
         shape = _clean_shape(lane.getShape())
         length = lane.getLength()

@@ -228,6 +228,7 @@ class SumoSession:
         """
         sim = self.sumo.simulation
         self.collision = self.lost = None
+        assert self.region is not None, "advance() before reset()"
         steps = int(round(seconds / self.region.step_length))
         for _ in range(steps):
             self.sumo.simulationStep()
