@@ -30,13 +30,17 @@ from dle_sumo import spec
 from dle_sumo.env import crashes, reward
 from dle_sumo.env.config import EnvConfig
 from dle_sumo.env.observation import ObservationBuilder, VehicleState
+from dle_sumo.env.scene import Scene, SceneVehicle
 from dle_sumo.errors import DLEError
 from dle_sumo.regions import Region, load_region, shipped_region_folders
 from dle_sumo.road.lane_graph import LaneGraph, build_lane_graph
+from dle_sumo.road.route_line import RouteLine
+from dle_sumo.sim.routing import routed
 from dle_sumo.sim.session import EGO, SumoSession, check_free, heading_from_sumo_angle
 
 LEFT_BLINKER, RIGHT_BLINKER = 2, 1  # SUMO signal bits
 LEADER_RANGE = 100.0  # m: the ego's leader is tracked this far ahead (crash taxonomy)
+SCENE_RADIUS = 160.0  # m: a scene holds the vehicles this close to the ego (render, traces)
 
 
 @dataclass
@@ -45,6 +49,7 @@ class _RegionData:
     graph: LaneGraph
     allowed_lanes: dict[str, tuple[int, ...]]  # route edge -> lanes that lead on along the route
     route_length: float
+    route_line: RouteLine
     local: tuple[np.ndarray, np.ndarray] | None = None
 
 
@@ -104,6 +109,8 @@ class DLESumoEnv(gym.Env):
         graph = build_lane_graph(region.net_file)
         net = sumolib.net.readNet(str(region.net_file))
         manifest = region.folder / "region.toml"
+        if not region.ego.route:  # given by origin and destination: routed on this net
+            region = routed(region, net)
         route = region.ego.route
         allowed: dict[str, tuple[int, ...]] = {}
         length = 0.0
@@ -146,7 +153,7 @@ class DLESumoEnv(gym.Env):
                     f"{manifest}: field 'ego.{key}' = {[lo, hi]} must lie in [0, {limit:.2f}] "
                     f"({where})"
                 )
-        return _RegionData(region, graph, allowed, length)
+        return _RegionData(region, graph, allowed, length, RouteLine.from_net(net, route))
 
     def _local(self, data: _RegionData) -> tuple[np.ndarray, np.ndarray]:
         if data.local is None:
@@ -194,6 +201,8 @@ class DLESumoEnv(gym.Env):
         self._level = int(np.argmin(np.abs(self._levels - speed)))
         self._session.sumo.vehicle.setSpeed(EGO, float(self._levels[self._level]))
         self._steps = 0
+        self._origins: dict[str, str] = {}  # vehicle id -> crashes.origin, per episode
+        self._action, self._crash_record = None, None  # what the last scene shows
         if region.id not in self._builders:
             self._builders[region.id] = ObservationBuilder(data.graph, self.config.window_ahead)
         self._builder = self._builders[region.id]
@@ -209,6 +218,13 @@ class DLESumoEnv(gym.Env):
         self._ended = False
         return self._obs, info
 
+    @property
+    def _now(self) -> _RegionData:
+        """The current episode's region (set by ``reset``; ``step`` checks it first)."""
+        if self._current is None:
+            raise DLEError("the env has no episode yet: call reset() first")
+        return self._current
+
     def step(self, action):
         if self._current is None:
             raise DLEError("step() called before reset()")
@@ -221,7 +237,7 @@ class DLESumoEnv(gym.Env):
         action = int(action)
         if not 0 <= action < len(spec.ACTIONS):
             raise DLEError(f"action must be in 0..{len(spec.ACTIONS) - 1}, got {action}")
-        region = self._current.region
+        region = self._now.region
         lane_changed, crashed, passed, lost = self._drive(action)
         self._steps += 1
         crash = self._crash(lane_changed, lost) if crashed else None
@@ -244,6 +260,7 @@ class DLESumoEnv(gym.Env):
         truncated = not terminated and (lost is not None or self._steps >= region.horizon)
         info = self._info(terms, crashed, passed, lane_changed, seen)
         info["crash"], info["ego_lost"] = crash, lost
+        self._action, self._crash_record = spec.ACTIONS[action], crash
         self._ended = terminated or truncated
         obs = self._obs if seen else {k: v.copy() for k, v in self._obs.items()}  # new data
         return obs, float(value), terminated, truncated, info
@@ -251,7 +268,7 @@ class DLESumoEnv(gym.Env):
     def _reach(self) -> float:
         """Metres the ego can cover in one decision, with a wide margin: a move further
         than this is no drive."""
-        region = self._current.region
+        region = self._now.region
         return 2.0 * max(region.speed_limit, self._ego.speed) * region.decision_period + 10.0
 
     def _drive(self, action: int) -> tuple[bool, bool, bool, str | None]:
@@ -259,7 +276,7 @@ class DLESumoEnv(gym.Env):
         if not self._session.ego_present():  # removed between steps (by TraCI)
             return False, False, False, "removed"
         lane_changed = self._apply(action, self._session.sumo.vehicle)
-        crashed, arrived = self._session.advance(self._current.region.decision_period)
+        crashed, arrived = self._session.advance(self._now.region.decision_period)
         lost = self._lost(arrived)
         return lane_changed, crashed, arrived and lost is None, lost
 
@@ -270,7 +287,7 @@ class DLESumoEnv(gym.Env):
         if self._session.lost:
             return self._session.lost
         if arrived:
-            short = self._current.route_length - self._route_pos > self._reach()
+            short = self._now.route_length - self._route_pos > self._reach()
             return "removed" if short else None
         if not self._session.ego_present():
             return "removed"
@@ -283,8 +300,8 @@ class DLESumoEnv(gym.Env):
             lane_id = self._ego.lane_id
             edge_id, _, index = lane_id.rpartition("_")
             target = int(index) + (1 if action == spec.LANE_LEFT else -1)
-            if target in self._current.allowed_lanes.get(edge_id, ()):
-                vehicle.changeLane(EGO, target, self._current.region.decision_period)
+            if target in self._now.allowed_lanes.get(edge_id, ()):
+                vehicle.changeLane(EGO, target, self._now.region.decision_period)
                 return True
             return False
         if action == spec.FASTER:
@@ -335,7 +352,7 @@ class DLESumoEnv(gym.Env):
         """The ego's collision classified (``crashes.py``) from SUMO's record."""
         record = self._session.collision
         vehicle = self._session.sumo.vehicle
-        route = list(self._current.region.ego.route)
+        route = list(self._now.region.ego.route)
         if record is None:
             speed = self._ego.speed if lost else vehicle.getSpeed(EGO)
             return crashes.Crash("unrecorded", "", "", "", "", "", speed, 0.0).to_dict()
@@ -403,7 +420,7 @@ class DLESumoEnv(gym.Env):
     def _info(
         self, terms, crashed: bool, passed: bool, lane_changed: bool, seen: bool = True
     ) -> spec.StepInfo:
-        region = self._current.region
+        region = self._now.region
         vehicle = self._session.sumo.vehicle
         ego = self._ego
         if seen:
@@ -422,7 +439,7 @@ class DLESumoEnv(gym.Env):
             "ego_lane": int(index) if not edge_id.startswith(":") else -1,
             "ego_lane_id": ego.lane_id,
             "ego_route_pos": float(route_pos),
-            "ego_position": tuple(float(x) for x in ego.position),
+            "ego_position": (float(ego.position[0]), float(ego.position[1])),
             "ego_heading": float(ego.heading),
             "local_data": self._episode_local,
             "step": self._steps,
@@ -431,12 +448,57 @@ class DLESumoEnv(gym.Env):
         }
 
     # -- rendering, closing ----------------------------------------------------------
+    @property
+    def sumo(self):
+        """The running simulation's TraCI API: libsumo, or traci under sumo-gui
+        (``SimConfig.gui``); scripted policies read the traffic through it."""
+        return self._session.sumo
+
+    def scene(self, radius: float = SCENE_RADIUS) -> Scene:
+        """The ego and every vehicle within ``radius`` m of it, with their origins and
+        positions along the ego's route, after the last reset or step."""
+        if self._current is None:
+            raise DLEError("scene() called before reset()")
+        data, vehicle = self._current, self._session.sumo.vehicle
+        route = list(data.region.ego.route)
+        ego = self._ego
+        found = []
+        for vid in vehicle.getIDList():
+            if vid == EGO:
+                continue
+            x, y = vehicle.getPosition(vid)
+            if abs(x - ego.position[0]) > radius or abs(y - ego.position[1]) > radius:
+                continue
+            if vid not in self._origins:
+                self._origins[vid] = crashes.origin(list(vehicle.getRoute(vid)), route)
+            heading = heading_from_sumo_angle(vehicle.getAngle(vid))
+            found.append((vid, x, y, heading, vehicle.getSpeed(vid), self._origins[vid]))
+        xy = np.array([ego.position, *((f[1], f[2]) for f in found)])
+        s, d = data.route_line.project(xy)
+        ego_v = SceneVehicle(
+            EGO, *ego.position, ego.heading, ego.speed, "ego", float(s[0]), float(d[0])
+        )
+        others = tuple(
+            SceneVehicle(*f[:5], f[5], float(s[i + 1]), float(d[i + 1]))
+            for i, f in enumerate(found)
+        )
+        return Scene(
+            region=data.region.id,
+            step=self._steps,
+            ego=ego_v,
+            others=others,
+            action=self._action,
+            target_speed=float(self._levels[self._level]),
+            crash=self._crash_record,
+            conflict_zone=(data.region.ego.conflict_zone[0], data.region.ego.conflict_zone[1]),
+        )
+
     def render(self):
         if self.render_mode != "rgb_array":
             return None
         from dle_sumo.env.render import draw_scene
 
-        return draw_scene(self._current.graph, self._ego, self._others)
+        return draw_scene(self._now.graph, self.scene())
 
     def close(self):
         self._session.close()

@@ -7,7 +7,7 @@ region and policy, the mean episode return with its standard error, the collisio
 and the cut-ins per episode: merging or turning vehicles (whose route starts off the
 ego's route) that newly become the ego's leader on its lane within ``CUTIN_RANGE`` m.
 
-Policies (functions of ``(obs, info, region) -> action``):
+Policies (functions of ``(obs, info, sumo, region=None) -> action``):
 
 - ``keep_lane`` (policy A): keep the lane, cruise at the speed limit, brake only for the
   current leader (gap rule below).
@@ -15,11 +15,12 @@ Policies (functions of ``(obs, info, region) -> action``):
   leftmost lane when the gaps there allow it, then drive as A.
 
 Both read ``info["speed"]``, ``info["ego_lane"]``, ``info["ego_route_pos"]`` and the
-region's manifest (passed in: a generated region's id names no shipped folder). The
-leader and the gaps in the left lane are not in ``info``; they are read from libsumo (one
-simulation per process, the env's own), which an env field ``info["leader"] = (id, gap,
-speed)`` and ``info["left_gaps"] = (lead gap, lead speed, follow gap, follow speed)``
-would replace.
+region's manifest: ``region`` where the caller has it (a generated region's id names no
+shipped folder), else loaded by ``info["region"]``. The leader and the gaps in the left
+lane are not in ``info``; they are read from the env's simulation (libsumo, one per
+process, or traci under sumo-gui: ``DLESumoEnv.sumo``, passed as ``sumo``), which an env
+field ``info["leader"] = (id, gap, speed)`` and ``info["left_gaps"] = (lead gap, lead
+speed, follow gap, follow speed)`` would replace.
 """
 
 from __future__ import annotations
@@ -28,6 +29,7 @@ import argparse
 import math
 import time
 from dataclasses import dataclass
+from functools import cache
 
 import libsumo
 import numpy as np
@@ -49,13 +51,19 @@ MIN_GAP, HEADWAY, BRAKE = 4.0, 1.2, 2.2
 SPEED_BAND = 1.4  # m/s: accelerate below limit - band
 
 
+@cache
+def _region(region_id: str) -> Region:
+    return load_region(region_id)
+
+
 # -- the two scripted policies ---------------------------------------------------------
-def follow_leader(info: dict, region: Region) -> int:
+def follow_leader(info: dict, sumo=libsumo, region: Region | None = None) -> int:
     """Cruise at the speed limit; brake only for the current leader on the ego's lane."""
+    region = region or _region(info["region"])
     v = float(info["speed"])
-    leader = libsumo.vehicle.getLeader(EGO, LOOKAHEAD)
+    leader = sumo.vehicle.getLeader(EGO, LOOKAHEAD)
     if leader and leader[0]:
-        gap, v_lead = leader[1], libsumo.vehicle.getSpeed(leader[0])
+        gap, v_lead = leader[1], sumo.vehicle.getSpeed(leader[0])
         needed = MIN_GAP + HEADWAY * v + max(0.0, v * v - v_lead * v_lead) / (2 * BRAKE)
         if gap < needed:
             return SLOWER
@@ -66,30 +74,31 @@ def follow_leader(info: dict, region: Region) -> int:
     return IDLE
 
 
-def _left_lane_free(v: float) -> bool:
+def _left_lane_free(v: float, sumo=libsumo) -> bool:
     """Gaps to the nearest leader and follower in the lane to the left are safe."""
-    for vid, gap in libsumo.vehicle.getNeighbors(EGO, 2):  # mode 2: left leaders
-        if gap < 8.0 + 1.6 * max(0.0, v - libsumo.vehicle.getSpeed(vid)):
+    for vid, gap in sumo.vehicle.getNeighbors(EGO, 2):  # mode 2: left leaders
+        if gap < 8.0 + 1.6 * max(0.0, v - sumo.vehicle.getSpeed(vid)):
             return False
-    for vid, gap in libsumo.vehicle.getNeighbors(EGO, 0):  # mode 0: left followers
-        if gap < 8.0 + 2.0 * max(0.0, libsumo.vehicle.getSpeed(vid) - v):
+    for vid, gap in sumo.vehicle.getNeighbors(EGO, 0):  # mode 0: left followers
+        if gap < 8.0 + 2.0 * max(0.0, sumo.vehicle.getSpeed(vid) - v):
             return False
     return True
 
 
-def keep_lane(obs, info: dict, region: Region) -> int:
+def keep_lane(obs, info: dict, sumo=libsumo, region: Region | None = None) -> int:
     """Policy A: keep the lane and the speed, brake only for the current leader."""
-    return follow_leader(info, region)
+    return follow_leader(info, sumo, region)
 
 
-def anticipate(obs, info: dict, region: Region) -> int:
+def anticipate(obs, info: dict, sumo=libsumo, region: Region | None = None) -> int:
     """Policy B: move to the leftmost lane before the end of the conflict zone, then as A."""
-    action = follow_leader(info, region)
+    region = region or _region(info["region"])
+    action = follow_leader(info, sumo, region)
     lane = int(info["ego_lane"])
     if lane < 0 or info["ego_route_pos"] >= region.ego.conflict_zone[1] or action == SLOWER:
         return action
-    edge = libsumo.vehicle.getRoadID(EGO)
-    if lane < libsumo.edge.getLaneNumber(edge) - 1 and _left_lane_free(float(info["speed"])):
+    edge = sumo.vehicle.getRoadID(EGO)
+    if lane < sumo.edge.getLaneNumber(edge) - 1 and _left_lane_free(float(info["speed"]), sumo):
         return LANE_LEFT
     return action
 
@@ -151,6 +160,8 @@ class PolicyResult:
 
 
 def run_policy(env, region: Region, policy, episodes: int, seed: int) -> PolicyResult:
+    # the env's copy of the region: its ego route is filled in where the manifest routes it
+    region = next((r for r in env.unwrapped.regions if r.id == region.id), region)
     counter = CutInCounter(region)
     returns, crashed, cutins, steps, records = [], [], [], [], []
     for k in range(episodes):
@@ -158,7 +169,7 @@ def run_policy(env, region: Region, policy, episodes: int, seed: int) -> PolicyR
         counter.reset()
         total, done, n = 0.0, False, 0
         while not done:
-            obs, reward, terminated, truncated, info = env.step(policy(obs, info, region))
+            obs, reward, terminated, truncated, info = env.step(policy(obs, info, region=region))
             total += reward
             n += 1
             done = terminated or truncated
@@ -272,8 +283,12 @@ def main(args: argparse.Namespace) -> int:
         found = check_pair(pair, args.episodes, args.seed, config)
         results += found
         winners = {r["winner"] for r in found}
-        flip = "flips" if len(winners) == len(found) > 1 else "does NOT flip"
-        print(f"pair {pair}: the ranking {flip} between {', '.join(r['region'] for r in found)}")
+        names = ", ".join(r["region"] for r in found)
+        if len(found) == 1:
+            print(f"pair {pair}: one region ({names}), no ranking to flip")
+            continue
+        flip = "flips" if len(winners) == len(found) else "does NOT flip"
+        print(f"pair {pair}: the ranking {flip} between {names}")
     print()
     print(markdown_table(results))
     print(

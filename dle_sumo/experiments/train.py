@@ -47,6 +47,7 @@ from dle_sumo.errors import (
 from dle_sumo.experiments.evaluate import CURVE_SEED_BASE, evaluate_agent
 from dle_sumo.experiments.flags import add_config_flags, config_from_args, given_flags
 from dle_sumo.experiments.runner import run_episode
+from dle_sumo.experiments.scalars import ScalarLogger
 from dle_sumo.experiments.setup import (
     check_device,
     check_env_config,
@@ -384,7 +385,12 @@ def past(step: int, due: int, every: int) -> int:
 
 
 def train(
-    cfg: TrainConfig, *, env=None, resume: bool = False, stop_after_steps: int | None = None
+    cfg: TrainConfig,
+    *,
+    env=None,
+    resume: bool = False,
+    stop_after_steps: int | None = None,
+    tensorboard: Path | None = None,
 ) -> Path:
     """Trains (or continues) a run; returns its directory.
 
@@ -394,8 +400,11 @@ def train(
     :param resume: continue the run in ``cfg.out`` from its last checkpoint.
     :param stop_after_steps: return right after the first checkpoint at or past this
         step, as if the process were killed there (for testing resume).
+    :param tensorboard: a folder to log each metrics line's scalars to as well (the
+        optional ``tensorboard`` extra; ``experiments/scalars.py``).
     """
     validate(cfg)
+    monitor = Monitor(cfg, tensorboard)  # a missing tensorboard extra fails before any work
     set_threads(cfg.threads)
     files = RunFiles(Path(cfg.out))
     if not resume:
@@ -410,14 +419,13 @@ def train(
     own_env = env is None
     env = make_env(cfg.regions, cfg.env_config) if own_env else env
     check_env_config(env, cfg.env_config, f"run {files.out}")
-    bar = Progress(cfg, loop.step) if cfg.progress else None
+    monitor.start(loop.step)
     try:
         while True:
             if loop.step >= loop.next_eval:
                 line = evaluate_and_select(env, agent, cfg, loop, files)
                 loop.next_eval = past(loop.step, loop.next_eval, cfg.eval_every)
-                if bar:
-                    bar.evaluated(line)
+                monitor.evaluated(line)
             finished = loop.step >= cfg.steps
             if finished or loop.step >= loop.next_ckpt:
                 loop.next_ckpt = past(loop.step, loop.next_ckpt, cfg.checkpoint_every)
@@ -428,44 +436,57 @@ def train(
                 break
             line = train_episode(env, agent, cfg, loop, rng)
             append_line(files.metrics, line)
-            if bar:
-                bar.trained(line)
+            monitor.trained(line)
     finally:
-        if bar:
-            bar.close()
+        monitor.close()
         if own_env:
             env.close()
     return files.out
 
 
-class Progress:
-    """The tqdm bar: steps, with the recent mean reward, collision rate and epsilon."""
+class Monitor:
+    """What a person watching the run sees: the tqdm bar (steps, the mean reward of the
+    last 10 episodes, the collision rate of the last 100, epsilon; evaluations as lines)
+    and, optionally, TensorBoard scalars of every metrics line."""
 
-    def __init__(self, cfg: TrainConfig, step: int):
-        from tqdm import tqdm
-
-        self.bar = tqdm(total=cfg.steps, initial=step, desc=f"{cfg.agent} {'+'.join(cfg.regions)}")
+    def __init__(self, cfg: TrainConfig, tensorboard: Path | None):
+        self.cfg, self.bar = cfg, None
+        self.scalars = ScalarLogger(tensorboard) if tensorboard is not None else None
         self.crashes: deque[bool] = deque(maxlen=100)
         self.rewards: deque[float] = deque(maxlen=10)
 
+    def start(self, step: int) -> None:
+        if self.cfg.progress:
+            from tqdm import tqdm
+
+            desc = f"{self.cfg.agent} {'+'.join(self.cfg.regions)}"
+            self.bar = tqdm(total=self.cfg.steps, initial=step, desc=desc)
+
     def trained(self, line: dict) -> None:
+        if self.scalars:
+            self.scalars.log(line)
         self.crashes.append(line["crashed"])
         self.rewards.append(line["reward"])
-        self.bar.update(line["steps"])
-        self.bar.set_postfix(
-            reward=f"{np.mean(self.rewards):.2f}",
-            collisions=f"{np.mean(self.crashes):.0%}",
-            eps=f"{line['epsilon']:.2f}",
-        )
+        if self.bar:
+            self.bar.update(line["steps"])
+            self.bar.set_postfix(
+                reward=f"{np.mean(self.rewards):.2f}",
+                collisions=f"{np.mean(self.crashes):.0%}",
+                eps=f"{line['epsilon']:.2f}",
+            )
 
     def evaluated(self, line: dict) -> None:
-        self.bar.write(
-            f"eval @ {line['step']}: reward {line['mean_reward']:.3f}, "
-            f"collisions {line['collision_rate']:.0%}"
-        )
+        if self.bar:
+            self.bar.write(
+                f"eval @ {line['step']}: reward {line['mean_reward']:.3f}, "
+                f"collisions {line['collision_rate']:.0%}"
+            )
 
     def close(self) -> None:
-        self.bar.close()
+        if self.scalars:
+            self.scalars.close()
+        if self.bar:
+            self.bar.close()
 
 
 # with --resume only these may be given: a resumed run keeps the rest from its config.json
@@ -474,6 +495,9 @@ RESUME_OPTIONS = ("progress", "threads")
 
 def add_arguments(parser) -> None:
     parser.add_argument("--resume", type=Path, metavar="DIR", help="continue the run in DIR")
+    parser.add_argument(
+        "--tensorboard", type=Path, metavar="DIR", help="also log metrics.jsonl's scalars to DIR"
+    )
     add_config_flags(parser, TrainConfig)
 
 
@@ -494,7 +518,7 @@ def _resume(args) -> int:
         raise DLEError(f"{path}: malformed run config ({exc})") from None
     cfg = replace(cfg, out=str(args.resume))
     cfg = config_from_args(args, cfg)  # progress, threads
-    train(cfg, resume=True)
+    train(cfg, resume=True, tensorboard=args.tensorboard)
     print(args.resume)
     return 0
 
@@ -511,6 +535,6 @@ def main(args) -> int:
     base = TrainConfig(agent=args.agent, regions=tuple(names), steps=args.steps, out=args.out)
     cfg = config_from_args(args, base)
     cfg = replace(cfg, regions=tuple(names))
-    train(cfg)
+    train(cfg, tensorboard=args.tensorboard)
     print(args.out)
     return 0

@@ -33,6 +33,9 @@ EGO_ROUTE = "ego_route"
 # acceleration limits; it never changes lanes on its own.
 EGO_SPEED_MODE = 0b00110
 EGO_LANE_CHANGE_MODE = 0
+GUI_VIEW, GUI_ZOOM = "View #0", 400.0  # sumo-gui's first view; zoom in % (about 250 m wide)
+EGO_COLOUR = (255, 0, 0, 255)
+GUI_START_RETRIES = 10
 STATE_DIR_PREFIX = "dle_sumo_states_pid"  # + "<pid>_<random>": the process that made it
 
 # The session holding this process's one libsumo simulation, as (pid, weak reference).
@@ -72,6 +75,7 @@ def sumo_args(region: Region, seed: int) -> list[str]:
         "--collision.action", "warn",
         "--collision.check-junctions", "true",
         "--collision.mingap-factor", "0",
+        *(["--begin", str(region.begin)] if region.begin else []),
         *region.sumo_options,
     ]  # fmt: skip
 
@@ -106,7 +110,8 @@ class SumoSession:
         except Exception as exc:  # libsumo raises TraCIException / FatalTraCIError
             self._started = False
             message = _sumo_error(captured.text) or str(exc).strip() or type(exc).__name__
-            raise DLEError(f"SUMO failed to start for {region.folder}: {message}") from None
+            what = "sumo-gui (is the display running?)" if self.config.gui else "SUMO"
+            raise DLEError(f"{what} failed to start for {region.folder}: {message}") from None
         self.region = region
 
     def _start(self, args: list[str]) -> None:
@@ -115,7 +120,11 @@ class SumoSession:
 
             from dle_sumo.sim.binaries import sumo_binary
 
-            traci.start([sumo_binary("sumo-gui"), *args])
+            # --start: run without waiting for the play button; --quit-on-end: close with it
+            # retries relaunch sumo-gui: a few do for a small net; 60 (traci's) take a minute
+            # to report a display that cannot open
+            command = [sumo_binary("sumo-gui"), "--start", "--quit-on-end", *args]
+            traci.start(command, numRetries=GUI_START_RETRIES)
             self.sumo = traci
         else:
             self.sumo.start(["sumo", *args])
@@ -141,7 +150,7 @@ class SumoSession:
         states = []
         for k in range(self.config.warm_states):
             self._load(sumo_args(region, seed=10_000 + k), region)
-            self.sumo.simulationStep(region.warmup)
+            self.sumo.simulationStep(region.begin + region.warmup)
             path = folder / f"warm_{k}.xml"
             self.sumo.simulation.saveState(str(path))
             states.append(path)
@@ -194,9 +203,19 @@ class SumoSession:
                     vehicle.setSpeedMode(EGO, EGO_SPEED_MODE)
                     vehicle.setLaneChangeMode(EGO, EGO_LANE_CHANGE_MODE)
                     vehicle.setSpeed(EGO, speed)
+                    if self.config.gui:
+                        self._show_ego()
                     return
             vehicle.remove(EGO)
         raise DLEError(f"{region.folder}: the ego could not be inserted on {spec.route[0]}")
+
+    def _show_ego(self) -> None:
+        """sumo-gui: the ego red and ringed, the view following it (set again each
+        episode: a reload forgets them)."""
+        self.sumo.vehicle.setColor(EGO, EGO_COLOUR)
+        self.sumo.vehicle.highlight(EGO, EGO_COLOUR)
+        self.sumo.gui.trackVehicle(GUI_VIEW, EGO)
+        self.sumo.gui.setZoom(GUI_VIEW, GUI_ZOOM)
 
     def advance(self, seconds: float) -> tuple[bool, bool]:
         """Runs one decision period; stops early on the ego's collision or arrival.
@@ -209,6 +228,7 @@ class SumoSession:
         """
         sim = self.sumo.simulation
         self.collision = self.lost = None
+        assert self.region is not None, "advance() before reset()"
         steps = int(round(seconds / self.region.step_length))
         for _ in range(steps):
             self.sumo.simulationStep()
