@@ -112,6 +112,23 @@ def test_env_passes_check_env_on_a_generated_region(generated, family):
         env.close()
 
 
+def test_scripted_policies_drive_a_generated_region(generated):
+    """check-regions' and play's scripted policies find the region through the env (a
+    generated id names no shipped folder)."""
+    import gymnasium as gym
+
+    from dle_sumo.env import ENV_ID
+    from dle_sumo.experiments.play import play, scripted_driver
+
+    folder = sorted(p for p in generated["merge"].iterdir() if p.is_dir())[1]
+    env = gym.make(ENV_ID, region=str(folder))
+    try:
+        (episode,) = play(env, scripted_driver("anticipate"), str(folder), [0], max_steps=5)
+    finally:
+        env.close()
+    assert episode["episode"]["steps"] == 5
+
+
 def test_same_seed_rewrites_the_same_folders_byte_for_byte(generated, tmp_path):
     cfg = gen.GenerateConfig(family="tjunction", count=2, seed=3, **SHORT)
     gen.generate(cfg, tmp_path / "again", log=lambda _: None)

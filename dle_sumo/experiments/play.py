@@ -48,7 +48,12 @@ class Driver:
 
 def scripted_driver(name: str) -> Driver:
     rule = SCRIPTED[name]
-    return Driver(name, EnvConfig(), False, lambda env, obs, info: rule(obs, info, env.sumo))
+
+    def act(env, obs, info):  # the env's region: a generated one's id names no shipped folder
+        region = next(r for r in env.regions if r.id == info["region"])
+        return rule(obs, info, env.sumo, region=region)
+
+    return Driver(name, EnvConfig(), False, act)
 
 
 def run_driver(
