@@ -30,7 +30,7 @@ import numpy as np
 from dle_sumo.errors import DLEError, cli_number, nonneg_int, positive_int, writable_dir
 from dle_sumo.regions import MANIFEST, Region, load_region
 from dle_sumo.regions.build import run_netconvert
-from dle_sumo.regions.families import DECISION_PERIOD, DEPART_POS, HORIZON, WRITERS
+from dle_sumo.regions.families import DECISION_PERIOD, DEPART_POS, HORIZON, WRITERS, RegionFiles
 from dle_sumo.regions.ranges import FAMILIES, FamilyRanges
 
 MARKER = "generated.json"  # what make-regions wrote in --out; no marker, no replacing
@@ -97,7 +97,7 @@ def sample_values(cfg: GenerateConfig, k: int, taken: list[tuple[float, float]])
     )
 
 
-def manifest_text(region_id: str, family: str, values: dict, files) -> str:
+def manifest_text(region_id: str, family: str, values: dict, files: RegionFiles) -> str:
     limit = values["speed_limit"]
     speeds = [round(0.72 * limit, 2), round(0.9 * limit, 2)]  # shipped: 12-15 of 16.67
     return "\n".join(
