@@ -21,8 +21,8 @@ from dle_sumo.regions import generate as gen
 from dle_sumo.regions.ranges import FAMILIES, MergeRanges, TJunctionRanges
 
 SHORT = {"collect_runs": 1, "collect_seconds": 20.0, "check_episodes": 0}
-SEEDS = range(3)  # the default run; -m slow: SLOW_SEEDS
-SLOW_SEEDS = range(3, 28)
+SEEDS = range(10)  # the default run; -m slow: SLOW_SEEDS
+SLOW_SEEDS = range(10, 60)
 
 
 def files_of(folder: Path) -> dict[str, bytes]:
