@@ -7,19 +7,20 @@ region and policy, the mean episode return with its standard error, the collisio
 and the cut-ins per episode: merging or turning vehicles (whose route starts off the
 ego's route) that newly become the ego's leader on its lane within ``CUTIN_RANGE`` m.
 
-Policies (functions of ``(obs, info) -> action``):
+Policies (functions of ``(obs, info, sumo, region=None) -> action``):
 
 - ``keep_lane`` (policy A): keep the lane, cruise at the speed limit, brake only for the
   current leader (gap rule below).
 - ``anticipate`` (policy B): before the end of the region's conflict zone move to the
   leftmost lane when the gaps there allow it, then drive as A.
 
-Both read ``info["speed"]``, ``info["ego_lane"]``, ``info["ego_route_pos"]`` and
-``info["region"]``. The leader and the gaps in the left lane are not in ``info``; they
-are read from the env's simulation (libsumo, one per process, or traci under sumo-gui:
-``DLESumoEnv.sumo``, passed as ``sumo``), which an env field
-``info["leader"] = (id, gap, speed)`` and ``info["left_gaps"] = (lead gap, lead speed,
-follow gap, follow speed)`` would replace.
+Both read ``info["speed"]``, ``info["ego_lane"]``, ``info["ego_route_pos"]`` and the
+region's manifest: ``region`` where the caller has it (a generated region's id names no
+shipped folder), else loaded by ``info["region"]``. The leader and the gaps in the left
+lane are not in ``info``; they are read from the env's simulation (libsumo, one per
+process, or traci under sumo-gui: ``DLESumoEnv.sumo``, passed as ``sumo``), which an env
+field ``info["leader"] = (id, gap, speed)`` and ``info["left_gaps"] = (lead gap, lead
+speed, follow gap, follow speed)`` would replace.
 """
 
 from __future__ import annotations
@@ -56,9 +57,9 @@ def _region(region_id: str) -> Region:
 
 
 # -- the two scripted policies ---------------------------------------------------------
-def follow_leader(info: dict, sumo=libsumo) -> int:
+def follow_leader(info: dict, sumo=libsumo, region: Region | None = None) -> int:
     """Cruise at the speed limit; brake only for the current leader on the ego's lane."""
-    region = _region(info["region"])
+    region = region or _region(info["region"])
     v = float(info["speed"])
     leader = sumo.vehicle.getLeader(EGO, LOOKAHEAD)
     if leader and leader[0]:
@@ -84,15 +85,15 @@ def _left_lane_free(v: float, sumo=libsumo) -> bool:
     return True
 
 
-def keep_lane(obs, info: dict, sumo=libsumo) -> int:
+def keep_lane(obs, info: dict, sumo=libsumo, region: Region | None = None) -> int:
     """Policy A: keep the lane and the speed, brake only for the current leader."""
-    return follow_leader(info, sumo)
+    return follow_leader(info, sumo, region)
 
 
-def anticipate(obs, info: dict, sumo=libsumo) -> int:
+def anticipate(obs, info: dict, sumo=libsumo, region: Region | None = None) -> int:
     """Policy B: move to the leftmost lane before the end of the conflict zone, then as A."""
-    region = _region(info["region"])
-    action = follow_leader(info, sumo)
+    region = region or _region(info["region"])
+    action = follow_leader(info, sumo, region)
     lane = int(info["ego_lane"])
     if lane < 0 or info["ego_route_pos"] >= region.ego.conflict_zone[1] or action == SLOWER:
         return action
@@ -168,7 +169,7 @@ def run_policy(env, region: Region, policy, episodes: int, seed: int) -> PolicyR
         counter.reset()
         total, done, n = 0.0, False, 0
         while not done:
-            obs, reward, terminated, truncated, info = env.step(policy(obs, info))
+            obs, reward, terminated, truncated, info = env.step(policy(obs, info, region=region))
             total += reward
             n += 1
             done = terminated or truncated
