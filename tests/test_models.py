@@ -12,8 +12,7 @@ from dle_sumo.agents.config import AgentConfig
 from dle_sumo.agents.factory import make_agent
 from dle_sumo.agents.obs import to_torch
 from dle_sumo.agents.replay import ReplayBuffer, y_dim
-from dle_sumo.models.encoders import DecisionEncoder, NetSize
-from dle_sumo.models.graphsage import with_adjacency
+from dle_sumo.models.encoders import DecisionEncoder, NetSize, with_road_inputs
 from dle_sumo.models.qnet import QNetwork, count_parameters
 
 torch.set_num_threads(1)
@@ -163,18 +162,22 @@ def test_window_sampling_skips_overwritten_history():
     assert not buf.valid(np.array([(buf.head + 1) % 10]), 4).any()  # the oldest slot
 
 
-def test_precomputed_adjacency_gives_the_same_encoding_on_mixed_batches():
-    # with_adjacency builds only the rows with local data; the encoding must not change
+def test_prepared_road_inputs_give_the_same_encoding_on_mixed_batches():
+    # with_road_inputs selects the rows with local data and builds their adjacency once;
+    # the encoding must be the same, to the bit, as building them in the pass
     torch.manual_seed(0)
     enc = DecisionEncoder(NetSize())
     obs = batch(7, [1, 0, 0, 1, 0, 1, 1], seed=3)
     local = obs["local_mask"][:, 0]
     plain = enc(obs, local)
-    pre = with_adjacency(obs)
-    assert "adjacency" in pre
-    assert torch.all(pre["adjacency"][local < 0.5] == 0)
+    pre = with_road_inputs(obs)
+    assert pre["road"]["rows"].tolist() == [0, 3, 5, 6]
+    assert pre["road"]["adjacency"].shape[0] == 4
     for a, b in zip(plain, enc(pre, local), strict=True):
-        assert torch.allclose(a, b, atol=1e-6)
+        assert torch.equal(a, b)
+    # other flags than the batch's own do not reuse the prepared rows
+    for a, b in zip(enc(obs, torch.ones(7)), enc(pre, torch.ones(7)), strict=True):
+        assert torch.equal(a, b)
 
 
 def _dle_with_batches(beta_start):

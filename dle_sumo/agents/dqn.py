@@ -17,7 +17,7 @@ from dle_sumo import spec
 from dle_sumo.agents.config import AgentConfig
 from dle_sumo.agents.obs import to_torch
 from dle_sumo.agents.replay import ReplayBuffer
-from dle_sumo.models.graphsage import with_adjacency
+from dle_sumo.models.encoders import with_road_inputs
 from dle_sumo.models.qnet import QNetwork, count_parameters
 
 
@@ -48,8 +48,8 @@ class DQNLearner:
         idx = self.buffer.sample_indices(self.cfg.batch_size, rng, self.window)
         raw = self.buffer.batch(idx, self.cfg.n_step, self.cfg.gamma)
         batch = {
-            "obs": with_adjacency(to_torch(raw["obs"], self.device)),
-            "next_obs": with_adjacency(to_torch(raw["next_obs"], self.device)),
+            "obs": with_road_inputs(to_torch(raw["obs"], self.device)),
+            "next_obs": with_road_inputs(to_torch(raw["next_obs"], self.device)),
         }
         for key in ("action", "reward", "discount"):
             batch[key] = torch.as_tensor(raw[key], device=self.device)

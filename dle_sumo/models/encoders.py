@@ -15,7 +15,7 @@ import torch
 from torch import nn
 
 from dle_sumo import spec
-from dle_sumo.models.graphsage import GraphSAGE
+from dle_sumo.models.graphsage import GraphSAGE, mean_adjacency
 
 
 def mlp(dims: list[int], last_relu: bool = True) -> nn.Sequential:
@@ -55,34 +55,57 @@ class DecisionEncoder(nn.Module):
     def vehicle_term(self, obs: dict[str, torch.Tensor]) -> torch.Tensor:
         return self.w0(self.vehicle_mlp(obs["vehicles"]))  # (B, V, state)
 
-    def road_term(self, obs: dict[str, torch.Tensor]) -> torch.Tensor:
-        """sum_j relu(x^r_j) W1 over each vehicle's linked lane nodes: (B, V, state)."""
+    def road_term(self, road: dict[str, torch.Tensor]) -> torch.Tensor:
+        """sum_j relu(x^r_j) W1 over each vehicle's linked lane nodes: (B, V, state), for
+        the rows of ``road`` (``road_inputs``)."""
         x_r = self.sage(
-            self.road_mlp(obs["nodes"]),
-            obs["edges"],
-            obs["edge_mask"],
-            obs["node_mask"],
-            obs.get("adjacency"),
+            self.road_mlp(road["nodes"]), None, None, road["node_mask"], road["adjacency"]
         )
         batch = x_r.shape[0]
         rows = torch.arange(batch, device=x_r.device).view(batch, 1, 1)
-        linked = torch.relu(x_r[rows, obs["vehicle_nodes"]])  # (B, V, L, hidden)
-        linked = linked * obs["vehicle_node_mask"].unsqueeze(-1)
-        return self.w1(linked.sum(dim=2))
+        linked = torch.relu(x_r[rows, road["vehicle_nodes"]])  # (B, V, L, hidden)
+        linked = linked * road["vehicle_node_mask"].unsqueeze(-1)
+        return self.w1(linked.sum(dim=2)) * road["vehicle_mask"].unsqueeze(-1)
 
     def forward(self, obs: dict[str, torch.Tensor], local: torch.Tensor):
         """``local`` (B,) in {0, 1}: which rows get the road term. Returns (x_c, x_l), each
-        (B, N_VEHICLES * state); absent vehicles are zero. The road branch is skipped
-        when no row uses it (the basic policy, LM and GM)."""
-        vmask = obs["vehicle_mask"].unsqueeze(-1)
-        x_c = self.vehicle_term(obs) * vmask
+        (B, N_VEHICLES * state); absent vehicles are zero. The road branch runs only on
+        the rows that use it, and not at all when none does (the basic policy, LM, GM)."""
+        x_c = self.vehicle_term(obs) * obs["vehicle_mask"].unsqueeze(-1)
         rows = torch.nonzero(local > 0.5).squeeze(1)
         if rows.numel() == 0:
             x_l = x_c
-        elif rows.numel() == local.shape[0]:
-            x_l = x_c + self.road_term(obs) * vmask
-        else:  # the road branch runs only on the rows that use it
-            sub = {k: v.index_select(0, rows) for k, v in obs.items()}
-            road = torch.zeros_like(x_c).index_add(0, rows, self.road_term(sub) * vmask[rows])
-            x_l = x_c + road
+        else:
+            road = road_inputs(obs, rows)
+            if rows.numel() == local.shape[0]:
+                x_l = x_c + self.road_term(road)
+            else:
+                x_l = x_c.index_add(0, rows, self.road_term(road))
         return x_c.flatten(1), x_l.flatten(1)
+
+
+ROAD_KEYS = ("nodes", "node_mask", "vehicle_nodes", "vehicle_node_mask", "vehicle_mask")
+
+
+def road_inputs(obs: dict[str, torch.Tensor], rows: torch.Tensor) -> dict[str, torch.Tensor]:
+    """What the road branch reads, for the batch rows ``rows``, with their adjacency:
+    taken from the batch's ``"road"`` entry when ``with_road_inputs`` built it for these
+    rows (the online and target networks then share one selection and one adjacency)."""
+    road = obs.get("road")
+    if road is not None and torch.equal(road["rows"], rows):
+        return road
+    if rows.numel() == obs["local_mask"].shape[0]:
+        sub = obs  # every row: no copy
+    else:
+        sub = {k: obs[k].index_select(0, rows) for k in (*ROAD_KEYS, "edges", "edge_mask")}
+    adj = mean_adjacency(sub["edges"], sub["edge_mask"], sub["node_mask"])
+    return {"rows": rows, "adjacency": adj, **{k: sub[k] for k in ROAD_KEYS}}
+
+
+def with_road_inputs(obs: dict[str, torch.Tensor]) -> dict[str, torch.Tensor]:
+    """The batch with the road branch's inputs prepared once under ``"road"``, for the
+    rows with local data (the ones DLE's networks run the branch on)."""
+    rows = torch.nonzero(obs["local_mask"][:, 0] > 0.5).squeeze(1)
+    if rows.numel() == 0 or "road" in obs:
+        return obs
+    return {**obs, "road": road_inputs(obs, rows)}

@@ -18,48 +18,35 @@ def mean_adjacency(edges: torch.Tensor, edge_mask: torch.Tensor, node_mask: torc
     """(B, N, N) matrix A with A[b, i, j] = 1 / deg(i) for each usable link i - j.
 
     A link counts only if present and both ends are present nodes, so masked nodes
-    neither send nor receive anything; duplicate links count once.
+    neither send nor receive anything; duplicate links count once. Both directions go in
+    with one scatter (the counts are small integers, so the sums are exact).
     """
     batch, n_nodes = node_mask.shape
     src, dst = edges[..., 0], edges[..., 1]
     rows = torch.arange(batch, device=edges.device).view(batch, 1).expand_as(src)
     weight = edge_mask * node_mask.gather(1, src) * node_mask.gather(1, dst)
     adj = torch.zeros(batch, n_nodes, n_nodes, device=edges.device, dtype=node_mask.dtype)
-    adj.index_put_((rows, dst, src), weight, accumulate=True)
-    adj = (adj + adj.transpose(1, 2)).clamp(max=1.0)
+    index = (rows.repeat(1, 2), torch.cat([dst, src], 1), torch.cat([src, dst], 1))
+    adj.index_put_(index, weight.repeat(1, 2), accumulate=True)
+    adj = adj.clamp_(max=1.0)
     adj.diagonal(dim1=1, dim2=2).zero_()  # a self-link is not a neighbour
     return adj / adj.sum(dim=2, keepdim=True).clamp(min=1.0)
 
 
-def with_adjacency(obs: dict[str, torch.Tensor]) -> dict[str, torch.Tensor]:
-    """The batch with its lane-graph adjacency precomputed under ``"adjacency"``, so the
-    online and target networks (and MINE) share one construction per batch. Only rows
-    with local data use the road branch, so only theirs are built (the rest stay 0)."""
-    if "adjacency" in obs:
-        return obs
-    rows = torch.nonzero(obs["local_mask"][:, 0] > 0.5).squeeze(1)
-    if rows.numel() == 0:
-        return obs
-    if rows.numel() == obs["local_mask"].shape[0]:
-        adj = mean_adjacency(obs["edges"], obs["edge_mask"], obs["node_mask"])
-    else:
-        n_nodes = obs["node_mask"].shape[1]
-        adj = obs["node_mask"].new_zeros(obs["node_mask"].shape[0], n_nodes, n_nodes)
-        adj[rows] = mean_adjacency(*(obs[k][rows] for k in ("edges", "edge_mask", "node_mask")))
-    return {**obs, "adjacency": adj}
-
-
 class SAGELayer(nn.Module):
-    """h_N = relu(MEAN(h_u, u in N(n))); h' = relu(W [h, h_N]) (method.md section 5)."""
+    """h_N = relu(MEAN(h_u, u in N(n))); h' = relu(W [h, h_N]) (method.md section 5).
+
+    Masked nodes are not zeroed here: their columns of ``adj`` are 0, so they reach no
+    neighbour, and ``GraphSAGE`` zeroes them once after the last layer.
+    """
 
     def __init__(self, dim_in: int, dim_out: int):
         super().__init__()
         self.linear = nn.Linear(2 * dim_in, dim_out)
 
-    def forward(self, h, adj, node_mask):
+    def forward(self, h, adj):
         h_n = torch.relu(torch.bmm(adj, h))
-        out = torch.relu(self.linear(torch.cat([h, h_n], dim=-1)))
-        return out * node_mask.unsqueeze(-1)
+        return torch.relu(self.linear(torch.cat([h, h_n], dim=-1)))
 
 
 class GraphSAGE(nn.Module):
@@ -70,10 +57,10 @@ class GraphSAGE(nn.Module):
         self.layers = nn.ModuleList(SAGELayer(dim, dim) for _ in range(layers))
 
     def forward(self, h, edges, edge_mask, node_mask, adj=None):
-        """``adj``: the batch's ``mean_adjacency``, if already built."""
+        """``adj``: the batch's ``mean_adjacency``, if already built (then ``edges`` and
+        ``edge_mask`` are not read)."""
         if adj is None:
             adj = mean_adjacency(edges, edge_mask, node_mask)
-        h = h * node_mask.unsqueeze(-1)
         for layer in self.layers:
-            h = layer(h, adj, node_mask)
-        return h
+            h = layer(h, adj)
+        return h * node_mask.unsqueeze(-1)
