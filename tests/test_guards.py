@@ -329,7 +329,7 @@ POOL = """
 import os, time
 from concurrent.futures import ProcessPoolExecutor
 from multiprocessing import get_context
-from dle_sumo.experiments.reproduce import exit_with_parent
+from dle_sumo.experiments.executors import exit_with_parent
 
 pool = ProcessPoolExecutor(
     1, mp_context=get_context("spawn"), initializer=exit_with_parent,

@@ -18,16 +18,14 @@ import argparse
 import json
 import os
 import shutil
-import threading
 import time
-from concurrent.futures import ProcessPoolExecutor, as_completed
 from dataclasses import asdict, dataclass, replace
-from multiprocessing import get_context
 from pathlib import Path
 
 import numpy as np
 
 from dle_sumo.errors import DLEError, nonneg_int, positive_int, writable_dir
+from dle_sumo.experiments.executors import EXECUTORS, import_ray, run_jobs
 from dle_sumo.experiments.metrics import apr
 
 # Table II: policy -> (agent, indices of the pair's regions it trains on)
@@ -54,6 +52,8 @@ class StudyConfig:
     eval_every: int = 5_000  # training-curve / validation evaluations ...
     eval_episodes: int = 20  # ... of this many episodes per region (validation seeds)
     jobs: int = 0  # parallel processes; 0: one per CPU core
+    executor: str = "pool"  # or "ray": each run a Ray task of one CPU (executors.py)
+    address: str | None = None  # Ray: an existing cluster's address; None: a local Ray
     out: str = "results/study"
     quick: bool = False
 
@@ -617,26 +617,20 @@ def reproduce(cfg: StudyConfig) -> dict:
     from tqdm import tqdm
 
     bar = tqdm(total=len(jobs), desc="study runs", unit="run")
-    pool = ProcessPoolExecutor(
-        max_workers=workers,
-        mp_context=get_context("spawn"),
-        initializer=exit_with_parent,
-        initargs=(os.getpid(),),
-    )
+    runs = run_jobs(run_job, jobs, cfg.executor, cfg.jobs, cfg.address)
     try:
-        futures = [pool.submit(run_job, job) for job in jobs]
-        for future in as_completed(futures):
-            result = future.result()
+        for result in runs:
             results.append(result)
             seed = f" seed {result['seed']}" if "seed" in result else ""
             bar.set_postfix_str(f"{result['pair']} {result['policy']}{seed}")
             bar.update()
     finally:  # a failed or interrupted run stops the study, not after the whole queue
-        pool.shutdown(wait=True, cancel_futures=True)
+        runs.close()
         bar.close()
     summary = summarise(cfg, results)
     summary["wall_s"] = time.perf_counter() - start  # this invocation (reused runs are free)
-    summary["workers"] = workers
+    summary["workers"] = workers if cfg.executor == "pool" else None  # Ray: the cluster's
+    summary["executor"] = cfg.executor
     summary["run_seconds_total"] = sum(r["wall_s"] for r in results)  # what the runs took
     _write(out / "results.json", _json(summary))
     _write(out / "results.md", markdown(summary))
@@ -663,27 +657,14 @@ def _remove_stale_temps(out: Path, jobs: list[dict]) -> None:
         remove_stale_temps(folder, STUDY_FILES)
 
 
-def exit_with_parent(parent: int, every: float = 1.0) -> None:
-    """A study worker's initializer: a daemon thread ends the worker once its parent is
-    gone. A killed ``reproduce`` would otherwise leave its workers running the queue, then
-    idling forever (they hold the queue's pipe open themselves, so they never see EOF).
-    The worker's warm-state folder is reaped by the next session (its pid is dead)."""
-
-    def watch() -> None:
-        while os.getppid() == parent:
-            time.sleep(every)
-        os._exit(1)
-
-    threading.Thread(target=watch, name="exit-with-parent", daemon=True).start()
-
-
 def _check_settings(out: Path, cfg: StudyConfig) -> None:
     """An interrupted study resumes only with the settings it was started with."""
     from dle_sumo.agents.config import AgentConfig
     from dle_sumo.env.config import EnvConfig, differences
 
     settings = out / "study.json"
-    mine = {k: v for k, v in asdict(cfg).items() if k not in ("jobs", "pairs", "out")}
+    where = ("jobs", "pairs", "out", "executor", "address")  # where runs go, not what they are
+    mine = {k: v for k, v in asdict(cfg).items() if k not in where}
     mine["agent_config"] = AgentConfig().to_dict()  # the learners' defaults the runs use
     mine["env_config"] = json.loads(json.dumps(EnvConfig().to_dict()))  # and the env's
     if settings.is_file():
@@ -719,12 +700,21 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
         "--out", type=Path, help="results folder (default results/study, or results/quick)"
     )
     p.add_argument("--quick", action="store_true", help="a few-minutes preset (noisy)")
+    p.add_argument(
+        "--executor", choices=EXECUTORS, default="pool", help="pool (default) or ray (extra)"
+    )
+    p.add_argument("--address", help="--executor ray: a Ray cluster's address (default: local)")
 
 
 def main(args: argparse.Namespace) -> int:
     if args.jobs < 0:
         raise DLEError(f"--jobs must be 0 (one per core) or positive, got {args.jobs}")
     cfg = StudyConfig(**(QUICK if args.quick else {}), quick=args.quick, jobs=args.jobs)
+    cfg = replace(cfg, executor=args.executor, address=args.address)
+    if args.executor == "ray":
+        import_ray()  # not installed: one line now, not after the setup
+    elif args.address:
+        raise DLEError("--address needs --executor ray")
     from dle_sumo.regions import shipped_pairs
 
     cfg = replace(cfg, pairs=tuple(shipped_pairs()) if args.pair == "all" else (args.pair,))
@@ -740,6 +730,7 @@ def main(args: argparse.Namespace) -> int:
     writable_dir(cfg.out)  # a file or an unwritable place fails now, not after the runs
     summary = reproduce(cfg)
     print(markdown(summary))
-    print(f"wall time {summary['wall_s']:.0f} s on {summary['workers']} processes; "
+    where = "Ray" if cfg.executor == "ray" else f"{summary['workers']} processes"
+    print(f"wall time {summary['wall_s']:.0f} s on {where}; "
           f"results in {cfg.out}")  # fmt: skip
     return 0

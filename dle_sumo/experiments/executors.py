@@ -1,0 +1,117 @@
+"""Where a study's runs execute: a process pool on this machine, or Ray tasks (one CPU
+each) on a Ray cluster or a local Ray instance.
+
+Both take the job list and a job function and yield each job's result as it finishes;
+the caller (``reproduce``, later the scaling study) owns what the results mean, and the
+job function owns resumption (a finished run's ``test.json`` is reused, an unfinished one
+resumes from its checkpoint), so the executor changes where runs happen, not what they
+give. Each run is a fresh process's worth of state: libsumo holds one simulation per
+process, and a worker runs one job at a time.
+
+Ray is optional (``pip install -e ".[ray]"`` with the constraints file) and imported only
+when the Ray executor is used.
+"""
+
+from __future__ import annotations
+
+import os
+import threading
+import time
+from collections.abc import Callable, Iterator
+from concurrent.futures import ProcessPoolExecutor, as_completed
+from multiprocessing import get_context
+from pathlib import Path
+
+from dle_sumo.errors import DLEError
+
+EXECUTORS = ("pool", "ray")
+RAY_INSTALL = 'pip install -c constraints.txt -e ".[ray]"'
+
+
+def run_jobs(
+    fn: Callable[[dict], dict],
+    jobs: list[dict],
+    executor: str = "pool",
+    workers: int = 0,
+    address: str | None = None,
+) -> Iterator[dict]:
+    """Runs ``fn(job)`` for every job, yielding results in the order they finish.
+
+    ``workers``: parallel processes for the pool (0: one per core), or the CPUs of a
+    local Ray instance (0: all); ignored when joining a cluster at ``address``. Closing
+    the generator early (an error, Ctrl-C) cancels the jobs not yet finished.
+    """
+    if executor == "pool":
+        if address is not None:
+            raise DLEError("--address needs --executor ray")
+        return _pool(fn, jobs, workers or os.cpu_count() or 1)
+    if executor == "ray":
+        return _ray(fn, jobs, workers, address)
+    raise DLEError(f"--executor: unknown executor '{executor}' (choose from pool, ray)")
+
+
+def _pool(fn, jobs: list[dict], workers: int) -> Iterator[dict]:
+    pool = ProcessPoolExecutor(
+        max_workers=workers,
+        mp_context=get_context("spawn"),
+        initializer=exit_with_parent,
+        initargs=(os.getpid(),),
+    )
+    try:
+        futures = [pool.submit(fn, job) for job in jobs]
+        for future in as_completed(futures):
+            yield future.result()
+    finally:  # a failed or interrupted run stops the study, not after the whole queue
+        pool.shutdown(wait=True, cancel_futures=True)
+
+
+def import_ray():
+    try:
+        import ray
+    except ImportError:
+        raise DLEError(f"--executor ray: Ray is not installed ({RAY_INSTALL})") from None
+    return ray
+
+
+def _ray(fn, jobs: list[dict], workers: int, address: str | None) -> Iterator[dict]:
+    ray = import_ray()
+    started = not ray.is_initialized()
+    if started:
+        kwargs = {"address": address} if address else {"num_cpus": workers or None}
+        try:
+            ray.init(**kwargs, include_dashboard=False, log_to_driver=False)
+        except ConnectionError as exc:  # no cluster at the address
+            raise DLEError(f"--address {address}: {str(exc).splitlines()[0]}") from None
+    # one CPU per run; a run that fails is not retried (its error stops the study, as
+    # with the pool); a worker that dies with its node is, and resumes from its checkpoint
+    task = ray.remote(num_cpus=1, max_retries=3, retry_exceptions=False)(fn)
+    pending = [task.remote(_absolute(job)) for job in jobs]
+    try:
+        while pending:
+            done, pending = ray.wait(pending, num_returns=1)
+            yield ray.get(done[0])
+    finally:
+        for ref in pending:
+            ray.cancel(ref, force=True)
+        if started:
+            ray.shutdown()
+
+
+def _absolute(job: dict) -> dict:
+    """A Ray worker does not run in the driver's folder: run directories go as absolute
+    paths (on a cluster, a folder every node mounts at the same place)."""
+    return {**job, "dir": str(Path(job["dir"]).absolute())} if "dir" in job else job
+
+
+def exit_with_parent(parent: int, every: float = 1.0) -> None:
+    """A pool worker's initializer: a daemon thread ends the worker once its parent is
+    gone. A killed ``reproduce`` would otherwise leave its workers running the queue, then
+    idling forever (they hold the queue's pipe open themselves, so they never see EOF).
+    The worker's warm-state folder is reaped by the next session (its pid is dead)."""
+
+    def watch() -> None:
+        while os.getppid() == parent:
+            time.sleep(every)
+        os._exit(1)
+
+    threading.Thread(target=watch, name="exit-with-parent", daemon=True).start()
