@@ -108,7 +108,7 @@ class DQNLearner:
 
 
 def greedy(net: QNetwork, obs: dict, device: torch.device) -> int:
-    with torch.no_grad():
+    with torch.inference_mode():  # no autograd bookkeeping at all: the decision latency
         return int(net(to_torch(obs, device, single=True)).argmax(dim=1)[0])
 
 

@@ -26,7 +26,15 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
         "--steps", type=positive_int, default=3000, help="decision steps per measurement"
     )
     p.add_argument("--seed", type=nonneg_int, default=0)
-    p.add_argument("--agent", default="lm", choices=["lm", "dle", "gm"], help="for 'train'")
+    p.add_argument(
+        "--agent",
+        default="lm",
+        help="for 'train': lm, dle or gm, or several (lm,dle): timed in alternating rounds, "
+        "each against the first",
+    )
+    p.add_argument(
+        "--rounds", type=positive_int, default=1, help="for 'train': rounds per agent (median)"
+    )
 
 
 def bare_loop(env, episodes: list[int], rng: np.random.Generator) -> tuple[float, float, list]:
@@ -127,10 +135,16 @@ def main(args: argparse.Namespace) -> int:
         raise DLEError(f"--steps must be positive, got {args.steps}")
     names = [args.region] if args.region else [r.id for r in shipped_regions()]
     if args.what == "train":
-        from dle_sumo.experiments.bench_train import benchmark
+        from dle_sumo.agents.factory import AGENTS
+        from dle_sumo.experiments.bench_train import compare
 
+        agents = args.agent.split(",")
+        unknown = [a for a in agents if a not in AGENTS]
+        if unknown or len(set(agents)) < len(agents):
+            raise DLEError(f"--agent: {args.agent!r}: distinct names of {', '.join(AGENTS)}")
         for name in names:
-            print(json.dumps({"region": name, **benchmark(args.agent, name, args.steps)}))
+            for row in compare(agents, name, args.steps, args.rounds, args.seed):
+                print(json.dumps(row), flush=True)
         return 0
     highway = highway_merge(min(args.steps, 1000), args.seed)
     for name in names:

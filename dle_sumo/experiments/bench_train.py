@@ -4,7 +4,9 @@ The loop is the training loop's (epsilon-greedy acting, storing, an update every
 ``train_every`` steps), timed in parts: ``env_steps_per_s`` is the training throughput
 (everything included), ``env_only_steps_per_s`` the env alone, ``learner_updates_per_s``
 the learner alone. Decision latency is one greedy decision (observation to action)
-during a few evaluation episodes. ``dle-sumo bench train`` prints the result.
+during a few evaluation episodes. ``dle-sumo bench train`` prints the result; with several
+agents (``compare``) they are timed in alternating rounds on one env, so that other load
+on the machine hits them alike, and each is given as a ratio to the first.
 """
 
 from __future__ import annotations
@@ -87,3 +89,31 @@ def _env_only(env, region: str, steps: int, seed: int) -> float:
         _, _, term, trunc, _ = env.step(int(rng.integers(env.action_space.n)))
         done, n = term or trunc, n + 1
     return n / (time.perf_counter() - t0)
+
+
+def compare(agents: list[str], region: str, steps: int, rounds: int = 1, seed: int = 0):
+    """One row per agent: the median of each figure over ``rounds`` and the median of the
+    per-round ratios of its env steps/s and learner updates/s to the first agent's."""
+    env = make_env([region])
+    runs: dict[str, list[dict]] = {agent: [] for agent in agents}
+    try:
+        for _ in range(rounds):
+            for agent in agents:
+                runs[agent].append(benchmark(agent, region, steps, seed=seed, env=env))
+    finally:
+        env.close()
+    base = runs[agents[0]]
+    rows = []
+    for agent, own in runs.items():
+        row = {k: v for k, v in own[0].items() if not isinstance(v, float)}
+        row.update(
+            {k: float(np.median([r[k] for r in own])) for k, v in own[0].items()
+             if isinstance(v, float)}
+        )  # fmt: skip
+        row["rounds"] = rounds
+        if agent != agents[0]:
+            for key in ("env_steps_per_s", "learner_updates_per_s"):
+                ratios = [r[key] / b[key] for r, b in zip(own, base, strict=True)]
+                row[f"{key}_ratio_to_{agents[0]}"] = float(np.median(ratios))
+        rows.append(row)
+    return rows

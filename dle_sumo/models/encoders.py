@@ -57,14 +57,19 @@ class DecisionEncoder(nn.Module):
 
     def road_term(self, road: dict[str, torch.Tensor]) -> torch.Tensor:
         """sum_j relu(x^r_j) W1 over each vehicle's linked lane nodes: (B, V, state), for
-        the rows of ``road`` (``road_inputs``)."""
+        the rows of ``road`` (``road_inputs``). GraphSAGE's output is already >= 0, so the
+        relu is the identity and is not applied again."""
+        links = road["vehicle_nodes"].flatten(1)  # (B, V * L)
         x_r = self.sage(
-            self.road_mlp(road["nodes"]), None, None, road["node_mask"], road["adjacency"]
-        )
-        batch = x_r.shape[0]
-        rows = torch.arange(batch, device=x_r.device).view(batch, 1, 1)
-        linked = torch.relu(x_r[rows, road["vehicle_nodes"]])  # (B, V, L, hidden)
-        linked = linked * road["vehicle_node_mask"].unsqueeze(-1)
+            self.road_mlp(road["nodes"]),
+            None,
+            None,
+            road["node_mask"],
+            road["adjacency"],
+            at=links,
+        )  # (B, V * L, hidden): the last layer only at the linked nodes
+        mask = road["vehicle_node_mask"].unsqueeze(-1)
+        linked = x_r.view(*road["vehicle_nodes"].shape, -1) * mask  # (B, V, L, hidden)
         return self.w1(linked.sum(dim=2)) * road["vehicle_mask"].unsqueeze(-1)
 
     def forward(self, obs: dict[str, torch.Tensor], local: torch.Tensor):
