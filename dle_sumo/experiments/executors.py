@@ -89,7 +89,12 @@ def _ray(fn, jobs: list[dict], workers: int, address: str | None) -> Iterator[di
     try:
         while pending:
             done, pending = ray.wait(pending, num_returns=1)
-            yield ray.get(done[0])
+            try:
+                yield ray.get(done[0])
+            except ray.exceptions.RayTaskError as exc:
+                if isinstance(exc.cause, DLEError):  # a run's one-line error stays one line
+                    raise exc.cause from None
+                raise
     finally:
         for ref in pending:
             ray.cancel(ref, force=True)
@@ -100,7 +105,9 @@ def _ray(fn, jobs: list[dict], workers: int, address: str | None) -> Iterator[di
 def _absolute(job: dict) -> dict:
     """A Ray worker does not run in the driver's folder: run directories go as absolute
     paths (on a cluster, a folder every node mounts at the same place)."""
-    return {**job, "dir": str(Path(job["dir"]).absolute())} if "dir" in job else job
+    if isinstance(job, dict) and "dir" in job:
+        return {**job, "dir": str(Path(job["dir"]).absolute())}
+    return job
 
 
 def exit_with_parent(parent: int, every: float = 1.0) -> None:

@@ -1,0 +1,83 @@
+"""The study's executors: the process pool and Ray give the same results and table."""
+
+import copy
+import importlib.util
+import shutil
+import subprocess
+import sys
+from dataclasses import replace
+from pathlib import Path
+
+import pytest
+
+from dle_sumo.errors import DLEError
+from dle_sumo.experiments.executors import run_jobs
+from dle_sumo.experiments.reproduce import QUICK, StudyConfig, reproduce, run_job
+
+HAS_RAY = importlib.util.find_spec("ray") is not None
+needs_ray = pytest.mark.skipif(not HAS_RAY, reason='Ray is not installed (the "ray" extra)')
+JOBS = [{"n": i, "dir": f"runs/{i}"} for i in range(5)]
+
+
+def test_pool_yields_every_result():
+    results = list(run_jobs(copy.copy, JOBS, "pool", workers=2))
+    assert sorted(results, key=lambda r: r["n"]) == JOBS
+
+
+def test_address_needs_the_ray_executor():
+    with pytest.raises(DLEError, match="--address needs --executor ray"):
+        run_jobs(copy.copy, JOBS, "pool", address="10.0.0.1:6379")
+
+
+@pytest.mark.skipif(HAS_RAY, reason="Ray is installed here")
+def test_ray_executor_without_ray_fails_in_one_line(tmp_path):
+    proc = subprocess.run(
+        [sys.executable, "-m", "dle_sumo.cli", "reproduce", "--quick", "--executor", "ray"],
+        cwd=tmp_path, capture_output=True, text=True, timeout=120,
+    )  # fmt: skip
+    assert proc.returncode != 0
+    lines = proc.stderr.strip().splitlines()
+    assert len(lines) == 1 and 'pip install -c constraints.txt -e ".[ray]"' in lines[0], lines
+    assert not (tmp_path / "results").exists()  # nothing started
+
+
+@needs_ray
+def test_ray_yields_every_result_and_a_runs_error_as_one_line(tmp_path):
+    results = list(run_jobs(copy.copy, JOBS, "ray", workers=2))
+    expected = [{**job, "dir": str(Path(job["dir"]).absolute())} for job in JOBS]
+    assert sorted(results, key=lambda r: r["n"]) == expected  # paths: the driver's folder
+    bad = {"kind": "scripted", "pair": "p", "regions": ["no_such_region"], "test_episodes": 1}
+    with pytest.raises(DLEError, match="no_such_region") as excinfo:
+        list(run_jobs(run_job, [{**bad, "dir": str(tmp_path)}], "ray", workers=1))
+    assert "\n" not in str(excinfo.value)
+
+
+TINY = dict(pairs=("merge",), seeds=1, steps=300, test_episodes=2, eval_every=150,
+            eval_episodes=1, jobs=2)  # fmt: skip
+
+
+@pytest.mark.slow
+@needs_ray
+def test_ray_resumes_a_pool_study_to_the_same_table(tmp_path):
+    # a study made by the pool, two of its runs undone (their tests lost, their final
+    # checkpoints kept): Ray resumes them and writes the same table
+    pool = StudyConfig(**TINY, out=str(tmp_path / "pool"))
+    reproduce(pool)
+    shutil.copytree(pool.out, tmp_path / "ray")
+    for run in ("LM_1", "DLE"):
+        (tmp_path / "ray" / "merge" / run / "seed_0" / "test.json").unlink()
+    summary = reproduce(StudyConfig(**TINY, out=str(tmp_path / "ray"), executor="ray"))
+    assert summary["executor"] == "ray"
+    for name in ("results.md", "params.json"):
+        assert (tmp_path / "ray" / name).read_text() == (tmp_path / "pool" / name).read_text()
+
+
+@pytest.mark.slow
+@needs_ray
+def test_quick_preset_on_a_local_ray_of_two_cpus_writes_the_pools_table(tmp_path):
+    tables = {}
+    for executor in ("pool", "ray"):
+        cfg = StudyConfig(**QUICK, quick=True, jobs=2, out=str(tmp_path / executor))
+        reproduce(replace(cfg, executor=executor))
+        tables[executor] = (tmp_path / executor / "results.md").read_text()
+    assert tables["ray"] == tables["pool"]
