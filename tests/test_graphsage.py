@@ -67,19 +67,3 @@ def test_mean_adjacency_is_the_neighbour_mean():
     adj = mean_adjacency(edges, torch.ones(1, 3), torch.ones(1, 4))
     expected = np.array([[0, 1, 0, 0], [0.5, 0, 0.5, 0], [0, 1, 0, 0], [0, 0, 0, 0]])
     assert np.allclose(adj[0].numpy(), expected)
-
-
-def test_output_at_chosen_nodes_equals_the_full_output_there():
-    # the last layer run only at some nodes (the encoder's linked nodes) gives what the
-    # full pass gives at those nodes, masked nodes included
-    torch.manual_seed(0)
-    sage = GraphSAGE(F)
-    h, edges, emask, nmask = graph(4)
-    nmask[:, 8:] = 0.0
-    at = torch.tensor([[0, 3, 3, 9], [5, 1, 8, 2]])
-    full = sage(h, edges, emask, nmask)
-    assert torch.allclose(
-        sage(h, edges, emask, nmask, at=at),
-        full.gather(1, at[..., None].expand(-1, -1, F)),
-        atol=1e-6,
-    )

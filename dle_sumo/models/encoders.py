@@ -12,19 +12,31 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import torch
+import torch.nn.functional as F
 from torch import nn
 
 from dle_sumo import spec
 from dle_sumo.models.graphsage import GraphSAGE, mean_adjacency
 
 
-def mlp(dims: list[int], last_relu: bool = True) -> nn.Sequential:
+class MLP(nn.Sequential):
+    """Linear and ReLU layers, run as plain ``F.linear`` / ``relu`` calls: the same ops
+    and weights (and state-dict keys) as ``nn.Sequential``, without a module call per
+    layer, whose Python overhead is a noticeable share of these small layers' cost."""
+
+    def forward(self, x: torch.Tensor) -> torch.Tensor:
+        for layer in self:
+            x = F.linear(x, layer.weight, layer.bias) if isinstance(layer, nn.Linear) else x.relu()
+        return x
+
+
+def mlp(dims: list[int], last_relu: bool = True) -> MLP:
     layers: list[nn.Module] = []
     for i, (a, b) in enumerate(zip(dims[:-1], dims[1:], strict=True)):
         layers.append(nn.Linear(a, b))
         if last_relu or i < len(dims) - 2:
             layers.append(nn.ReLU())
-    return nn.Sequential(*layers)
+    return MLP(*layers)
 
 
 @dataclass(frozen=True)
@@ -57,19 +69,16 @@ class DecisionEncoder(nn.Module):
 
     def road_term(self, road: dict[str, torch.Tensor]) -> torch.Tensor:
         """sum_j relu(x^r_j) W1 over each vehicle's linked lane nodes: (B, V, state), for
-        the rows of ``road`` (``road_inputs``). GraphSAGE's output is already >= 0, so the
-        relu is the identity and is not applied again."""
-        links = road["vehicle_nodes"].flatten(1)  # (B, V * L)
+        the rows of ``road`` (``road_inputs``). GraphSAGE's output is already >= 0 (a relu,
+        then the node mask), so the relu is the identity, values and gradients alike, and
+        is not applied again."""
         x_r = self.sage(
-            self.road_mlp(road["nodes"]),
-            None,
-            None,
-            road["node_mask"],
-            road["adjacency"],
-            at=links,
-        )  # (B, V * L, hidden): the last layer only at the linked nodes
-        mask = road["vehicle_node_mask"].unsqueeze(-1)
-        linked = x_r.view(*road["vehicle_nodes"].shape, -1) * mask  # (B, V, L, hidden)
+            self.road_mlp(road["nodes"]), None, None, road["node_mask"], road["adjacency"]
+        )
+        batch = x_r.shape[0]
+        rows = torch.arange(batch, device=x_r.device).view(batch, 1, 1)
+        linked = x_r[rows, road["vehicle_nodes"]]  # (B, V, L, hidden)
+        linked = linked * road["vehicle_node_mask"].unsqueeze(-1)
         return self.w1(linked.sum(dim=2)) * road["vehicle_mask"].unsqueeze(-1)
 
     def forward(self, obs: dict[str, torch.Tensor], local: torch.Tensor):

@@ -44,15 +44,9 @@ class SAGELayer(nn.Module):
         super().__init__()
         self.linear = nn.Linear(2 * dim_in, dim_out)
 
-    def forward(self, h, adj, at=None):
-        """``at`` (B, K): node indices; the output only at those nodes, (B, K, F)."""
-        if at is None:
-            h_self = h
-        else:
-            h_self = h.gather(1, at.unsqueeze(-1).expand(-1, -1, h.shape[-1]))
-            adj = adj.gather(1, at.unsqueeze(-1).expand(-1, -1, adj.shape[-1]))
+    def forward(self, h, adj):
         h_n = torch.relu(torch.bmm(adj, h))
-        return torch.relu(self.linear(torch.cat([h_self, h_n], dim=-1)))
+        return torch.relu(self.linear(torch.cat([h, h_n], dim=-1)))
 
 
 class GraphSAGE(nn.Module):
@@ -62,13 +56,11 @@ class GraphSAGE(nn.Module):
         super().__init__()
         self.layers = nn.ModuleList(SAGELayer(dim, dim) for _ in range(layers))
 
-    def forward(self, h, edges, edge_mask, node_mask, adj=None, at=None):
+    def forward(self, h, edges, edge_mask, node_mask, adj=None):
         """``adj``: the batch's ``mean_adjacency``, if already built (then ``edges`` and
-        ``edge_mask`` are not read). ``at`` (B, K): node indices at which the output is
-        wanted, (B, K, F); the last layer then runs only there (the encoder reads only
-        the vehicles' linked nodes, 16 of 64)."""
+        ``edge_mask`` are not read)."""
         if adj is None:
             adj = mean_adjacency(edges, edge_mask, node_mask)
-        for i, layer in enumerate(self.layers):
-            h = layer(h, adj, at if i == len(self.layers) - 1 else None)
-        return h * (node_mask if at is None else node_mask.gather(1, at)).unsqueeze(-1)
+        for layer in self.layers:
+            h = layer(h, adj)
+        return h * node_mask.unsqueeze(-1)
