@@ -170,11 +170,17 @@ def test_prepared_road_inputs_give_the_same_encoding_on_mixed_batches():
     obs = batch(7, [1, 0, 0, 1, 0, 1, 1], seed=3)
     local = obs["local_mask"][:, 0]
     plain = enc(obs, local)
-    pre = with_road_inputs(obs)
+    (pre,) = with_road_inputs(obs)
     assert pre["road"]["rows"].tolist() == [0, 3, 5, 6]
     assert pre["road"]["adjacency"].shape[0] == 4
     for a, b in zip(plain, enc(pre, local), strict=True):
         assert torch.equal(a, b)
+    # two batches prepared together (obs and next_obs: one adjacency scatter) too
+    other = batch(5, [0, 1, 1, 0, 1], seed=4)
+    pre, pre_other = with_road_inputs(obs, other)
+    for plain_b, b, flags in ((obs, pre, local), (other, pre_other, other["local_mask"][:, 0])):
+        for a, c in zip(enc(plain_b, flags), enc(b, flags), strict=True):
+            assert torch.equal(a, c)
     # other flags than the batch's own do not reuse the prepared rows
     for a, b in zip(enc(obs, torch.ones(7)), enc(pre, torch.ones(7)), strict=True):
         assert torch.equal(a, b)

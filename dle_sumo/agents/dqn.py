@@ -47,10 +47,13 @@ class DQNLearner:
     def sample(self, rng: np.random.Generator):
         idx = self.buffer.sample_indices(self.cfg.batch_size, rng, self.window)
         raw = self.buffer.batch(idx, self.cfg.n_step, self.cfg.gamma)
-        batch = {
-            "obs": with_road_inputs(to_torch(raw["obs"], self.device)),
-            "next_obs": with_road_inputs(to_torch(raw["next_obs"], self.device)),
-        }
+        batch = dict(
+            zip(
+                ("obs", "next_obs"),
+                with_road_inputs(*(to_torch(raw[k], self.device) for k in ("obs", "next_obs"))),
+                strict=True,
+            )
+        )
         for key in ("action", "reward", "discount"):
             batch[key] = torch.as_tensor(raw[key], device=self.device)
         return idx, batch

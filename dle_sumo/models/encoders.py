@@ -101,25 +101,40 @@ class DecisionEncoder(nn.Module):
 ROAD_KEYS = ("nodes", "node_mask", "vehicle_nodes", "vehicle_node_mask", "vehicle_mask")
 
 
-def road_inputs(obs: dict[str, torch.Tensor], rows: torch.Tensor) -> dict[str, torch.Tensor]:
-    """What the road branch reads, for the batch rows ``rows``, with their adjacency:
-    taken from the batch's ``"road"`` entry when ``with_road_inputs`` built it for these
-    rows (the online and target networks then share one selection and one adjacency)."""
+def road_inputs(obs: dict[str, torch.Tensor], rows: torch.Tensor, adj=None) -> dict:
+    """What the road branch reads, for the batch rows ``rows``, with their adjacency
+    (``adj``, if built already): taken from the batch's ``"road"`` entry when
+    ``with_road_inputs`` built it for these rows (the online and target networks then
+    share one selection and one adjacency)."""
     road = obs.get("road")
     if road is not None and torch.equal(road["rows"], rows):
         return road
     if rows.numel() == obs["local_mask"].shape[0]:
         sub = obs  # every row: no copy
     else:
-        sub = {k: obs[k].index_select(0, rows) for k in (*ROAD_KEYS, "edges", "edge_mask")}
-    adj = mean_adjacency(sub["edges"], sub["edge_mask"], sub["node_mask"])
+        keys = ROAD_KEYS if adj is not None else (*ROAD_KEYS, "edges", "edge_mask")
+        sub = {k: obs[k].index_select(0, rows) for k in keys}
+    if adj is None:
+        adj = mean_adjacency(sub["edges"], sub["edge_mask"], sub["node_mask"])
     return {"rows": rows, "adjacency": adj, **{k: sub[k] for k in ROAD_KEYS}}
 
 
-def with_road_inputs(obs: dict[str, torch.Tensor]) -> dict[str, torch.Tensor]:
-    """The batch with the road branch's inputs prepared once under ``"road"``, for the
-    rows with local data (the ones DLE's networks run the branch on)."""
-    rows = torch.nonzero(obs["local_mask"][:, 0] > 0.5).squeeze(1)
-    if rows.numel() == 0 or "road" in obs:
-        return obs
-    return {**obs, "road": road_inputs(obs, rows)}
+def with_road_inputs(*batches: dict[str, torch.Tensor]) -> list[dict[str, torch.Tensor]]:
+    """The batches with the road branch's inputs prepared once under ``"road"``, for the
+    rows with local data (the ones DLE's networks run the branch on); one adjacency
+    scatter serves all the batches (obs and next_obs)."""
+    rows = [torch.nonzero(b["local_mask"][:, 0] > 0.5).squeeze(1) for b in batches]
+    todo = [i for i, b in enumerate(batches) if rows[i].numel() and "road" not in b]
+    if not todo:
+        return list(batches)
+    graph = {
+        k: torch.cat([batches[i][k].index_select(0, rows[i]) for i in todo])
+        for k in ("edges", "edge_mask", "node_mask")
+    }
+    adj = mean_adjacency(graph["edges"], graph["edge_mask"], graph["node_mask"])
+    out, start = list(batches), 0
+    for i in todo:
+        n = rows[i].numel()
+        road = road_inputs(batches[i], rows[i], adj[start : start + n])
+        out[i], start = {**batches[i], "road": road}, start + n
+    return out
