@@ -17,9 +17,10 @@ def test_bench_env_reports_rates_and_ratio(road_region):
 def test_bench_train_compares_agents_in_one_run(road_region):
     from dle_sumo.experiments.bench_train import compare
 
-    lm, dle = compare(["lm", "dle"], str(road_region), steps=40, rounds=1)
-    assert (lm["agent"], dle["agent"]) == ("lm", "dle") and dle["rounds"] == 1
+    # (the test road has no local-data container, which DLE needs: GM against LM)
+    lm, gm = compare(["lm", "gm"], str(road_region), steps=40, rounds=1)
+    assert (lm["agent"], gm["agent"]) == ("lm", "gm") and gm["rounds"] == 1
     assert "env_steps_per_s_ratio_to_lm" not in lm
-    expected = dle["env_steps_per_s"] / lm["env_steps_per_s"]
-    assert abs(dle["env_steps_per_s_ratio_to_lm"] - expected) < 1e-9  # one round: the ratio
-    assert dle["decision_latency_ms_p99"] >= dle["decision_latency_ms_median"] > 0
+    expected = gm["env_steps_per_s"] / lm["env_steps_per_s"]
+    assert abs(gm["env_steps_per_s_ratio_to_lm"] - expected) < 1e-9  # one round: the ratio
+    assert gm["decision_latency_ms_p99"] >= gm["decision_latency_ms_median"] > 0
