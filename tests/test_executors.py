@@ -56,20 +56,39 @@ TINY = dict(pairs=("merge",), seeds=1, steps=300, test_episodes=2, eval_every=15
             eval_episodes=1, jobs=2)  # fmt: skip
 
 
+@pytest.fixture(scope="module")
+def pool_study(tmp_path_factory):
+    cfg = StudyConfig(**TINY, out=str(tmp_path_factory.mktemp("pool")))
+    reproduce(cfg)
+    return Path(cfg.out)
+
+
 @pytest.mark.slow
 @needs_ray
-def test_ray_resumes_a_pool_study_to_the_same_table(tmp_path):
+def test_ray_resumes_a_pool_study_to_the_same_table(pool_study, tmp_path):
     # a study made by the pool, two of its runs undone (their tests lost, their final
     # checkpoints kept): Ray resumes them and writes the same table
-    pool = StudyConfig(**TINY, out=str(tmp_path / "pool"))
-    reproduce(pool)
-    shutil.copytree(pool.out, tmp_path / "ray")
+    shutil.copytree(pool_study, tmp_path / "ray")
     for run in ("LM_1", "DLE"):
         (tmp_path / "ray" / "merge" / run / "seed_0" / "test.json").unlink()
     summary = reproduce(StudyConfig(**TINY, out=str(tmp_path / "ray"), executor="ray"))
     assert summary["executor"] == "ray"
     for name in ("results.md", "params.json"):
-        assert (tmp_path / "ray" / name).read_text() == (tmp_path / "pool" / name).read_text()
+        assert (tmp_path / "ray" / name).read_text() == (pool_study / name).read_text()
+
+
+@pytest.mark.slow
+@needs_ray
+def test_a_study_on_an_existing_ray_cluster_writes_the_pools_table(pool_study, tmp_path):
+    from ray.cluster_utils import Cluster  # a head node of this test's own, 2 CPUs
+
+    cluster = Cluster(initialize_head=True, head_node_args={"num_cpus": 2})
+    try:
+        cfg = StudyConfig(**TINY, out=str(tmp_path), executor="ray", address=cluster.address)
+        reproduce(cfg)
+    finally:
+        cluster.shutdown()
+    assert (tmp_path / "results.md").read_text() == (pool_study / "results.md").read_text()
 
 
 @pytest.mark.slow

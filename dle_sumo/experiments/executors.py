@@ -69,7 +69,9 @@ def import_ray():
     try:
         import ray
     except ImportError:
-        raise DLEError(f"--executor ray: Ray is not installed ({RAY_INSTALL})") from None
+        ray = None
+    if not hasattr(ray, "remote"):  # absent, or a stray folder named ray (Ray's /tmp/ray)
+        raise DLEError(f"--executor ray: Ray is not installed ({RAY_INSTALL})")
     return ray
 
 
