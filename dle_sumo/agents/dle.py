@@ -89,4 +89,5 @@ class DLEAgent(DQNAgent):
         return DLELearner(net, self.cfg, self.cfg.buffer_size, self.device)
 
     def seed(self, seed: int) -> None:
+        assert isinstance(self.learner, DLELearner)
         self.learner.shuffle.manual_seed(seed)

@@ -8,6 +8,7 @@ target network, MSE (or Huber) TD loss.
 from __future__ import annotations
 
 import copy
+from typing import Any
 
 import numpy as np
 import torch
@@ -18,7 +19,7 @@ from dle_sumo.agents.base import Agent
 from dle_sumo.agents.config import AgentConfig
 from dle_sumo.agents.obs import to_torch
 from dle_sumo.agents.replay import ReplayBuffer
-from dle_sumo.models.graphsage import with_adjacency
+from dle_sumo.models.encoders import with_road_inputs
 from dle_sumo.models.qnet import QNetwork, count_parameters
 from dle_sumo.spec import Observation, StepInfo
 
@@ -27,8 +28,8 @@ class DQNLearner:
     def __init__(self, net: QNetwork, cfg: AgentConfig, capacity: int, device: torch.device):
         self.net, self.cfg, self.device = net, cfg, device
         self.target = copy.deepcopy(net).requires_grad_(False)
-        self._online_params = list(net.parameters())
-        self._target_params = list(self.target.parameters())
+        self._online_params: list[torch.Tensor] = list(net.parameters())
+        self._target_params: list[torch.Tensor] = list(self.target.parameters())
         self.buffer = ReplayBuffer(capacity, spec.observation_space())
         self.updates = 0
         # fused: one kernel for all parameters (several times faster than the per-tensor
@@ -49,10 +50,13 @@ class DQNLearner:
     def sample(self, rng: np.random.Generator):
         idx = self.buffer.sample_indices(self.cfg.batch_size, rng, self.window)
         raw = self.buffer.batch(idx, self.cfg.n_step, self.cfg.gamma)
-        batch = {
-            "obs": with_adjacency(to_torch(raw["obs"], self.device)),
-            "next_obs": with_adjacency(to_torch(raw["next_obs"], self.device)),
-        }
+        batch: dict[str, Any] = dict(
+            zip(
+                ("obs", "next_obs"),
+                with_road_inputs(*(to_torch(raw[k], self.device) for k in ("obs", "next_obs"))),
+                strict=True,
+            )
+        )
         for key in ("action", "reward", "discount"):
             batch[key] = torch.as_tensor(raw[key], device=self.device)
         return idx, batch
@@ -110,7 +114,7 @@ class DQNLearner:
 
 
 def greedy(net: QNetwork, obs: dict, device: torch.device) -> int:
-    with torch.no_grad():
+    with torch.inference_mode():  # no autograd bookkeeping at all: the decision latency
         return int(net(to_torch(obs, device, single=True)).argmax(dim=1)[0])
 
 

@@ -8,6 +8,8 @@ in the episodes spent there: the sparse updates the paper blames for GM's slow l
 
 from __future__ import annotations
 
+from typing import cast
+
 import numpy as np
 import torch
 
@@ -15,7 +17,7 @@ from dle_sumo.agents.base import Agent
 from dle_sumo.agents.config import AgentConfig
 from dle_sumo.agents.dqn import DQNLearner, epsilon_greedy
 from dle_sumo.models.moe import MixtureOfExperts
-from dle_sumo.models.qnet import count_parameters
+from dle_sumo.models.qnet import QNetwork, count_parameters
 from dle_sumo.spec import Observation, StepInfo
 
 
@@ -27,7 +29,8 @@ class GMAgent(Agent):
         self.cfg, self.regions, self.device = cfg, list(regions), device
         self.moe = MixtureOfExperts(cfg.size, self.regions).to(device)
         capacity = max(cfg.batch_size, cfg.buffer_size // len(self.regions))
-        self.learners = [DQNLearner(e, cfg, capacity, device) for e in self.moe.experts]
+        experts = [cast(QNetwork, e) for e in self.moe.experts]
+        self.learners = [DQNLearner(e, cfg, capacity, device) for e in experts]
         self.current = 0  # expert of the current training episode
 
     @property

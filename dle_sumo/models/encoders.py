@@ -10,23 +10,35 @@ cost of one forward pass.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import ClassVar
+from typing import Any, ClassVar
 
 import torch
+import torch.nn.functional as F
 from torch import nn
 
 from dle_sumo import spec
 from dle_sumo.errors import check_fields
-from dle_sumo.models.graphsage import GraphSAGE
+from dle_sumo.models.graphsage import GraphSAGE, mean_adjacency
 
 
-def mlp(dims: list[int], last_relu: bool = True) -> nn.Sequential:
+class MLP(nn.Sequential):
+    """Linear and ReLU layers, run as plain ``F.linear`` / ``relu`` calls: the same ops
+    and weights (and state-dict keys) as ``nn.Sequential``, without a module call per
+    layer, whose Python overhead is a noticeable share of these small layers' cost."""
+
+    def forward(self, x: torch.Tensor) -> torch.Tensor:
+        for layer in self:
+            x = F.linear(x, layer.weight, layer.bias) if isinstance(layer, nn.Linear) else x.relu()
+        return x
+
+
+def mlp(dims: list[int], last_relu: bool = True) -> MLP:
     layers: list[nn.Module] = []
     for i, (a, b) in enumerate(zip(dims[:-1], dims[1:], strict=True)):
         layers.append(nn.Linear(a, b))
         if last_relu or i < len(dims) - 2:
             layers.append(nn.ReLU())
-    return nn.Sequential(*layers)
+    return MLP(*layers)
 
 
 @dataclass(frozen=True)
@@ -64,34 +76,74 @@ class DecisionEncoder(nn.Module):
     def vehicle_term(self, obs: dict[str, torch.Tensor]) -> torch.Tensor:
         return self.w0(self.vehicle_mlp(obs["vehicles"]))  # (B, V, state)
 
-    def road_term(self, obs: dict[str, torch.Tensor]) -> torch.Tensor:
-        """sum_j relu(x^r_j) W1 over each vehicle's linked lane nodes: (B, V, state)."""
+    def road_term(self, road: dict[str, torch.Tensor]) -> torch.Tensor:
+        """sum_j relu(x^r_j) W1 over each vehicle's linked lane nodes: (B, V, state), for
+        the rows of ``road`` (``road_inputs``). GraphSAGE's output is already >= 0 (a relu,
+        then the node mask), so the relu is the identity, values and gradients alike, and
+        is not applied again."""
         x_r = self.sage(
-            self.road_mlp(obs["nodes"]),
-            obs["edges"],
-            obs["edge_mask"],
-            obs["node_mask"],
-            obs.get("adjacency"),
+            self.road_mlp(road["nodes"]), None, None, road["node_mask"], road["adjacency"]
         )
         batch = x_r.shape[0]
         rows = torch.arange(batch, device=x_r.device).view(batch, 1, 1)
-        linked = torch.relu(x_r[rows, obs["vehicle_nodes"]])  # (B, V, L, hidden)
-        linked = linked * obs["vehicle_node_mask"].unsqueeze(-1)
-        return self.w1(linked.sum(dim=2))
+        linked = x_r[rows, road["vehicle_nodes"]]  # (B, V, L, hidden)
+        linked = linked * road["vehicle_node_mask"].unsqueeze(-1)
+        return self.w1(linked.sum(dim=2)) * road["vehicle_mask"].unsqueeze(-1)
 
     def forward(self, obs: dict[str, torch.Tensor], local: torch.Tensor):
         """``local`` (B,) in {0, 1}: which rows get the road term. Returns (x_c, x_l), each
-        (B, N_VEHICLES * state); absent vehicles are zero. The road branch is skipped
-        when no row uses it (the basic policy, LM and GM)."""
-        vmask = obs["vehicle_mask"].unsqueeze(-1)
-        x_c = self.vehicle_term(obs) * vmask
+        (B, N_VEHICLES * state); absent vehicles are zero. The road branch runs only on
+        the rows that use it, and not at all when none does (the basic policy, LM, GM)."""
+        x_c = self.vehicle_term(obs) * obs["vehicle_mask"].unsqueeze(-1)
         rows = torch.nonzero(local > 0.5).squeeze(1)
         if rows.numel() == 0:
             x_l = x_c
-        elif rows.numel() == local.shape[0]:
-            x_l = x_c + self.road_term(obs) * vmask
-        else:  # the road branch runs only on the rows that use it
-            sub = {k: v.index_select(0, rows) for k, v in obs.items()}
-            road = torch.zeros_like(x_c).index_add(0, rows, self.road_term(sub) * vmask[rows])
-            x_l = x_c + road
+        else:
+            road = road_inputs(obs, rows)
+            if rows.numel() == local.shape[0]:
+                x_l = x_c + self.road_term(road)
+            else:
+                x_l = x_c.index_add(0, rows, self.road_term(road))
         return x_c.flatten(1), x_l.flatten(1)
+
+
+ROAD_KEYS = ("nodes", "node_mask", "vehicle_nodes", "vehicle_node_mask", "vehicle_mask")
+
+
+def road_inputs(obs: dict[str, Any], rows: torch.Tensor, adj=None) -> dict[str, Any]:
+    """What the road branch reads, for the batch rows ``rows``, with their adjacency
+    (``adj``, if built already): taken from the batch's ``"road"`` entry when
+    ``with_road_inputs`` built it for these rows (the online and target networks then
+    share one selection and one adjacency)."""
+    road = obs.get("road")
+    if road is not None and torch.equal(road["rows"], rows):
+        return road
+    if rows.numel() == obs["local_mask"].shape[0]:
+        sub = obs  # every row: no copy
+    else:
+        keys = ROAD_KEYS if adj is not None else (*ROAD_KEYS, "edges", "edge_mask")
+        sub = {k: obs[k].index_select(0, rows) for k in keys}
+    if adj is None:
+        adj = mean_adjacency(sub["edges"], sub["edge_mask"], sub["node_mask"])
+    return {"rows": rows, "adjacency": adj, **{k: sub[k] for k in ROAD_KEYS}}
+
+
+def with_road_inputs(*batches: dict[str, Any]) -> list[dict[str, Any]]:
+    """The batches with the road branch's inputs prepared once under ``"road"``, for the
+    rows with local data (the ones DLE's networks run the branch on); one adjacency
+    scatter serves all the batches (obs and next_obs)."""
+    rows = [torch.nonzero(b["local_mask"][:, 0] > 0.5).squeeze(1) for b in batches]
+    todo = [i for i, b in enumerate(batches) if rows[i].numel() and "road" not in b]
+    if not todo:
+        return list(batches)
+    graph = {
+        k: torch.cat([batches[i][k].index_select(0, rows[i]) for i in todo])
+        for k in ("edges", "edge_mask", "node_mask")
+    }
+    adj = mean_adjacency(graph["edges"], graph["edge_mask"], graph["node_mask"])
+    out, start = list(batches), 0
+    for i in todo:
+        n = rows[i].numel()
+        road = road_inputs(batches[i], rows[i], adj[start : start + n])
+        out[i], start = {**batches[i], "road": road}, start + n
+    return out

@@ -53,6 +53,7 @@ class MINE(nn.Module):
         super().__init__()
         self.t = StatisticsNetwork(dim_a, dim_b, hidden)
         self.ema_rate = ema_rate
+        self.ema: torch.Tensor  # E[e^T]'s moving average, a buffer (saved with the weights)
         self.register_buffer("ema", torch.tensor(float("nan")))
 
     def forward(self, a: torch.Tensor, b: torch.Tensor, generator=None):

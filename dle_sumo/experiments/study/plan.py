@@ -9,6 +9,7 @@ from pathlib import Path
 from typing import Any, ClassVar
 
 from dle_sumo.errors import DLEError, check_fields
+from dle_sumo.experiments.executors import EXECUTORS
 
 # Table II: policy -> (agent, indices of the pair's regions it trains on)
 POLICIES = {
@@ -40,6 +41,8 @@ class StudyConfig:
     eval_every: int = 5_000  # env steps between training-curve / validation evaluations ...
     eval_episodes: int = 20  # ... of this many episodes per region (validation seeds)
     jobs: int = 0  # parallel processes; 0: one per CPU core
+    executor: str = "pool"  # or "ray": each run a Ray task of one CPU (experiments/executors.py)
+    address: str | None = None  # Ray: an existing cluster's address; none: a local Ray
     out: str = "results/study"  # results folder (results/quick with --quick)
     quick: bool = False  # the few-minutes preset (one seed, tiny budget: noise, not findings)
 
@@ -52,6 +55,7 @@ class StudyConfig:
         "jobs": (0, None),
     }
     ALIASES: ClassVar[dict] = {"pairs": ("--pair",), "test_episodes": ("--episodes",)}
+    CHOICES: ClassVar[dict] = {"executor": EXECUTORS}
 
     def __post_init__(self):
         check_fields(self, "study config")
