@@ -15,9 +15,9 @@ from dle_sumo.errors import DLEError
 
 SUBCOMMANDS = {
     "regions": ("dle_sumo.regions.cli", "list the regions found, with their manifest fields"),
-    "build-net": ("dle_sumo.regions.build", "rebuild a region's .net.xml with netconvert"),
+    "build-net": ("dle_sumo.sim.netconvert", "rebuild a region's .net.xml with netconvert"),
     "make-regions": (
-        "dle_sumo.regions.generate",
+        "dle_sumo.experiments.make_regions",
         "write N region folders of one family, sampled from documented ranges",
     ),
     "check-regions": (

@@ -61,12 +61,15 @@ def number(
 
 def check_fields(config, where: str) -> None:
     """A config dataclass's values against its ``RANGES`` ((lo, hi[, lo_open]) per field,
-    each item of a tuple field) and ``CHOICES``: one DLEError naming the field."""
+    each item of a tuple field; an int ``lo`` marks an integer field) and ``CHOICES``: one
+    DLEError naming the field."""
     for name, (lo, hi, *rest) in getattr(config, "RANGES", {}).items():
         value = getattr(config, name)
         for item in value if isinstance(value, tuple) else (value,):
             if isinstance(item, bool) or not isinstance(item, int | float):
                 raise DLEError(f"{where}: {name} must be a number, got {item!r}")
+            if type(lo) is int and not isinstance(item, int):  # an integer field's range
+                raise DLEError(f"{where}: {name} must be an integer, got {item!r}")
             number(f"{where}: {name}", item, lo, hi, bool(rest and rest[0]))
     for name, allowed in getattr(config, "CHOICES", {}).items():
         value = getattr(config, name)

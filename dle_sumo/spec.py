@@ -24,7 +24,8 @@ All arrays have fixed shapes; absent vehicles, nodes and links are zero and mask
   nodes each vehicle is on or heading to; ``vehicle_node_mask`` the same shape.
 - ``local_mask`` (1,): 1 when local data is given in this episode.
 
-Boxes over [0, 1] are masks and hold only 0 and 1; integer boxes are window indices.
+The ``*_mask`` keys (boxes over [0, 1]) hold only 0 and 1; integer boxes are window
+indices.
 The replay buffer derives its compact storage from these facts (``storage_dtype``).
 """
 
@@ -125,8 +126,8 @@ def storage_dtype(key: str, box: spaces.Box) -> np.dtype:
     if np.issubdtype(box.dtype, np.integer):
         low, high = int(box.low.min()), int(box.high.max())
         return np.result_type(np.min_scalar_type(low), np.min_scalar_type(high))
-    if np.all(box.low == 0.0) and np.all(box.high == 1.0):  # a mask: 0 or 1
-        return np.dtype(np.uint8)
+    if key.endswith("_mask") and np.all(box.low == 0.0) and np.all(box.high == 1.0):
+        return np.dtype(np.uint8)  # a mask holds 0 or 1
     return np.dtype(np.float16 if key in HALF_PRECISION else box.dtype)
 
 

@@ -25,7 +25,7 @@ from dle_sumo.regions import (
     shipped_region_folders,
     shipped_regions,
 )
-from dle_sumo.regions.build import netconvert_words
+from dle_sumo.sim.netconvert import netconvert_words
 
 
 def one_line(excinfo, *parts: str) -> str:
@@ -277,7 +277,7 @@ def test_train_api_refuses_duplicate_regions_and_negative_seeds(tmp_path):
 
     with pytest.raises(DLEError, match="given more than once"):
         validate(TrainConfig("gm", ("merge_1", "merge_1"), 10, str(tmp_path)))
-    with pytest.raises(DLEError, match="--seed must be an integer >= 0"):
+    with pytest.raises(DLEError, match="seed must be finite and >= 0"):
         validate(TrainConfig("lm", ("merge_1",), 10, str(tmp_path), seed=-1))
 
 

@@ -74,3 +74,17 @@ def test_experiment_functions_read_in_one_screen():
             if isinstance(node, ast.FunctionDef) and node.end_lineno - node.lineno + 1 > 60:
                 long.append(f"{path.name}:{node.lineno} {node.name}")
     assert not long, long
+
+
+def test_no_circle_between_packages():
+    """The packages form layers (regions and sim below env, env below agents and
+    experiments): no package imports one that imports it back."""
+    edges: dict[str, set[str]] = {}
+    for name, deps in _imports().items():
+        here = ".".join(name.split(".")[:2])
+        for dep in deps:
+            there = ".".join(dep.split(".")[:2])
+            if there != here and there != "dle_sumo":
+                edges.setdefault(here, set()).add(there)
+    circles = sorted(f"{a} <-> {b}" for a in edges for b in edges[a] if a in edges.get(b, ()))
+    assert not circles, circles

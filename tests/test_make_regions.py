@@ -16,8 +16,8 @@ import sumolib
 
 from dle_sumo import cli
 from dle_sumo.errors import DLEError
+from dle_sumo.experiments import make_regions as gen
 from dle_sumo.regions import NETWORKS_DIR, load_region
-from dle_sumo.regions import generate as gen
 from dle_sumo.regions.ranges import FAMILIES, MergeRanges, TJunctionRanges
 
 SHORT = {"collect_runs": 1, "collect_seconds": 20.0, "check_episodes": 0}

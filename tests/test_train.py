@@ -130,7 +130,7 @@ def test_killed_checkpoint_write_keeps_the_old_file(tmp_path, monkeypatch):
 
 
 def test_user_errors_are_one_line(tmp_path):
-    with pytest.raises(DLEError, match="--agent"):
+    with pytest.raises(DLEError, match="agent must be one of dle, lm, gm"):
         train(TrainConfig(agent="xx", regions=REGIONS, steps=10, out=str(tmp_path / "x")))
     with pytest.raises(DLEError, match="no checkpoint"):
         train(config(tmp_path, "lm", "none"), resume=True)

@@ -4,13 +4,12 @@ from __future__ import annotations
 
 from pathlib import Path
 
-import pytest
+from mypy import api
 
 ROOT = Path(__file__).resolve().parents[1]
 
 
 def test_mypy_finds_no_errors(monkeypatch):
-    api = pytest.importorskip("mypy.api")
     monkeypatch.chdir(ROOT)
     out, err, code = api.run(["--config-file", str(ROOT / "pyproject.toml")])
     assert code == 0, out + err

@@ -9,9 +9,7 @@ from pathlib import Path
 import torch
 
 from dle_sumo.errors import DLEError
-from dle_sumo.files.atomic import remove_stale_temps, write_atomic, write_text_atomic
-
-__all__ = ["load", "remove_stale_temps", "save_atomic", "write_text_atomic"]
+from dle_sumo.files.atomic import write_atomic
 
 
 def save_atomic(obj, path: Path) -> None:

@@ -96,5 +96,7 @@ def scalar(terms: dict[str, float], config: RewardConfig) -> float:
     raw = weighted(terms, config)
     if config.mode == "raw":
         return raw
+    # the paper's bounds (highway-env's merge env) name their terms: a new term enters
+    # the [0, 1] mapping only if it is added here too
     low, high = config.collision + config.politeness, config.speed
     return (raw - low) / (high - low)

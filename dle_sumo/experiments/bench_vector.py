@@ -31,6 +31,7 @@ from dle_sumo.agents.config import AgentConfig
 from dle_sumo.agents.factory import make_agent
 from dle_sumo.agents.replay import ReplayBuffer
 from dle_sumo.experiments.setup import episode_seed, make_env, set_threads
+from dle_sumo.experiments.train import learning_step
 
 
 def _make(region: str):
@@ -64,8 +65,8 @@ def inline(agent, cfg, region: str, steps: int, seed: int) -> float:
         def on_step(obs, action, reward, next_obs, terminated, truncated, info):
             agent.store(action, reward, terminated, next_obs)
             count["n"] += 1
-            if count["n"] > cfg.learning_starts and count["n"] % cfg.train_every == 0:
-                agent.update(rng, cfg.beta_start)
+            n = count["n"]
+            learning_step(agent, cfg, n, cfg.beta(n, cfg.learning_starts + steps), rng)
 
         while count["n"] < cfg.learning_starts + steps:
             local = agent.use_local and bool(rng.random() < cfg.local_prob)
@@ -126,18 +127,15 @@ def vector(agent, cfg, region: str, steps: int, seed: int, n_envs: int) -> float
         venv.reset(seed=[episode_seed(seed, 10**6 + i) for i in range(n_envs)])
         for i in range(n_envs):
             reset(i)
-        total, start_total, due, wall = 0, 0, 0.0, 0.0
+        total, start_total, wall = 0, 0, 0.0
         t0: float | None = None
         while total < cfg.learning_starts + steps:
             if t0 is None and total >= cfg.learning_starts:
                 t0, start_total = time.perf_counter(), total
             actions = np.array([agent.act(o, {}, 0.1, rng) for o in obs])
             venv.step_async(actions)
-            if total >= cfg.learning_starts:  # overlapped with the workers' steps
-                due += n_envs / cfg.train_every
-                while due >= 1.0:
-                    agent.update(rng, cfg.beta_start)
-                    due -= 1.0
+            for n in range(total + 1, total + n_envs + 1):  # overlapped with the workers' steps
+                learning_step(agent, cfg, n, cfg.beta(n, cfg.learning_starts + steps), rng)
             nxt, reward, term, trunc, _ = venv.step_wait()
             total += n_envs
             for i in range(n_envs):

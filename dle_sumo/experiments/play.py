@@ -202,7 +202,7 @@ def main(args) -> int:
     if writer:
         print(f"{video}: {writer.frames} frames")
     if trace_path is not None:
-        from dle_sumo.agents.checkpoint import write_text_atomic
+        from dle_sumo.files.atomic import write_text_atomic
 
         record = {"policy": driver.label, "region": region.id, "local_data": driver.local}
         write_text_atomic(trace_path, json.dumps({**record, "episodes": episodes}))

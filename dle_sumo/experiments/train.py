@@ -35,12 +35,13 @@ import torch
 
 from dle_sumo import spec
 from dle_sumo.agents.base import Agent
-from dle_sumo.agents.checkpoint import load, remove_stale_temps, save_atomic, write_text_atomic
+from dle_sumo.agents.checkpoint import load, save_atomic
 from dle_sumo.agents.config import AgentConfig
 from dle_sumo.agents.factory import AGENTS, make_agent
 from dle_sumo.env.config import EnvConfig
 from dle_sumo.errors import (
     DLEError,
+    check_fields,
     region_list,
     writable_dir,
 )
@@ -55,6 +56,7 @@ from dle_sumo.experiments.setup import (
     make_env,
     set_threads,
 )
+from dle_sumo.files.atomic import remove_stale_temps, write_text_atomic
 from dle_sumo.regions import distinct_regions
 
 
@@ -157,20 +159,12 @@ class RunFiles:
 
 
 def validate(cfg: TrainConfig) -> None:
-    if cfg.agent not in AGENTS:
-        raise DLEError(f"--agent: unknown agent '{cfg.agent}' (choose from {', '.join(AGENTS)})")
+    check_fields(cfg, "train config")  # RANGES and CHOICES
     if not cfg.regions:
         raise DLEError("--regions: at least one region is needed")
     twice = sorted({r for r in cfg.regions if cfg.regions.count(r) > 1})
     if twice:
         raise DLEError(f"--regions: {', '.join(twice)} given more than once")
-    if not isinstance(cfg.seed, int) or cfg.seed < 0:
-        raise DLEError(f"--seed must be an integer >= 0, got {cfg.seed!r}")
-    for name in ("steps", "eval_every", "eval_episodes", "checkpoint_every"):
-        if getattr(cfg, name) < 1:
-            raise DLEError(f"--{name.replace('_', '-')} must be at least 1")
-    if not 0.0 <= cfg.select_after <= 1.0:  # NaN fails this too
-        raise DLEError(f"--select-after must be in [0, 1], got {cfg.select_after}")
     check_device(cfg.device)
 
 

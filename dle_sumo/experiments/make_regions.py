@@ -29,9 +29,9 @@ import numpy as np
 
 from dle_sumo.errors import DLEError, cli_number, nonneg_int, positive_int, writable_dir
 from dle_sumo.regions import MANIFEST, Region, load_region
-from dle_sumo.regions.build import run_netconvert
 from dle_sumo.regions.families import DECISION_PERIOD, DEPART_POS, HORIZON, WRITERS, RegionFiles
 from dle_sumo.regions.ranges import FAMILIES, FamilyRanges
+from dle_sumo.sim.netconvert import run_netconvert
 
 MARKER = "generated.json"  # what make-regions wrote in --out; no marker, no replacing
 RANKING = ("ranking.json", "ranking.md")
