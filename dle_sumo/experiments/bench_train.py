@@ -24,9 +24,14 @@ from dle_sumo.experiments.setup import episode_seed, make_env, set_threads
 from dle_sumo.experiments.train import learning_step
 
 
-def benchmark(agent: str, region: str, steps: int, *, seed: int = 0, env=None) -> dict:
+def benchmark(
+    agent: str, region: str, steps: int, *, seed: int = 0, env=None, cfg: AgentConfig | None = None
+) -> dict:
+    """``cfg``: the learner's settings (default: the defaults, learning from a quarter of
+    ``steps`` on at the latest)."""
     set_threads(1)
-    cfg = AgentConfig(learning_starts=min(AgentConfig.learning_starts, max(1, steps // 4)))
+    if cfg is None:
+        cfg = AgentConfig(learning_starts=min(AgentConfig.learning_starts, max(1, steps // 4)))
     learner = make_agent(agent, cfg, [region], "cpu", seed)
     rng = np.random.default_rng(seed)
     own_env = env is None

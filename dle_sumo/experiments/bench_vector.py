@@ -30,6 +30,7 @@ from dle_sumo import spec
 from dle_sumo.agents.config import AgentConfig
 from dle_sumo.agents.factory import make_agent
 from dle_sumo.agents.replay import ReplayBuffer
+from dle_sumo.experiments.bench_train import benchmark
 from dle_sumo.experiments.setup import episode_seed, make_env, set_threads
 from dle_sumo.experiments.train import learning_step
 
@@ -39,8 +40,6 @@ def _make(region: str):
     cannot stack the env's nested ones (crash records, reward terms), and the learner
     does not read them."""
     import gymnasium
-
-    from dle_sumo.experiments.setup import make_env
 
     class NoInfo(gymnasium.Wrapper):
         def reset(self, **kwargs):
@@ -52,40 +51,12 @@ def _make(region: str):
     return NoInfo(make_env([region]))
 
 
-def inline(agent, cfg, region: str, steps: int, seed: int) -> float:
-    """The training loop's shape: act, step, store, update every ``train_every`` steps,
-    in one process. Env steps per second after ``learning_starts``."""
-    from dle_sumo.experiments.runner import run_episode
-
-    rng = np.random.default_rng(seed)
-    env = make_env([region])
-    count, wall, episode = {"n": 0}, 0.0, 0
-    try:
-
-        def on_step(obs, action, reward, next_obs, terminated, truncated, info):
-            agent.store(action, reward, terminated, next_obs)
-            count["n"] += 1
-            n = count["n"]
-            learning_step(agent, cfg, n, cfg.beta(n, cfg.learning_starts + steps), rng)
-
-        while count["n"] < cfg.learning_starts + steps:
-            local = agent.use_local and bool(rng.random() < cfg.local_prob)
-            t0, before = time.perf_counter(), count["n"]
-            run_episode(
-                env,
-                lambda o, i: agent.act(o, i, 0.1, rng),
-                seed=episode_seed(seed, episode),
-                options={"region": region, "local_data": local},
-                on_reset=lambda o, i: agent.begin_episode(o, i, region),
-                on_step=on_step,
-                max_steps=cfg.learning_starts + steps - count["n"],
-            )
-            if before >= cfg.learning_starts:
-                wall += time.perf_counter() - t0
-            episode += 1
-    finally:
-        env.close()
-    return _learning_steps(count["n"], cfg, wall, steps)
+def inline(kind: str, cfg, region: str, steps: int, seed: int) -> float:
+    """Today's training loop in one process (``bench train``'s measurement): env steps per
+    second once learning has started."""
+    return benchmark(kind, region, cfg.learning_starts + steps, seed=seed, cfg=cfg)[
+        "env_steps_per_s"
+    ]
 
 
 def _learning_steps(total, cfg, wall, steps):
@@ -165,7 +136,7 @@ def main(argv=None) -> int:
     for mode, n in settings:
         agent = make_agent(args.agent, cfg, [args.region], "cpu", args.seed)
         if mode == "inline":
-            rate = inline(agent, cfg, args.region, args.steps, args.seed)
+            rate = inline(args.agent, cfg, args.region, args.steps, args.seed)
             base = rate
         else:
             rate = vector(agent, cfg, args.region, args.steps, args.seed, n)
