@@ -11,7 +11,7 @@ step seeded, so that a rerun writes the same net and routes:
    (netconvert --keep-edges.in-boundary, which keeps every edge the polygon touches);
 4. the region's demand: the city's routes cut to the region (cutRoutes.py, departure
    times shifted by the driving time to the region's edge), with this project's Table I
-   driver types (networks/generate_routes.py) in place of SUMO's default type.
+   driver types (dle_sumo/regions/routes.py) in place of SUMO's default type.
 
 ``region.toml`` is written only when missing (it is the committed, hand-written manifest).
 Then collect the local data and check the region:
@@ -35,7 +35,8 @@ import xml.etree.ElementTree as ET
 from pathlib import Path
 
 import sumo
-from generate_routes import BASE, DELTAS, EGO, fmt
+
+from dle_sumo.regions.routes import BASE, DELTAS, EGO, fmt
 
 HERE = Path(__file__).resolve().parent
 SUMO_HOME = Path(sumo.SUMO_HOME)
