@@ -150,7 +150,7 @@ def main(args: argparse.Namespace) -> int:
         for name in names_of(args):
             print(json.dumps(bench_memory(name, args.episodes, args.seed)), flush=True)
         return 0
-    names = [args.region] if args.region else [r.id for r in shipped_regions()]
+    names = names_of(args)
     if args.what == "train":
         from dle_sumo.agents.factory import AGENTS
         from dle_sumo.experiments.bench_train import compare

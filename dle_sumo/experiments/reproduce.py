@@ -138,12 +138,10 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
 
 
 def main(args: argparse.Namespace) -> int:
-    from dle_sumo.regions import shipped_pairs
-
     quick = bool(args.quick)
     cfg = config_from_args(args, StudyConfig(**(QUICK if quick else {}), quick=quick))
-    if cfg.pairs in ((), ("all",)):
-        cfg = replace(cfg, pairs=tuple(shipped_pairs()))
+    if cfg.pairs == ("all",):  # the old spelling of the default: reproduce() fills them in
+        cfg = replace(cfg, pairs=())
     if args.out is None:
         cfg = replace(cfg, out="results/quick" if quick else StudyConfig.out)
     if cfg.executor == "ray":
