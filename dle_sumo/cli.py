@@ -32,6 +32,10 @@ SUBCOMMANDS = {
         "watch a policy drive: sumo-gui, a video, or a trace of every scene",
     ),
     "reproduce": ("dle_sumo.experiments.reproduce", "the paper's study: Table III and figures"),
+    "scale": (
+        "dle_sumo.experiments.scale",
+        "the scaling study: n_s = 2, 4, 8 generated regions and held-out ones (zero-shot)",
+    ),
     "bench": ("dle_sumo.experiments.bench", "speed benchmarks (env, train)"),
 }
 

@@ -245,7 +245,7 @@ def test_atomic_text_writes_leave_no_temp_and_follow_the_umask(tmp_path):
 
 
 def test_a_study_clears_the_stale_temps_of_its_own_files_only(tmp_path):
-    from dle_sumo.experiments.reproduce import _remove_stale_temps
+    from dle_sumo.experiments.reproduce import clear_stale_temps
     from dle_sumo.experiments.study.plan import StudyConfig, jobs_of
 
     cfg = StudyConfig(pairs=("merge",), seeds=1, out=str(tmp_path))
@@ -261,7 +261,7 @@ def test_a_study_clears_the_stale_temps_of_its_own_files_only(tmp_path):
     for path in stale + kept:
         path.parent.mkdir(parents=True, exist_ok=True)
         path.write_bytes(b"x")
-    _remove_stale_temps(tmp_path, jobs_of(cfg))
+    clear_stale_temps(tmp_path, jobs_of(cfg))
     assert not any(path.exists() for path in stale) and all(path.exists() for path in kept)
 
 

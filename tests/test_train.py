@@ -169,6 +169,16 @@ def test_best_validation_model_is_kept_and_tested_by_default(tmp_path):
     assert final["trained_steps"] == 450 and chosen["trained_steps"] == best["step"]
 
 
+def test_the_selecting_evaluations_use_select_episodes(tmp_path):
+    from dataclasses import replace
+
+    cfg = replace(config(tmp_path, "lm", "lm", steps=450), select_episodes=5)
+    run = train(cfg, env=FakeDLEEnv(list(REGIONS)))
+    evals = [json.loads(x) for x in (run / "evals.jsonl").read_text().splitlines()]
+    counts = [(e["step"] >= 225, {r["episodes"] for r in e["regions"].values()}) for e in evals]
+    assert counts == [(False, {2}), (False, {2}), (True, {5}), (True, {5})]  # from half on: 5
+
+
 def test_runs_record_their_env_and_layout(tmp_path):
     from dle_sumo import spec
     from dle_sumo.env.config import EnvConfig

@@ -99,6 +99,7 @@ class DLESumoEnv(gym.Env):
         self._current: _RegionData | None = None
         self._ended = True  # no episode running: step() is refused until reset()
         self._builders: dict[str, ObservationBuilder] = {}
+        self._transferred: dict[tuple[str, str], tuple[np.ndarray, np.ndarray]] = {}
 
     # -- set-up ----------------------------------------------------------------------
     def _load(self, name) -> _RegionData:
@@ -162,6 +163,25 @@ class DLESumoEnv(gym.Env):
             data.local = load_node_features(data.region, data.graph)
         return data.local
 
+    def _local_from(self, source: _RegionData, target: _RegionData):
+        """Another region's local data on this region's lane nodes (a control: does the
+        policy use what the data says?)."""
+        from dle_sumo.local.features import transfer_node_features
+
+        key = (source.region.id, target.region.id)
+        if key not in self._transferred:
+            self._transferred[key] = transfer_node_features(
+                source.graph, self._local(source), target.graph
+            )
+        return self._transferred[key]
+
+    def _data_of(self, name) -> _RegionData:
+        key = str(name)
+        data = self._by_id.get(key) or self._by_id.get(load_region(key).id)
+        if data is None:
+            raise DLEError(f"region '{key}' is not one of this env's {list(self._by_id)}")
+        return data
+
     @property
     def regions(self) -> list[Region]:
         return [d.region for d in self._regions]
@@ -174,22 +194,23 @@ class DLESumoEnv(gym.Env):
             the same seed gives the same episode.
         :param options: ``{"region": name or folder}`` picks the region (else one is drawn);
             ``{"local_data": bool}`` gives or withholds local data this episode (else the
-            env's ``local_data``).
+            env's ``local_data``); ``{"local_data_from": region}`` gives another of the
+            env's regions' data, laid onto this region's lane nodes by lane id.
         :return: the first observation and its ``StepInfo``.
         """
         super().reset(seed=seed)
         self._ended = True  # until this reset has worked
         options = options or {}
         if "region" in options and options["region"] is not None:
-            key = str(options["region"])
-            data = self._by_id.get(key) or self._by_id.get(load_region(key).id)
-            if data is None:
-                raise DLEError(f"region '{key}' is not one of this env's {list(self._by_id)}")
+            data = self._data_of(options["region"])
         else:
             data = self._regions[int(self.np_random.integers(len(self._regions)))]
         self._current = data
         self._episode_local = bool(options.get("local_data", self.local_data))
         local = self._local(data) if self._episode_local else None
+        source = options.get("local_data_from")
+        if local is not None and source is not None and self._data_of(source) is not data:
+            local = self._local_from(self._data_of(source), data)
         self._episode_local_data = local
         self._session.reset(data.region, self.np_random)
         region = data.region

@@ -32,8 +32,11 @@ EVAL_SEED_BASE = 1_000_000  # final evaluations: seeds 1_000_000 + i, the same f
 CURVE_SEED_BASE = 2_000_000  # training-curve evaluations: 2_000_000 + i
 
 
-def evaluate_agent(env, agent, regions, episodes, local, seed_base, level=0.95) -> dict:
-    """Greedy episodes on seeds seed_base + i in each region; per-region summaries."""
+def evaluate_agent(
+    env, agent, regions, episodes, local, seed_base, level=0.95, local_from=None
+) -> dict:
+    """Greedy episodes on seeds seed_base + i in each region; per-region summaries.
+    ``local_from`` (region -> region) gives a region another region's local data."""
     out, latencies = {}, []
 
     def policy(obs, info):
@@ -45,7 +48,11 @@ def evaluate_agent(env, agent, regions, episodes, local, seed_base, level=0.95) 
                 env,
                 policy,
                 seed=seed_base + i,
-                options={"region": region, "local_data": bool(local)},
+                options={
+                    "region": region,
+                    "local_data": bool(local),
+                    "local_data_from": (local_from or {}).get(region),
+                },
                 time_policy=True,
             )
             for i in range(episodes)
@@ -112,6 +119,7 @@ def evaluate(
     seed_base: int = EVAL_SEED_BASE,
     write: bool = True,
     which: str = "best",
+    local_from: dict[str, str] | None = None,
 ) -> dict:
     """Evaluates a run's policy greedily on fixed test seeds; writes
     ``evaluation_<which>_<local>_<regions>.json`` into the run directory (unless ``write``
@@ -126,6 +134,7 @@ def evaluate(
     :param seed_base: the first test seed (the study's: ``EVAL_SEED_BASE``).
     :param write: write the JSON file.
     :param which: ``"best"`` (the best validation evaluation's weights) or ``"final"``.
+    :param local_from: region -> the region whose local data it gets (a control).
     """
     set_threads(1)
     run_dir = Path(run_dir)
@@ -135,7 +144,9 @@ def evaluate(
     env = make_env(regions, saved["env_config"]) if own_env else env
     check_env_config(env, saved["env_config"], f"the model of {run_dir}")
     try:
-        result = evaluate_agent(env, agent, regions, episodes, local, seed_base)
+        result = evaluate_agent(
+            env, agent, regions, episodes, local, seed_base, local_from=local_from
+        )
     finally:
         if own_env:
             env.close()
@@ -146,12 +157,14 @@ def evaluate(
         "trained_steps": saved["step"],
         "model": saved["model"],
         "local_data": local,
+        "local_data_from": local_from or {},
         "params": agent.n_params(),
         **result,
     }
     if write:
         tags = "+".join(Path(r).name for r in regions)  # a region may be given as a folder
-        name = f"evaluation_{saved['model']}_{'local' if local else 'nolocal'}_{tags}.json"
+        data = ("local" if local else "nolocal") + ("-swapped" if local_from else "")
+        name = f"evaluation_{saved['model']}_{data}_{tags}.json"
         (run_dir / name).write_text(json.dumps(result, indent=2))
     return result
 

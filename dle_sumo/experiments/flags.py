@@ -107,7 +107,8 @@ def _argparse_kwargs(flag: Flag, default: Any) -> dict:
         choices = getattr(flag.config, "CHOICES", {}).get(name)
         kwargs.update(choices=choices, metavar=None) if choices else None
     elif kind is tuple and args[-1] is Ellipsis:  # a comma-separated list
-        kwargs.update(type=lambda text: tuple(t for t in text.split(",") if t), metavar="A,B")
+        item = cli_number(args[0], lo, hi) if args[0] in (int, float) else str
+        kwargs.update(type=lambda text: tuple(item(t) for t in text.split(",") if t), metavar="A,B")
     elif kind is tuple:  # a fixed-length tuple of numbers
         kwargs.update(nargs=len(args), type=cli_number(args[0], lo, hi), metavar=name.upper())
     elif kind in (typing.Union, types.UnionType):  # X | None: the field's own type

@@ -58,15 +58,24 @@ def reproduce(cfg: StudyConfig) -> dict:
     out = Path(cfg.out)
     out.mkdir(parents=True, exist_ok=True)
     jobs = jobs_of(cfg)
-    _remove_stale_temps(out, jobs)
-    _check_settings(out, cfg)
-    workers = cfg.jobs or os.cpu_count() or 1
+    clear_stale_temps(out, jobs)
+    check_settings(out, cfg)
     start = time.perf_counter()
-    results = []
+    results = execute(run_job, jobs, cfg, "study runs")
+    summary = {**summarise(cfg, results), **timing(cfg, results, start)}
+    write(out / "results.json", to_json(summary))
+    write(out / "results.md", markdown(summary))
+    write(out / "params.json", to_json(params_against_regions()))
+    return summary
+
+
+def execute(fn, jobs: list[dict], cfg, desc: str) -> list[dict]:
+    """Every job through ``cfg.executor`` with a progress bar; the results."""
     from tqdm import tqdm
 
-    bar = tqdm(total=len(jobs), desc="study runs", unit="run")
-    runs = run_jobs(run_job, jobs, cfg.executor, cfg.jobs, cfg.address)
+    results = []
+    bar = tqdm(total=len(jobs), desc=desc, unit="run")
+    runs = run_jobs(fn, jobs, cfg.executor, cfg.jobs, cfg.address)
     try:
         for result in runs:
             results.append(result)
@@ -76,15 +85,17 @@ def reproduce(cfg: StudyConfig) -> dict:
     finally:  # a failed or interrupted run stops the study, not after the whole queue
         runs.close()
         bar.close()
-    summary = summarise(cfg, results)
-    summary["wall_s"] = time.perf_counter() - start  # this invocation (reused runs are free)
-    summary["workers"] = workers if cfg.executor == "pool" else None  # Ray: the cluster's
-    summary["executor"] = cfg.executor
-    summary["run_seconds_total"] = sum(r["wall_s"] for r in results)  # what the runs took
-    write(out / "results.json", to_json(summary))
-    write(out / "results.md", markdown(summary))
-    write(out / "params.json", to_json(params_against_regions()))
-    return summary
+    return results
+
+
+def timing(cfg, results: list[dict], start: float) -> dict:
+    workers = cfg.jobs or os.cpu_count() or 1
+    return {
+        "wall_s": time.perf_counter() - start,  # this invocation (reused runs are free)
+        "workers": workers if cfg.executor == "pool" else None,  # Ray: the cluster's
+        "executor": cfg.executor,
+        "run_seconds_total": sum(r["wall_s"] for r in results),  # what the runs took
+    }
 
 
 # what a study writes atomically (older versions' temporaries were NAME.tmp)
@@ -98,7 +109,7 @@ STUDY_FILES = (
 )
 
 
-def _remove_stale_temps(out: Path, jobs: list[dict]) -> None:
+def clear_stale_temps(out: Path, jobs: list[dict]) -> None:
     """The temporaries of writes a killed study cut short, in the folders it writes."""
     from dle_sumo.files.atomic import remove_stale_temps
 
@@ -106,14 +117,14 @@ def _remove_stale_temps(out: Path, jobs: list[dict]) -> None:
         remove_stale_temps(folder, STUDY_FILES)
 
 
-def _check_settings(out: Path, cfg: StudyConfig) -> None:
+def check_settings(out: Path, cfg) -> None:
     """An interrupted study resumes only with the settings it was started with."""
     from dle_sumo.agents.config import AgentConfig
     from dle_sumo.env.config import EnvConfig, differences
 
     settings = out / "study.json"
     where = ("jobs", "pairs", "out", "executor", "address")  # where runs go, not what they are
-    mine = {k: v for k, v in asdict(cfg).items() if k not in where}
+    mine = json.loads(json.dumps({k: v for k, v in asdict(cfg).items() if k not in where}))
     mine["agent_config"] = AgentConfig().to_dict()  # the learners' defaults the runs use
     mine["env_config"] = json.loads(json.dumps(EnvConfig().to_dict()))  # and the env's
     if settings.is_file():

@@ -72,6 +72,9 @@ class TrainConfig:
     # the test model is the best evaluation's (fewest collisions, then highest reward) from
     # this share of the run on: earlier policies can score well on a few seeds by luck
     select_after: float = 0.5
+    # episodes per region of the evaluations that select it (from select_after on): a few
+    # crashes decide, so these need more than the curve's; 0: eval_episodes
+    select_episodes: int = 0
     checkpoint_every: int = 2_500  # env steps between checkpoints (resume points)
     device: str = "cpu"  # cpu or cuda[:N]
     threads: int = 1  # torch threads: runs go in parallel, one per core
@@ -86,6 +89,7 @@ class TrainConfig:
         "eval_every": (1, None),
         "eval_episodes": (1, None),
         "select_after": (0.0, 1.0),
+        "select_episodes": (0, None),
         "checkpoint_every": (1, None),
         "threads": (1, None),
     }
@@ -283,8 +287,10 @@ def evaluate_and_select(
     """A validation evaluation (its evals.jsonl line); best.pt follows the best one from
     ``select_after`` of the run on. A driver first: the fewest collisions, then the highest
     reward, on the validation seeds (disjoint from the test seeds)."""
+    eligible = loop.step >= cfg.select_after * cfg.steps
+    episodes = cfg.select_episodes if eligible and cfg.select_episodes else cfg.eval_episodes
     result = evaluate_agent(
-        env, agent, cfg.regions, cfg.eval_episodes, agent.use_local, CURVE_SEED_BASE, level=0.9
+        env, agent, cfg.regions, episodes, agent.use_local, CURVE_SEED_BASE, level=0.9
     )
     per_region = result["regions"]
     line = {
@@ -296,7 +302,6 @@ def evaluate_and_select(
     }
     append_line(files.evals, line)
     score = [-line["collision_rate"], line["mean_reward"]]
-    eligible = loop.step >= cfg.select_after * cfg.steps
     if eligible and score > (loop.best_score or [-math.inf, -math.inf]):
         loop.best_score, loop.best_step = score, loop.step
         save_atomic(model_record(agent, cfg, loop.step), files.best)

@@ -39,7 +39,8 @@ class StudyConfig:
     steps: int = 40_000  # env steps of training per run
     test_episodes: int = 100  # per policy, region and seed
     eval_every: int = 5_000  # env steps between training-curve / validation evaluations ...
-    eval_episodes: int = 20  # ... of this many episodes per region (validation seeds)
+    eval_episodes: int = 10  # ... of this many episodes per region (validation seeds) ...
+    select_episodes: int = 40  # ... this many in the second half, where the test model is picked
     jobs: int = 0  # parallel processes; 0: one per CPU core
     executor: str = "pool"  # or "ray": each run a Ray task of one CPU (experiments/executors.py)
     address: str | None = None  # Ray: an existing cluster's address; none: a local Ray
@@ -52,6 +53,7 @@ class StudyConfig:
         "test_episodes": (1, None),
         "eval_every": (1, None),
         "eval_episodes": (1, None),
+        "select_episodes": (0, None),
         "jobs": (0, None),
     }
     ALIASES: ClassVar[dict] = {"pairs": ("--pair",), "test_episodes": ("--episodes",)}
@@ -67,6 +69,7 @@ QUICK: dict[str, Any] = {
     "test_episodes": 10,
     "eval_every": 1_000,
     "eval_episodes": 3,
+    "select_episodes": 3,
 }
 
 
@@ -98,6 +101,7 @@ def jobs_of(cfg: StudyConfig) -> list[dict[str, Any]]:
                         "test_episodes": cfg.test_episodes,
                         "eval_every": cfg.eval_every,
                         "eval_episodes": cfg.eval_episodes,
+                        "select_episodes": cfg.select_episodes,
                     }
                 )
     # the slowest runs (several regions, bigger models) first: better packing on few cores

@@ -16,23 +16,16 @@ from dle_sumo.experiments.study.plan import CASE_POLICIES, CASE_SEED, to_json, w
 
 def run_job(job: dict) -> dict:
     """Trains (or resumes) one run, tests it, records the case-study episode."""
-    from dle_sumo.experiments.setup import make_env
-    from dle_sumo.experiments.train import train
-
     run_dir = Path(job["dir"])
-    done = _finished(run_dir / "test.json")
+    done = finished(run_dir / "test.json")
     if done is not None:
         return done
     if job.get("kind") == "scripted":
         return run_scripted(job)
-    cfg = _train_config(job, run_dir)
-    resume = (run_dir / "checkpoint.pt").is_file()
-    if run_dir.exists() and not resume:
-        shutil.rmtree(run_dir)  # killed before its first checkpoint: nothing to keep
     start = time.perf_counter()
-    env = make_env(job["regions"], cfg.env_config)
+    env = job_env(job)
     try:
-        train(cfg, env=env, resume=resume)
+        train_run(job, run_dir, env)
         tests = _test(job, run_dir, env)
         if job["policy"] in CASE_POLICIES:
             case = case_study(run_dir, job["regions"][-1], env)
@@ -45,7 +38,7 @@ def run_job(job: dict) -> dict:
         "best_step": tests["default"]["trained_steps"],
         "wall_s": time.perf_counter() - start,
         "tests": {
-            name: {r: _summary(v) for r, v in t["regions"].items()} for name, t in tests.items()
+            name: {r: summary(v) for r, v in t["regions"].items()} for name, t in tests.items()
         },
         "decision_latency_ms_median": tests["default"]["decision_latency_ms_median"],
         "curve": curve_end(run_dir / "evals.jsonl"),
@@ -54,7 +47,25 @@ def run_job(job: dict) -> dict:
     return result
 
 
-def _finished(done_file: Path) -> dict | None:
+def job_env(job: dict):
+    """The env a job trains and tests in: all the regions it is tested on."""
+    from dle_sumo.experiments.setup import make_env
+
+    return make_env(job["regions"], _train_config(job, Path(job["dir"])).env_config)
+
+
+def train_run(job: dict, run_dir: Path, env) -> None:
+    """Trains a job's run, or resumes it from its checkpoint."""
+    from dle_sumo.experiments.train import train
+
+    cfg = _train_config(job, run_dir)
+    resume = (run_dir / "checkpoint.pt").is_file()
+    if run_dir.exists() and not resume:
+        shutil.rmtree(run_dir)  # killed before its first checkpoint: nothing to keep
+    train(cfg, env=env, resume=resume)
+
+
+def finished(done_file: Path) -> dict | None:
     """The result of a run a previous invocation finished, if any."""
     if not done_file.is_file():
         return None
@@ -80,6 +91,7 @@ def _train_config(job: dict, run_dir: Path):
         seed=job["seed"],
         eval_every=job["eval_every"],
         eval_episodes=job["eval_episodes"],
+        select_episodes=job.get("select_episodes", 0),
         checkpoint_every=job["eval_every"],
         progress=False,
     )
@@ -114,7 +126,7 @@ def curve_end(evals_path: Path) -> dict:
     }
 
 
-def _summary(region_result: dict) -> dict:
+def summary(region_result: dict) -> dict:
     keys = (
         "mean_reward",
         "collision_rate",

@@ -1,0 +1,115 @@
+"""The scaling study's figures (``dle-sumo scale``): APR and R_c against n_s on the
+training and on the held-out regions (mean over seeds, 90% CI bars), parameters against
+n_s as counted from the trained models, and the zero-shot comparison on the held-out
+regions.
+
+usage: python analysis/plot_scale.py RESULTS_DIR
+"""
+
+from __future__ import annotations
+
+import sys
+
+import numpy as np
+from _common import POLICY_COLOURS, load_results, plt, results_dir, save
+
+COLOURS = {**POLICY_COLOURS, "LM_all": POLICY_COLOURS["LM_12"], "LM_own": "tab:gray"}
+POLICIES = ("DLE", "GM", "LM_all")
+
+
+def series(rows, policy, tested, key, variant="default"):
+    """n_s, means, half-widths of one policy's ``key`` on one test set."""
+    found = sorted(
+        (r for r in rows
+         if r["policy"] == policy and r["tested"] == tested and r["variant"] == variant),
+        key=lambda r: r["n_s"],
+    )  # fmt: skip
+    half = [np.nan if r[key][1] is None else r[key][1] for r in found]
+    return [r["n_s"] for r in found], [r[key][0] for r in found], half
+
+
+def against_n_s(path, summary) -> None:
+    rows = summary["rows"]
+    n_values = sorted(summary["config"]["n_s"])
+    fig, axes = plt.subplots(2, 2, figsize=(10, 7), sharex=True)
+    for col, tested in enumerate(("training", "held-out")):
+        for row, (key, label) in enumerate((("apr", "APR"), ("collision_rate", "R_c"))):
+            ax = axes[row][col]
+            for i, policy in enumerate(POLICIES):
+                n, mean, half = series(rows, policy, tested, key)
+                x = np.array(n, dtype=float) * (1 + 0.03 * (i - 1))  # side by side
+                ax.errorbar(x, mean, yerr=half, fmt="o-", capsize=3,
+                            color=COLOURS[policy], label=policy)  # fmt: skip
+            ref = "GM" if tested == "training" else "LM_own"
+            norm = f" ({ref} = 1)" if key == "apr" else ""
+            ax.set_title(f"{label} on the {tested} regions{norm}")
+            ax.set_xscale("log", base=2)
+            ax.set_xticks(n_values, [str(k) for k in n_values])
+            ax.minorticks_off()
+            ax.grid(alpha=0.3)
+            if row == 1:
+                ax.set_xlabel("training regions n_s")
+    axes[0][0].legend()
+    cfg = summary["config"]
+    fig.suptitle(f"{cfg['family']}: {cfg['seeds']} seed(s), 90% CI over seeds"
+                 + (" - QUICK preset: noise" if cfg["quick"] else ""))  # fmt: skip
+    save(fig, path, "scale_apr_rc")
+
+
+def params(path, summary) -> None:
+    fig, ax = plt.subplots(figsize=(5, 3.5))
+    for policy in POLICIES:
+        n, _, _ = series(summary["rows"], policy, "training", "apr")
+        counts = [next(r["params"] for r in summary["rows"]
+                       if r["policy"] == policy and r["n_s"] == k) for k in n]  # fmt: skip
+        ax.plot(n, counts, "o-", color=COLOURS[policy], label=policy)
+    ax.set_xscale("log", base=2)
+    ax.set_xlabel("training regions n_s")
+    ax.set_ylabel("parameters (trained models)")
+    ax.legend()
+    ax.grid(alpha=0.3)
+    save(fig, path, "scale_params")
+
+
+def zero_shot(path, summary) -> None:
+    """APR on the held-out regions at the largest n_s: DLE with its data, another
+    region's, none; GM; LM_all; the own-region LM."""
+    rows = [r for r in summary["rows"] if r["tested"] == "held-out"]
+    n = max(r["n_s"] for r in rows if r["n_s"] is not None)
+    bars = [
+        ("DLE", "default", "DLE\nown data"),
+        ("DLE", "swapped", "DLE\nwrong data"),
+        ("DLE", "nolocal", "DLE\nno data"),
+        ("GM", "default", "GM\nnearest expert"),
+        ("LM_all", "default", "LM_all"),
+    ]
+    labels, means, halves, colours = [], [], [], []
+    for policy, variant, label in bars:
+        found = [r for r in rows if r["policy"] == policy and r["variant"] == variant
+                 and r["n_s"] == n]  # fmt: skip
+        if found:
+            labels.append(label)
+            means.append(found[0]["apr"][0])
+            halves.append(np.nan if found[0]["apr"][1] is None else found[0]["apr"][1])
+            colours.append(COLOURS[policy])
+    fig, ax = plt.subplots(figsize=(7, 3.5))
+    ax.bar(range(len(means)), means, yerr=halves, capsize=3, color=colours)
+    ax.axhline(1.0, color=COLOURS["LM_own"], linestyle="--", label="LM_own (trained there)")
+    ax.set_xticks(range(len(labels)), labels)
+    ax.set_ylabel("APR on the held-out regions")
+    ax.set_ylim(min(0.8, np.nanmin(means) - 0.05), max(1.05, np.nanmax(means) + 0.05))
+    ax.set_title(f"zero-shot, n_s = {n}")
+    ax.legend(loc="lower right")
+    save(fig, path, "scale_zero_shot")
+
+
+def main() -> None:
+    path = results_dir(sys.argv)
+    summary = load_results(path)
+    against_n_s(path, summary)
+    params(path, summary)
+    zero_shot(path, summary)
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,114 @@
+"""``dle-sumo scale``: the scaling study (many regions and unseen regions).
+
+For each n_s of ``--n-s`` (2, 4, 8), DLE (one network whatever n_s), GM (n_s experts)
+and LM_all (one network, no local data) are trained on the first n_s of a family's
+generated regions with several seeds, a budget growing with log2(n_s), and tested on
+those regions and on ``--held-out`` regions no policy trained on: DLE there with the
+region's collected local data only (no retraining), with another held-out region's
+data, and with none; GM with its nearest expert by global position; LM_all as is. An LM
+trained on each held-out region alone is the reference its APR is normalised by.
+
+The regions are written first by ``make-regions`` into ``<out>/regions`` (reused when
+there). Runs go through the same executors as ``reproduce`` (process pool or Ray), each
+finished run writes ``test.json`` and an interrupted study resumes. Output: run
+directories ``n_s_<n>/<policy>/seed_<k>/`` and ``own/<region>/LM_own/seed_<k>/``,
+``results.json``, ``results.md``; figures: ``python analysis/plot_scale.py <out>``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import time
+from dataclasses import replace
+from pathlib import Path
+
+from dle_sumo.errors import DLEError, writable_dir
+from dle_sumo.experiments.executors import import_ray
+from dle_sumo.experiments.flags import add_config_flags, config_from_args
+from dle_sumo.experiments.reproduce import check_settings, clear_stale_temps, execute, timing
+from dle_sumo.experiments.study.plan import to_json, write
+from dle_sumo.experiments.study.scale_plan import (
+    SCALE_QUICK,
+    ScaleConfig,
+    jobs_of_scale,
+    region_folders,
+    run_scale_job,
+)
+from dle_sumo.experiments.study.scale_table import markdown_scale, summarise_scale
+
+
+def generate_config(cfg: ScaleConfig):
+    from dle_sumo.experiments.make_regions import GenerateConfig
+
+    return GenerateConfig(
+        family=cfg.family,
+        count=max(cfg.n_s) + cfg.held_out,
+        seed=cfg.region_seed,
+        collect_runs=cfg.collect_runs,
+        collect_seconds=cfg.collect_seconds,
+        check_episodes=cfg.check_episodes,
+    )
+
+
+def ensure_regions(cfg: ScaleConfig, log=print) -> Path:
+    """``<out>/regions``: make-regions output for this study, generated when missing."""
+    from dle_sumo.experiments.make_regions import MARKER, generate
+
+    folder = Path(cfg.out) / "regions"
+    gen = generate_config(cfg)
+    wanted = {"family": gen.family, "count": gen.count, "seed": gen.seed,
+              "check_episodes": gen.check_episodes,
+              "collect": {"runs": gen.collect_runs, "seconds": gen.collect_seconds}}  # fmt: skip
+    try:
+        found = json.loads((folder / MARKER).read_text())
+        found["collect"] = {k: found["collect"][k] for k in ("runs", "seconds")}
+        if all(found.get(k) == v for k, v in wanted.items()):
+            return folder
+    except (OSError, ValueError, KeyError, TypeError):
+        pass
+    log(f"generating {gen.count} {gen.family} regions into {folder}")
+    generate(gen, folder, log=log)
+    return folder
+
+
+def scale_study(cfg: ScaleConfig) -> dict:
+    from dle_sumo.regions import load_region
+
+    out = Path(cfg.out)
+    out.mkdir(parents=True, exist_ok=True)
+    check_settings(out, cfg)
+    start = time.perf_counter()
+    regions = ensure_regions(cfg)
+    jobs = jobs_of_scale(cfg)
+    clear_stale_temps(out, jobs)
+    results = execute(run_scale_job, jobs, cfg, "scale runs")
+    train, held = region_folders(cfg)
+    positions = {g: load_region(g).global_position for g in train + held}
+    summary = {**summarise_scale(cfg, results, positions), **timing(cfg, results, start)}
+    ranking_file = regions / "ranking.md"
+    ranking = ranking_file.read_text() if ranking_file.is_file() else ""
+    write(out / "results.json", to_json(summary))
+    write(out / "results.md", markdown_scale(summary, ranking))
+    return summary
+
+
+def add_arguments(p: argparse.ArgumentParser) -> None:
+    add_config_flags(p, ScaleConfig)
+
+
+def main(args: argparse.Namespace) -> int:
+    quick = bool(args.quick)
+    cfg = config_from_args(args, ScaleConfig(**(SCALE_QUICK if quick else {}), quick=quick))
+    if args.out is None:
+        cfg = replace(cfg, out="results/scale_quick" if quick else ScaleConfig.out)
+    if cfg.executor == "ray":
+        import_ray()
+    elif cfg.address:
+        raise DLEError("--address needs --executor ray")
+    writable_dir(cfg.out)
+    summary = scale_study(cfg)
+    print(markdown_scale(summary))
+    where = "Ray" if cfg.executor == "ray" else f"{summary['workers']} processes"
+    print(f"wall time {summary['wall_s']:.0f} s on {where}; results in {cfg.out}")
+    return 0

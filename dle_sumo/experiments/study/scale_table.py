@@ -1,0 +1,257 @@
+"""The scaling study's results: per n_s and policy, APR (normalised by GM on the training
+regions, by the own-region LM on the held-out ones), R_c, rear-ends and crashes by kind
+with CIs over seeds; the zero-shot table (DLE with the held-out region's data, another
+region's, none; GM's nearest expert; LM_all); parameters against n_s; the curves' ends."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import asdict
+from pathlib import Path
+
+import numpy as np
+
+from dle_sumo.experiments.metrics import apr, mean_ci
+from dle_sumo.experiments.study.plan import CI_LEVEL
+from dle_sumo.experiments.study.scale_plan import (
+    OWN,
+    SCALE_POLICIES,
+    ScaleConfig,
+    region_folders,
+    steps_for,
+)
+from dle_sumo.experiments.study.table import _fmt, _kinds, _sum_tallies
+
+VARIANTS = {  # test name -> what the policy got on the held-out regions
+    "default": "as trained",
+    "swapped": "another held-out region's local data",
+    "nolocal": "no local data",
+}
+
+
+def _mean_reward(runs: list[dict], region: str, test: str = "default") -> float:
+    return float(np.mean([r["tests"][test][region]["mean_reward"] for r in runs]))
+
+
+def _row(runs: list[dict], regions: list[str], reference: dict, test: str) -> dict:
+    """Scores over seeds of one policy on one set of regions, with one test's weights."""
+    tests = [r["tests"][test] for r in sorted(runs, key=lambda r: r["seed"])]
+
+    def over(key):
+        return [float(np.mean([t[g][key] for g in regions])) for t in tests]
+
+    per_seed = {
+        "apr": [apr({g: t[g]["mean_reward"] for g in regions}, reference) for t in tests],
+        "collision_rate": over("collision_rate"),
+        "rear_end_rate": over("rear_end_rate"),
+        "mean_reward": over("mean_reward"),
+    }
+    return {
+        "seeds": len(tests),
+        **{k: mean_ci(v, CI_LEVEL) for k, v in per_seed.items()},
+        "per_seed": per_seed,
+        "crashes": _sum_tallies([t[g]["crashes"] for t in tests for g in regions]),
+    }
+
+
+def summarise_scale(cfg: ScaleConfig, results: list[dict], positions: dict) -> dict:
+    """All of the study's tables as data; ``positions``: region folder -> global (x, y)."""
+    train, held = region_folders(cfg)
+    own = [r for r in results if r["policy"] == OWN]
+    own_ref = {h: _mean_reward([r for r in own if r["train_regions"] == [h]], h) for h in held}
+    rows = [
+        {"n_s": None, "policy": OWN, "tested": "held-out", "variant": "default",
+         **_row([r for r in own if r["train_regions"] == [h]], [h], own_ref, "default"),
+         "region": Path(h).name}
+        for h in held
+    ]  # fmt: skip
+    for n in sorted(cfg.n_s):
+        runs = [r for r in results if r["n_s"] == n and r["policy"] in SCALE_POLICIES]
+        gm_ref = {g: _mean_reward([r for r in runs if r["policy"] == "GM"], g) for g in train[:n]}
+        for policy in SCALE_POLICIES:
+            mine = [r for r in runs if r["policy"] == policy]
+            base = {"n_s": n, "policy": policy, "params": mine[0]["params"]}
+            rows.append({**base, "tested": "training", "variant": "default",
+                         **_row(mine, train[:n], gm_ref, "default")})  # fmt: skip
+            for test in VARIANTS:
+                if test in mine[0]["tests"]:
+                    rows.append({**base, "tested": "held-out", "variant": test,
+                                 **_row(mine, held, own_ref, test)})  # fmt: skip
+    return {
+        "config": asdict(cfg),
+        "ci_level": CI_LEVEL,
+        "steps": {n: steps_for(cfg, n) for n in (1, *cfg.n_s)},
+        "rows": rows,
+        "gm_fallback": gm_fallback(cfg, positions),
+        "curves": _curves(results),
+    }
+
+
+def gm_fallback(cfg: ScaleConfig, positions: dict) -> dict:
+    """Per n_s, the training region whose expert GM drives each held-out region with (the
+    nearest by global position, as ``MixtureOfExperts.route`` picks), and how far it is."""
+    train, held = region_folders(cfg)
+    out: dict[str, dict] = {}
+    for n in sorted(cfg.n_s):
+        out[str(n)] = {}
+        for h in held:
+            nearest = min(train[:n], key=lambda g: math.dist(positions[g], positions[h]))
+            out[str(n)][Path(h).name] = {
+                "expert": Path(nearest).name,
+                "km": math.dist(positions[nearest], positions[h]),
+            }
+    return out
+
+
+def _curves(results: list[dict]) -> list[dict]:
+    keys = sorted({(r["n_s"], r["policy"]) for r in results}, key=lambda k: (k[0], k[1]))
+    out = []
+    for n, policy in keys:
+        chosen = [r for r in results if r["n_s"] == n and r["policy"] == policy]
+        out.append({
+            "n_s": n,
+            "policy": policy,
+            "steps": chosen[0]["steps"],
+            "late_mean": mean_ci([r["curve"]["late_mean"] for r in chosen], CI_LEVEL),
+            "late_change": mean_ci([r["curve"]["late_change"] for r in chosen], CI_LEVEL),
+            "best_steps": [r.get("best_step") for r in sorted(chosen, key=lambda r: r["seed"])],
+        })  # fmt: skip
+    return out
+
+
+# -- markdown ----------------------------------------------------------------------------
+def markdown_scale(summary: dict, ranking: str = "") -> str:
+    parts = [
+        _head(summary),
+        _main_table(summary),
+        _zero_shot_table(summary),
+        _params_table(summary),
+        _crash_table(summary),
+        _curves_table(summary),
+    ]
+    if ranking:
+        parts.append(["", "Scripted policies per region (make-regions ranking):", "", ranking])
+    return "\n".join(line for part in parts for line in part) + "\n"
+
+
+def _head(summary: dict) -> list[str]:
+    cfg = summary["config"]
+    steps = ", ".join(f"n_s={n}: {s:,}" for n, s in summary["steps"].items() if n != 1)
+    lines = [
+        f"Scaling study, family {cfg['family']}: n_s = {', '.join(map(str, cfg['n_s']))} "
+        f"training regions, {cfg['held_out']} held-out, {cfg['seeds']} seed(s); steps per "
+        f"run {steps} (the own-region LM: {summary['steps'][1]:,}); {cfg['test_episodes']} "
+        f"test episodes per policy, region and seed; ± is the "
+        f"{int(100 * summary['ci_level'])}% confidence half-width over seeds.",
+    ]
+    if cfg["quick"]:
+        lines.append("QUICK PRESET: tiny budget - the numbers are noise, not findings.")
+    return lines
+
+
+def _main_table(summary: dict) -> list[str]:
+    lines = [
+        "",
+        "APR on the training regions is normalised by GM's mean return there (GM = 1); on "
+        "the held-out regions by the own-region LM's (LM_own = 1).",
+        "",
+        "| n_s | policy | params | tested on | APR | R_c | rear-ends | mean reward |",
+        "|---|---|---|---|---|---|---|---|",
+    ]
+    for row in summary["rows"]:
+        if row["variant"] != "default" or row["policy"] == OWN:
+            continue
+        lines.append(
+            f"| {row['n_s']} | {row['policy']} | {row['params']:,} | {row['tested']} "
+            f"| {_fmt(row['apr'])} | {_fmt(row['collision_rate'], percent=True)} "
+            f"| {_fmt(row['rear_end_rate'], percent=True)} | {_fmt(row['mean_reward'])} |"
+        )
+    return lines
+
+
+def _zero_shot_table(summary: dict) -> list[str]:
+    lines = [
+        "",
+        "Zero-shot on the held-out regions (no policy but LM_own trained there): DLE with "
+        "the region's own collected local data, with another held-out region's (laid onto "
+        "this road by lane id), and with none; GM drives with the expert of the training "
+        "region nearest by global position; LM_all uses nothing.",
+        "",
+        "| n_s | policy | given | APR (LM_own = 1) | R_c | rear-ends | mean reward |",
+        "|---|---|---|---|---|---|---|",
+    ]
+    for row in summary["rows"]:
+        if row["tested"] != "held-out":
+            continue
+        given = VARIANTS[row["variant"]]
+        if row["policy"] == OWN:
+            given = f"trained on {row['region']} alone"
+        elif row["policy"] == "GM":
+            given = "its nearest expert"
+        elif row["policy"] == "LM_all":
+            given = "nothing (it reads no local data)"
+        n = "-" if row["n_s"] is None else row["n_s"]
+        lines.append(
+            f"| {n} | {row['policy']} | {given} | {_fmt(row['apr'])} "
+            f"| {_fmt(row['collision_rate'], percent=True)} "
+            f"| {_fmt(row['rear_end_rate'], percent=True)} | {_fmt(row['mean_reward'])} |"
+        )
+    fallback = summary["gm_fallback"]
+    picks = "; ".join(
+        f"n_s={n}: " + ", ".join(f"{h} -> {v['expert']} ({v['km']:.0f} km)" for h, v in f.items())
+        for n, f in fallback.items()
+    )
+    return [*lines, "", f"GM's expert for each held-out region: {picks}."]
+
+
+def _params_table(summary: dict) -> list[str]:
+    by_n: dict[int, dict[str, int]] = {}
+    for row in summary["rows"]:
+        if row["n_s"] is not None:
+            by_n.setdefault(row["n_s"], {})[row["policy"]] = row["params"]
+    names = list(SCALE_POLICIES)
+    lines = ["", "Parameters (counted from the trained models):", "",
+             "| n_s | " + " | ".join(names) + " |", "|---|" + "---|" * len(names)]  # fmt: skip
+    for n, found in sorted(by_n.items()):
+        lines.append(f"| {n} | " + " | ".join(f"{found.get(p, 0):,}" for p in names) + " |")
+    return lines
+
+
+def _crash_table(summary: dict) -> list[str]:
+    from dle_sumo.env.crashes import KINDS
+
+    lines = [
+        "",
+        "Crashes by kind (SUMO's collision records, summed over seeds and regions; origin "
+        "of the other vehicle as in the paper study's table):",
+        "",
+        "| n_s | policy | tested on | given | collisions | " + " | ".join(KINDS) + " |",
+        "|---|---|---|---|---|" + "---|" * len(KINDS),
+    ]
+    for row in summary["rows"]:
+        total = sum(sum(v.values()) for v in row["crashes"].values())
+        n = "-" if row["n_s"] is None else row["n_s"]
+        lines.append(
+            f"| {n} | {row['policy']} | {row['tested']} | {VARIANTS[row['variant']]} "
+            f"| {total} | " + " | ".join(_kinds(row["crashes"])) + " |"
+        )
+    return lines
+
+
+def _curves_table(summary: dict) -> list[str]:
+    lines = [
+        "",
+        "Training curves' end (validation reward over the training regions): the last "
+        "quarter of the evaluations and its change from the quarter before (a change "
+        "within its ± is a levelled-off curve: the budget sufficed).",
+        "",
+        "| n_s | policy | steps | curve, last quarter | change | best at step |",
+        "|---|---|---|---|---|---|",
+    ]
+    for row in summary["curves"]:
+        best = ", ".join(str(b) for b in row["best_steps"])
+        lines.append(
+            f"| {row['n_s']} | {row['policy']} | {row['steps']:,} | {_fmt(row['late_mean'])} "
+            f"| {_fmt(row['late_change'])} | {best} |"
+        )
+    return lines

@@ -1,0 +1,198 @@
+"""The scaling study: its plan (nested training regions, held-out ones no policy trains
+on, budgets that grow with n_s), another region's local data laid onto a road, the
+table's normalisations, and (slow) the quick preset end to end and resumed."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from dle_sumo import spec
+from dle_sumo.errors import DLEError
+from dle_sumo.experiments.study.scale_plan import (
+    OWN,
+    SCALE_QUICK,
+    ScaleConfig,
+    eval_episodes_for,
+    jobs_of_scale,
+    region_folders,
+    steps_for,
+    swapped,
+)
+from dle_sumo.experiments.study.scale_table import markdown_scale, summarise_scale
+from dle_sumo.local.features import load_node_features, transfer_node_features
+from dle_sumo.regions import load_region
+from dle_sumo.road.lane_graph import build_lane_graph
+
+STATS = slice(spec.NODE_GEOMETRY, spec.NODE_FEATURES - 1)
+
+
+def test_plan_trains_on_nested_regions_and_never_on_the_held_out_ones(tmp_path):
+    cfg = ScaleConfig(out=str(tmp_path))
+    train, held = region_folders(cfg)
+    assert len(train) == 8 and len(held) == 2 and not set(train) & set(held)
+    jobs = jobs_of_scale(cfg)
+    assert len(jobs) == 3 * 3 * 3 + 2 * 3
+    assert len({j["dir"] for j in jobs}) == len(jobs)
+    for job in jobs:
+        if job["policy"] == OWN:
+            assert job["train_regions"] == job["regions"] == job["held_out"]
+            assert job["train_regions"][0] in held
+            continue
+        n = job["n_s"]
+        assert job["train_regions"] == train[:n]  # n_s = 4 adds regions to n_s = 2's
+        assert job["regions"] == train[:n] + held and job["held_out"] == held
+        assert job["steps"] == steps_for(cfg, n)
+        assert job["eval_episodes"] == eval_episodes_for(cfg, n)
+    budgets = [steps_for(cfg, n) for n in (1, 2, 4, 8)]
+    assert budgets == sorted(budgets) and len(set(budgets)) == 4
+    assert [eval_episodes_for(cfg, n) for n in (2, 4, 8)] == [20, 10, 5]
+
+
+def test_each_held_out_region_gets_another_ones_data():
+    assert swapped(["a", "b"]) == {"a": "b", "b": "a"}
+    assert swapped(["a", "b", "c"]) == {"a": "b", "b": "c", "c": "a"}
+    assert swapped(["a"]) == {}
+
+
+@pytest.mark.parametrize(
+    "field, value",
+    [("n_s", ()), ("n_s", (2, 2)), ("n_s", (0, 2)), ("held_out", 0), ("seeds", 0),
+     ("family", "roundabout"), ("collect_seconds", float("nan"))],
+)  # fmt: skip
+def test_bad_scale_settings_are_refused_in_one_line(field, value):
+    with pytest.raises(DLEError) as err:
+        ScaleConfig(**{field: value})
+    assert "\n" not in str(err.value) and field in str(err.value)
+
+
+def test_n_s_flag_parses_numbers_and_refuses_others(tmp_path):
+    from dle_sumo.cli import build_parser
+
+    argv = ["scale", "--n-s", "2,4", "--out", str(tmp_path)]
+    parser, _ = build_parser(argv)
+    assert parser.parse_args(argv).n_s == (2, 4)
+    bad = subprocess.run(
+        [sys.executable, "-m", "dle_sumo.cli", "scale", "--n-s", "2,x"],
+        capture_output=True, text=True,
+    )  # fmt: skip
+    assert bad.returncode == 2 and "--n-s" in bad.stderr and "'x'" in bad.stderr
+
+
+def test_a_region_laid_onto_itself_is_unchanged():
+    region = load_region("merge_1")
+    graph = build_lane_graph(region.net_file)
+    own = load_node_features(region, graph)
+    stats, valid = transfer_node_features(graph, own, graph)
+    np.testing.assert_array_equal(stats, own[0])
+    np.testing.assert_array_equal(valid, own[1])
+
+
+def test_another_region_laid_on_by_lane_id_and_nothing_where_lanes_differ():
+    merge_1, merge_2 = load_region("merge_1"), load_region("merge_2")
+    g1, g2 = build_lane_graph(merge_1.net_file), build_lane_graph(merge_2.net_file)
+    data_2 = load_node_features(merge_2, g2)
+    stats, valid = transfer_node_features(g2, data_2, g1)
+    assert stats.shape == (g1.n_nodes, data_2[0].shape[1]) and valid.shape == (g1.n_nodes,)
+    assert valid.sum() > 0.5 * g1.n_nodes
+    assert not np.array_equal(stats, load_node_features(merge_1, g1)[0])  # other drivers
+    tj = load_region("tjunction_1")  # another family: no lane id in common with merge_1
+    g_tj = build_lane_graph(tj.net_file)
+    common = set(g_tj.lane_ids) & set(g1.lane_ids)
+    _, valid_tj = transfer_node_features(g_tj, load_node_features(tj, g_tj), g1)
+    on_common = np.isin(np.array(g1.lane_ids)[g1.lane], list(common))
+    assert (valid_tj[~on_common] == 0).all()
+
+
+def test_env_gives_another_regions_data_on_request():
+    from dle_sumo.env.dle_env import DLESumoEnv
+
+    env = DLESumoEnv(["merge_1", "merge_2"])
+    try:
+        options = {"region": "merge_1", "local_data": True}
+        own, _ = env.reset(seed=3, options=options)
+        same, _ = env.reset(seed=3, options={**options, "local_data_from": "merge_1"})
+        other, _ = env.reset(seed=3, options={**options, "local_data_from": "merge_2"})
+        with pytest.raises(DLEError, match="not one of this env's"):
+            env.reset(seed=3, options={**options, "local_data_from": "tjunction_1"})
+    finally:
+        env.close()
+    np.testing.assert_array_equal(own["nodes"], same["nodes"])
+    geometry = slice(0, spec.NODE_GEOMETRY)
+    np.testing.assert_array_equal(own["nodes"][:, geometry], other["nodes"][:, geometry])
+    assert not np.array_equal(own["nodes"][:, STATS], other["nodes"][:, STATS])
+
+
+def _fake_results(cfg: ScaleConfig) -> list[dict]:
+    """Runs whose mean reward is known: GM 50 everywhere, DLE 55, LM_all 45; LM_own 40."""
+    train, held = region_folders(cfg)
+    reward = {"GM": 50.0, "DLE": 55.0, "LM_all": 45.0, OWN: 40.0}
+    results = []
+    for job in jobs_of_scale(cfg):
+
+        def test(regions, r=reward[job["policy"]], seed=job["seed"]):
+            return {g: {"mean_reward": r + seed, "collision_rate": 0.01 * seed,
+                        "rear_end_rate": 0.0, "crashes": {"rear_end": {"main": seed}}}
+                    for g in regions}  # fmt: skip
+
+        tests = {"default": test(job["regions"])}
+        if job["policy"] == "DLE":
+            tests["nolocal"] = test(held, r=30.0)
+            tests["swapped"] = test(held, r=35.0)
+        results.append({**job, "params": 10 * job["n_s"] if job["policy"] == "GM" else 10,
+                        "tests": tests, "best_step": job["steps"], "wall_s": 1.0,
+                        "curve": {"late_mean": 50.0, "late_change": 0.1}})  # fmt: skip
+    return results
+
+
+def test_table_normalises_by_gm_on_training_and_own_lm_on_held_out(tmp_path):
+    cfg = ScaleConfig(n_s=(2, 4), held_out=2, seeds=3, out=str(tmp_path))
+    train, held = region_folders(cfg)
+    positions = {g: (float(i), 0.0) for i, g in enumerate(train + held)}
+    summary = summarise_scale(cfg, _fake_results(cfg), positions)
+
+    def row(n, policy, tested, variant="default"):
+        return next(r for r in summary["rows"] if r["n_s"] == n and r["policy"] == policy
+                    and r["tested"] == tested and r["variant"] == variant)  # fmt: skip
+
+    # GM's seeds average 51 (50 + 0, 1, 2): seed k of DLE scores (55 + k) / 51
+    assert row(2, "GM", "training")["per_seed"]["apr"] == pytest.approx([50 / 51, 1, 52 / 51])
+    assert row(4, "DLE", "training")["per_seed"]["apr"] == pytest.approx(
+        [55 / 51, 56 / 51, 57 / 51]
+    )
+    assert row(2, "DLE", "held-out")["apr"][0] == pytest.approx(56 / 41)
+    assert row(2, "DLE", "held-out", "swapped")["apr"][0] == pytest.approx(36 / 41)
+    assert row(4, "GM", "held-out")["params"] == 40
+    assert row(2, "LM_all", "training")["crashes"] == {"rear_end": {"main": 2 * 3}}
+    # GM drives a held-out region with its nearest training region's expert
+    last = Path(train[3]).name
+    assert summary["gm_fallback"]["4"][Path(held[0]).name]["expert"] == last
+    text = markdown_scale(summary)
+    assert "another held-out region's local data" in text and "| 4 | GM | 40 |" in text
+
+
+@pytest.mark.slow
+def test_quick_scale_study_runs_and_resumes_to_the_same_table(tmp_path):
+    out = tmp_path / "scale"
+    command = [sys.executable, "-m", "dle_sumo.cli", "scale", "--quick", "--out", str(out)]
+    first = subprocess.run(command, capture_output=True, text=True, timeout=900)
+    assert first.returncode == 0, first.stderr[-2000:]
+    table = (out / "results.md").read_text()
+    summary = json.loads((out / "results.json").read_text())
+    cfg = ScaleConfig(**SCALE_QUICK, out=str(out))
+    assert {r["variant"] for r in summary["rows"]} == {"default", "nolocal", "swapped"}
+    assert {r["n_s"] for r in summary["rows"]} == {None, *cfg.n_s}
+    regions = sorted(p.name for p in (out / "regions").iterdir() if p.is_dir())
+    assert len(regions) == max(cfg.n_s) + cfg.held_out
+    (out / "results.md").unlink()
+    again = subprocess.run(command, capture_output=True, text=True, timeout=900)
+    assert again.returncode == 0, again.stderr[-2000:]
+    assert (out / "results.md").read_text() == table  # every run reused
+    changed = [*command, "--seeds", "2"]
+    refused = subprocess.run(changed, capture_output=True, text=True, timeout=300)
+    assert refused.returncode == 2 and "other settings" in refused.stderr
