@@ -100,3 +100,15 @@ def test_quick_preset_on_a_local_ray_of_two_cpus_writes_the_pools_table(tmp_path
         reproduce(replace(cfg, executor=executor))
         tables[executor] = (tmp_path / executor / "results.md").read_text()
     assert tables["ray"] == tables["pool"]
+
+
+def test_ray_jobs_carry_absolute_folders_and_shipped_names(tmp_path, monkeypatch):
+    from dle_sumo.experiments.executors import _absolute
+
+    (tmp_path / "regions" / "r0").mkdir(parents=True)
+    monkeypatch.chdir(tmp_path)
+    job = {"dir": "out/run", "regions": ["regions/r0", "merge_1"], "train_regions": ["merge_1"]}
+    sent = _absolute(job)
+    assert sent["dir"] == str(tmp_path / "out" / "run")
+    assert sent["regions"] == [str(tmp_path / "regions" / "r0"), "merge_1"]
+    assert sent["train_regions"] == ["merge_1"] and job["regions"][0] == "regions/r0"

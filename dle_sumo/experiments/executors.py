@@ -104,12 +104,21 @@ def _ray(fn, jobs: list[dict], workers: int, address: str | None) -> Generator[d
             ray.shutdown()
 
 
+REGION_KEYS = ("regions", "train_regions", "held_out")  # a job's region names or folders
+
+
 def _absolute(job: dict) -> dict:
-    """A Ray worker does not run in the driver's folder: run directories go as absolute
-    paths (on a cluster, a folder every node mounts at the same place)."""
-    if isinstance(job, dict) and "dir" in job:
-        return {**job, "dir": str(Path(job["dir"]).absolute())}
-    return job
+    """A Ray worker does not run in the driver's folder: run directories and region
+    folders go as absolute paths (on a cluster, a folder every node mounts at the same
+    place); shipped region names stay names."""
+    if not isinstance(job, dict) or "dir" not in job:
+        return job
+
+    def folder(r: str) -> str:
+        return str(Path(r).absolute()) if Path(r).is_dir() else r
+
+    regions = {k: [folder(r) for r in job[k]] for k in REGION_KEYS if k in job}
+    return {**job, **regions, "dir": str(Path(job["dir"]).absolute())}
 
 
 def exit_with_parent(parent: int, every: float = 1.0) -> None:

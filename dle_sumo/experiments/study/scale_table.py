@@ -29,13 +29,20 @@ VARIANTS = {  # test name -> what the policy got on the held-out regions
 }
 
 
+def _by_name(tests: dict) -> dict:
+    """A test's regions by folder name: the same whether a run got relative folders (the
+    pool) or absolute ones (Ray)."""
+    return {Path(k).name: v for k, v in tests.items()}
+
+
 def _mean_reward(runs: list[dict], region: str, test: str = "default") -> float:
-    return float(np.mean([r["tests"][test][region]["mean_reward"] for r in runs]))
+    return float(np.mean([_by_name(r["tests"][test])[region]["mean_reward"] for r in runs]))
 
 
 def _row(runs: list[dict], regions: list[str], reference: dict, test: str) -> dict:
-    """Scores over seeds of one policy on one set of regions, with one test's weights."""
-    tests = [r["tests"][test] for r in sorted(runs, key=lambda r: r["seed"])]
+    """Scores over seeds of one policy on one set of regions (folder names), with one
+    test's weights."""
+    tests = [_by_name(r["tests"][test]) for r in sorted(runs, key=lambda r: r["seed"])]
 
     def over(key):
         return [float(np.mean([t[g][key] for g in regions])) for t in tests]
@@ -56,13 +63,13 @@ def _row(runs: list[dict], regions: list[str], reference: dict, test: str) -> di
 
 def summarise_scale(cfg: ScaleConfig, results: list[dict], positions: dict) -> dict:
     """All of the study's tables as data; ``positions``: region folder -> global (x, y)."""
-    train, held = region_folders(cfg)
-    own = [r for r in results if r["policy"] == OWN]
-    own_ref = {h: _mean_reward([r for r in own if r["train_regions"] == [h]], h) for h in held}
+    train, held = ([Path(g).name for g in f] for f in region_folders(cfg))
+    own = {h: [r for r in results if r["policy"] == OWN and Path(r["train_regions"][0]).name == h]
+           for h in held}  # fmt: skip
+    own_ref = {h: _mean_reward(own[h], h) for h in held}
     rows = [
         {"n_s": None, "policy": OWN, "tested": "held-out", "variant": "default",
-         **_row([r for r in own if r["train_regions"] == [h]], [h], own_ref, "default"),
-         "region": Path(h).name}
+         **_row(own[h], [h], own_ref, "default"), "region": h}
         for h in held
     ]  # fmt: skip
     for n in sorted(cfg.n_s):
@@ -91,13 +98,15 @@ def gm_fallback(cfg: ScaleConfig, positions: dict) -> dict:
     """Per n_s, the training region whose expert GM drives each held-out region with (the
     nearest by global position, as ``MixtureOfExperts.route`` picks), and how far it is."""
     train, held = region_folders(cfg)
+    positions = {Path(k).name: v for k, v in positions.items()}
+    train, held = [Path(g).name for g in train], [Path(h).name for h in held]
     out: dict[str, dict] = {}
     for n in sorted(cfg.n_s):
         out[str(n)] = {}
         for h in held:
             nearest = min(train[:n], key=lambda g: math.dist(positions[g], positions[h]))
-            out[str(n)][Path(h).name] = {
-                "expert": Path(nearest).name,
+            out[str(n)][h] = {
+                "expert": nearest,
                 "km": math.dist(positions[nearest], positions[h]),
             }
     return out
