@@ -63,6 +63,8 @@ def _row(runs: list[dict], regions: list[str], reference: dict, test: str) -> di
 
 def summarise_scale(cfg: ScaleConfig, results: list[dict], positions: dict) -> dict:
     """All of the study's tables as data; ``positions``: region folder -> global (x, y)."""
+    # in a fixed order, not the order the runs finished in: the same runs, the same table
+    results = sorted(results, key=lambda r: (r["n_s"], r["policy"], r["train_regions"], r["seed"]))
     train, held = ([Path(g).name for g in f] for f in region_folders(cfg))
     own = {h: [r for r in results if r["policy"] == OWN and Path(r["train_regions"][0]).name == h]
            for h in held}  # fmt: skip

@@ -103,8 +103,11 @@ def _scripted_taxonomy(pair: str, scripted: dict) -> list[dict]:
 
 
 def _curves(cfg: StudyConfig, results: list[dict]) -> list[dict]:
-    """Each policy's training curve's end, over seeds."""
+    """Each policy's training curve's end, over seeds (in seed order, not the order the
+    runs finished in)."""
     from dle_sumo.experiments.metrics import mean_ci
+
+    results = sorted(results, key=lambda r: r["seed"])
 
     return [
         {
