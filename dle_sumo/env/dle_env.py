@@ -209,8 +209,10 @@ class DLESumoEnv(gym.Env):
         self._episode_local = bool(options.get("local_data", self.local_data))
         local = self._local(data) if self._episode_local else None
         source = options.get("local_data_from")
-        if local is not None and source is not None and self._data_of(source) is not data:
-            local = self._local_from(self._data_of(source), data)
+        if local is not None and source is not None:
+            source_data = self._data_of(source)
+            if source_data is not data:
+                local = self._local_from(source_data, data)
         self._episode_local_data = local
         self._session.reset(data.region, self.np_random)
         region = data.region

@@ -65,6 +65,15 @@ def _pool(fn, jobs: list[dict], workers: int) -> Generator[dict, None, None]:
         pool.shutdown(wait=True, cancel_futures=True)
 
 
+def check_executor(executor: str, address: str | None) -> None:
+    """A study's executor settings, checked before any work: Ray not installed, or an
+    address without Ray, fails in one line now rather than after the setup."""
+    if executor == "ray":
+        import_ray()
+    elif address:
+        raise DLEError("--address needs --executor ray")
+
+
 def import_ray():
     try:
         import ray

@@ -268,22 +268,24 @@ def _fill(cfg: GenerateConfig, tmp: Path, log) -> dict:
         files += RANKING
         log(f"ranking: {cfg.check_episodes} episodes per policy and region, "
             f"{time.perf_counter() - start:.0f} s")  # fmt: skip
-    marker = {
+    marker = {**settings(cfg), "files": sorted(files)}
+    (tmp / MARKER).write_text(json.dumps(marker, indent=1, sort_keys=True) + "\n")
+    return {"timings": timings, "results": results, "ranking": ranking}
+
+
+def settings(cfg: GenerateConfig) -> dict:
+    """What made an output (its marker, less the file list): the same settings rewrite
+    the same folders, so an output with them can be reused as it is."""
+    return json.loads(json.dumps({
         "family": cfg.family,
         "count": cfg.count,
         "seed": cfg.seed,
         "ranges": asdict(cfg.ranges) if cfg.ranges else {},
-        "collect": {
-            "runs": cfg.collect_runs,
-            "seconds": cfg.collect_seconds,
-            "seed": COLLECT_SEED,
-        },  # fmt: skip
+        "collect": {"runs": cfg.collect_runs, "seconds": cfg.collect_seconds,
+                    "seed": COLLECT_SEED},
         "check_episodes": cfg.check_episodes,
         "regions": list(cfg.ids),
-        "files": sorted(files),
-    }
-    (tmp / MARKER).write_text(json.dumps(marker, indent=1, sort_keys=True) + "\n")
-    return {"timings": timings, "results": results, "ranking": ranking}
+    }))  # fmt: skip
 
 
 # -- the command ----------------------------------------------------------------------------

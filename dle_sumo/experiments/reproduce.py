@@ -22,7 +22,7 @@ from dataclasses import asdict, replace
 from pathlib import Path
 
 from dle_sumo.errors import DLEError, writable_dir
-from dle_sumo.experiments.executors import import_ray, run_jobs
+from dle_sumo.experiments.executors import check_executor, run_jobs
 from dle_sumo.experiments.flags import add_config_flags, config_from_args
 from dle_sumo.experiments.study.plan import (
     QUICK,
@@ -155,10 +155,7 @@ def main(args: argparse.Namespace) -> int:
         cfg = replace(cfg, pairs=())
     if args.out is None:
         cfg = replace(cfg, out="results/quick" if quick else StudyConfig.out)
-    if cfg.executor == "ray":
-        import_ray()  # not installed: one line now, not after the setup
-    elif cfg.address:
-        raise DLEError("--address needs --executor ray")
+    check_executor(cfg.executor, cfg.address)
     for pair in cfg.pairs:
         pair_regions(pair)  # unknown pairs fail before any work starts
     writable_dir(cfg.out)  # a file or an unwritable place fails now, not after the runs

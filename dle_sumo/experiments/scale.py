@@ -23,8 +23,8 @@ import time
 from dataclasses import replace
 from pathlib import Path
 
-from dle_sumo.errors import DLEError, writable_dir
-from dle_sumo.experiments.executors import import_ray
+from dle_sumo.errors import writable_dir
+from dle_sumo.experiments.executors import check_executor
 from dle_sumo.experiments.flags import add_config_flags, config_from_args
 from dle_sumo.experiments.reproduce import check_settings, clear_stale_temps, execute, timing
 from dle_sumo.experiments.study.plan import to_json, write
@@ -53,19 +53,16 @@ def generate_config(cfg: ScaleConfig):
 
 def ensure_regions(cfg: ScaleConfig, log=print) -> Path:
     """``<out>/regions``: make-regions output for this study, generated when missing."""
-    from dle_sumo.experiments.make_regions import MARKER, generate
+    from dle_sumo.experiments.make_regions import MARKER, generate, settings
 
     folder = Path(cfg.out) / "regions"
     gen = generate_config(cfg)
-    wanted = {"family": gen.family, "count": gen.count, "seed": gen.seed,
-              "check_episodes": gen.check_episodes,
-              "collect": {"runs": gen.collect_runs, "seconds": gen.collect_seconds}}  # fmt: skip
+    wanted = settings(gen)
     try:
         found = json.loads((folder / MARKER).read_text())
-        found["collect"] = {k: found["collect"][k] for k in ("runs", "seconds")}
-        if all(found.get(k) == v for k, v in wanted.items()):
+        if {k: found.get(k) for k in wanted} == wanted:
             return folder
-    except (OSError, ValueError, KeyError, TypeError):
+    except (OSError, ValueError, AttributeError):
         pass
     log(f"generating {gen.count} {gen.family} regions into {folder}")
     generate(gen, folder, log=log)
@@ -102,10 +99,7 @@ def main(args: argparse.Namespace) -> int:
     cfg = config_from_args(args, ScaleConfig(**(SCALE_QUICK if quick else {}), quick=quick))
     if args.out is None:
         cfg = replace(cfg, out="results/scale_quick" if quick else ScaleConfig.out)
-    if cfg.executor == "ray":
-        import_ray()
-    elif cfg.address:
-        raise DLEError("--address needs --executor ray")
+    check_executor(cfg.executor, cfg.address)
     writable_dir(cfg.out)
     summary = scale_study(cfg)
     print(markdown_scale(summary))
