@@ -12,6 +12,7 @@ from dle_sumo.agents.config import AgentConfig
 from dle_sumo.agents.factory import make_agent
 from dle_sumo.agents.obs import to_torch
 from dle_sumo.agents.replay import ReplayBuffer, y_dim
+from dle_sumo.errors import DLEError
 from dle_sumo.models.encoders import DecisionEncoder, NetSize, with_road_inputs
 from dle_sumo.models.qnet import QNetwork, count_parameters
 
@@ -91,6 +92,31 @@ def test_replay_ring_wraps_and_keeps_next_obs():
     assert np.all(nxt == tag + 1)
     assert np.all(b["reward"] == nxt)
     assert len(buf) <= 7
+
+
+@pytest.mark.parametrize("episodes", [1, 5])  # 5 episodes of 4 slots wrap the ring of 7
+def test_replay_state_holds_the_filled_slots_and_restores_the_ring(episodes):
+    rng = np.random.default_rng(0)
+    buf = ReplayBuffer(capacity=7, space=spec.observation_space())
+    for _ in range(episodes):
+        buf.start_episode(random_obs(rng, True))
+        for t in range(3):
+            buf.add(t, float(t), t == 2, random_obs(rng, True))
+    state = buf.state_dict()
+    assert len(state["action"]) == min(4 * episodes, 7)  # not the whole preallocated ring
+    again = ReplayBuffer(capacity=7, space=spec.observation_space())
+    again.start_episode(random_obs(rng, False))  # leftovers of its own are cleared
+    again.add(1, 9.0, False, random_obs(rng, False))
+    again.load_state_dict(state)
+    for key, array in buf.obs.items():
+        assert np.array_equal(array, again.obs[key]), key
+    for key in ("action", "reward", "terminated", "has_step", "ep_step", "head", "written"):
+        assert np.array_equal(getattr(buf, key), getattr(again, key)), key
+    idx = buf.sample_indices(20, np.random.default_rng(1), window=2)
+    assert np.array_equal(idx, again.sample_indices(20, np.random.default_rng(1), window=2))
+    small = ReplayBuffer(capacity=3, space=spec.observation_space())
+    with pytest.raises(DLEError, match="holds .* slots, more than this buffer's 3"):
+        small.load_state_dict(state)
 
 
 def test_n_step_returns_stop_at_the_episode_end():

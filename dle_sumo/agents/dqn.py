@@ -49,14 +49,11 @@ class DQNLearner:
 
     def sample(self, rng: np.random.Generator):
         idx = self.buffer.sample_indices(self.cfg.batch_size, rng, self.window)
-        raw = self.buffer.batch(idx, self.cfg.n_step, self.cfg.gamma)
-        batch: dict[str, Any] = dict(
-            zip(
-                ("obs", "next_obs"),
-                with_road_inputs(*(to_torch(raw[k], self.device) for k in ("obs", "next_obs"))),
-                strict=True,
-            )
-        )
+        raw = self.buffer.batch(idx, self.cfg.n_step, self.cfg.gamma, self.net.input_keys)
+        pair = [to_torch(raw[k], self.device) for k in ("obs", "next_obs")]
+        if self.net.use_local:
+            pair = with_road_inputs(*pair)
+        batch: dict[str, Any] = dict(zip(("obs", "next_obs"), pair, strict=True))
         for key in ("action", "reward", "discount"):
             batch[key] = torch.as_tensor(raw[key], device=self.device)
         return idx, batch
@@ -115,7 +112,8 @@ class DQNLearner:
 
 def greedy(net: QNetwork, obs: dict, device: torch.device) -> int:
     with torch.inference_mode():  # no autograd bookkeeping at all: the decision latency
-        return int(net(to_torch(obs, device, single=True)).argmax(dim=1)[0])
+        inputs = {key: obs[key] for key in net.input_keys}  # LM and GM skip the lane nodes
+        return int(net(to_torch(inputs, device, single=True)).argmax(dim=1)[0])
 
 
 def epsilon_greedy(net, obs, epsilon: float, rng: np.random.Generator | None, device) -> int:

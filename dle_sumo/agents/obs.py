@@ -11,7 +11,11 @@ from dle_sumo.spec import INDEX_KEYS
 def to_torch(obs: dict[str, np.ndarray], device: torch.device, single: bool = False):
     out = {}
     for key, value in obs.items():
-        dtype = torch.int64 if key in INDEX_KEYS else torch.float32
-        t = torch.as_tensor(np.asarray(value), dtype=dtype, device=device)
+        dtype = np.int64 if key in INDEX_KEYS else np.float32
+        value = np.asarray(value)
+        if value.dtype != dtype or not value.flags.writeable:
+            value = value.astype(dtype)  # a copy torch may share (and own)
+        t = torch.from_numpy(value)  # shares the array: several times cheaper per decision
+        t = t if device in ("cpu", torch.device("cpu")) else t.to(device)
         out[key] = t.unsqueeze(0) if single else t
     return out

@@ -16,6 +16,7 @@ import numpy as np
 from gymnasium import spaces
 
 from dle_sumo import spec
+from dle_sumo.errors import DLEError
 
 
 class Batch(TypedDict):
@@ -97,14 +98,18 @@ class ReplayBuffer:
             ok &= np.minimum(self.ep_step[idx], window) <= room
         return ok
 
-    def observations(self, idx: np.ndarray) -> dict[str, np.ndarray]:
-        return {key: array[idx].astype(self.dtypes[key]) for key, array in self.obs.items()}
+    def observations(self, idx: np.ndarray, keys=None) -> dict[str, np.ndarray]:
+        """The observations of the slots ``idx``: every key, or only ``keys``."""
+        keys = self.obs if keys is None else keys
+        return {key: self.obs[key][idx].astype(self.dtypes[key]) for key in keys}
 
-    def batch(self, idx: np.ndarray, n_step: int = 1, gamma: float = 1.0) -> Batch:
+    def batch(self, idx: np.ndarray, n_step: int = 1, gamma: float = 1.0, keys=None) -> Batch:
         """Transitions from the slots ``idx`` with n-step returns: ``reward`` is
         sum_i gamma^i r_{k+i} over up to ``n_step`` steps, cut short where the episode
         ends; ``next_obs`` is the state to bootstrap from and ``discount`` its factor
-        gamma^m, 0 after a termination (a truncated episode still bootstraps)."""
+        gamma^m, 0 after a termination (a truncated episode still bootstraps).
+        ``keys``: the observation keys to return (default all): a network that reads
+        only the vehicles need not pay for converting the lane-node block."""
         ret = np.zeros(len(idx), dtype=np.float64)
         discount = np.ones(len(idx), dtype=np.float64)  # gamma^m, m the steps summed
         last = idx.copy()  # the last slot whose step is summed
@@ -121,8 +126,8 @@ class ReplayBuffer:
                 last = np.where(live, nxt, last)
         boot = (last + 1) % self.capacity
         return {
-            "obs": self.observations(idx),
-            "next_obs": self.observations(boot),
+            "obs": self.observations(idx, keys),
+            "next_obs": self.observations(boot, keys),
             "action": self.action[idx],
             "reward": ret.astype(np.float32),
             "discount": discount.astype(np.float32),
@@ -149,17 +154,28 @@ class ReplayBuffer:
         return np.concatenate(parts, axis=1).astype(np.float32)
 
     def state_dict(self) -> dict:
+        """The filled slots only: a checkpoint of a young run's buffer is as large as
+        what it holds, not as the preallocated ring (60,000 slots, ~180 MB)."""
+        n = min(self.written, self.capacity)
         keys = ("action", "reward", "terminated", "has_step", "ep_step")
-        state: dict[str, Any] = {f"obs/{k}": v for k, v in self.obs.items()}
-        state.update({k: getattr(self, k) for k in keys})
+        state: dict[str, Any] = {f"obs/{k}": v[:n] for k, v in self.obs.items()}
+        state.update({k: getattr(self, k)[:n] for k in keys})
         state.update(head=self.head, written=self.written, started=self.started)
         return state
 
     def load_state_dict(self, state: dict) -> None:
-        for key in self.obs:
-            self.obs[key][...] = state[f"obs/{key}"]
-        for key in ("action", "reward", "terminated", "has_step", "ep_step"):
-            getattr(self, key)[...] = state[key]
+        """The saved slots; the ones it did not hold are empty again."""
+        n = len(state["action"])
+        if n > self.capacity:
+            raise DLEError(
+                f"replay buffer state holds {n} slots, more than this buffer's {self.capacity}"
+            )
+        arrays = {**{f"obs/{k}": v for k, v in self.obs.items()},
+                  **{k: getattr(self, k) for k in ("action", "reward", "terminated",
+                                                    "has_step", "ep_step")}}  # fmt: skip
+        for key, array in arrays.items():
+            array[:n] = state[key]
+            array[n:] = 0
         self.head, self.written, self.started = state["head"], state["written"], state["started"]
 
 

@@ -137,26 +137,34 @@ class ObservationBuilder:
         lane_pos, lateral_pos, xy = values[:, 0], values[:, 1], values[:, 2:4]
         speed, lateral_speed, heading = values[:, 4], values[:, 5], values[:, 6]
         s_graph, l_graph = g.lcs_at(ref, v_nodes)
-        veh = np.zeros((spec.N_VEHICLES, spec.VEHICLE_FEATURES), dtype=np.float32)
-        veh[:n_v, spec.V_S] = s_graph + lane_pos - g.offset[v_nodes]
-        veh[:n_v, spec.V_L] = l_graph + lateral_pos
+        # the vehicle columns before V_IS_EGO, in float64 until the one cast to float32
+        # below (the rounding the stored features always had): s, l, speed, lateral speed,
+        # heading
+        cols = np.empty((n_v, spec.V_IS_EGO))
+        cols[:, spec.V_S] = s_graph + lane_pos - g.offset[v_nodes]
+        cols[:, spec.V_L] = l_graph + lateral_pos
         unlinked = np.isnan(s_graph)
         if unlinked.any():  # off the graph's reach: straight-line offsets instead
             straight_s, straight_l = self.straight_lcs(ref, xy[unlinked])
-            veh[:n_v, spec.V_S][unlinked] = straight_s
-            veh[:n_v, spec.V_L][unlinked] = straight_l
-        veh[:n_v, spec.V_SPEED] = speed
-        veh[:n_v, spec.V_LAT_SPEED] = lateral_speed
+            cols[unlinked, spec.V_S] = straight_s
+            cols[unlinked, spec.V_L] = straight_l
+        cols[:, spec.V_SPEED] = speed
+        cols[:, spec.V_LAT_SPEED] = lateral_speed
         # heading: the ego's relative to its lane; the others' relative to the ego's own,
         # so a car crossing the ego's path (a left-turner) shows as one
-        h = spec.V_HEADING
-        veh[0, h] = heading[0] - g.heading[v_nodes[0]]
-        veh[1:n_v, h] = heading[1:] - heading[0]
-        veh[:n_v, h] = (veh[:n_v, h] + np.pi) % (2 * np.pi) - np.pi
+        cols[0, spec.V_HEADING] = heading[0] - g.heading[v_nodes[0]]
+        cols[1:, spec.V_HEADING] = heading[1:] - heading[0]
+        rows = cols.astype(np.float32)
+        h = rows[:, spec.V_HEADING]  # wrapped to [-pi, pi) in float32
+        h += np.pi
+        h %= 2 * np.pi
+        h -= np.pi
         # the others' s, l and speed relative to the ego's (highway-env's way)
-        veh[1:n_v, _RELATIVE] -= veh[0, _RELATIVE]
-        veh[:n_v, : spec.V_IS_EGO] /= _VEHICLE_SCALES
-        veh[0, spec.V_SPEED] *= spec.DV_SCALE / spec.V_SCALE  # the ego's speed on its own scale
+        rows[1:, : spec.V_LAT_SPEED] -= rows[0, : spec.V_LAT_SPEED]
+        rows /= _VEHICLE_SCALES
+        rows[0, spec.V_SPEED] *= spec.DV_SCALE / spec.V_SCALE  # the ego's speed on its own scale
+        veh = np.zeros((spec.N_VEHICLES, spec.VEHICLE_FEATURES), dtype=np.float32)
+        veh[:n_v, : spec.V_IS_EGO] = rows
         veh[0, spec.V_IS_EGO] = 1.0
         np.clip(veh, -spec.BOUND, spec.BOUND, out=veh)
         v_mask = np.zeros(spec.N_VEHICLES, dtype=np.float32)
@@ -192,8 +200,7 @@ class ObservationBuilder:
         return obs, ref
 
 
-# the scales of the vehicle columns before V_IS_EGO, and the columns taken relative to the ego
+# the scales of the vehicle columns before V_IS_EGO
 _VEHICLE_SCALES = np.array(
     [spec.S_SCALE, spec.L_SCALE, spec.DV_SCALE, spec.VLAT_SCALE, math.pi], dtype=np.float32
 )
-_RELATIVE = [spec.V_S, spec.V_L, spec.V_SPEED]

@@ -90,11 +90,14 @@ class DecisionEncoder(nn.Module):
         linked = linked * road["vehicle_node_mask"].unsqueeze(-1)
         return self.w1(linked.sum(dim=2)) * road["vehicle_mask"].unsqueeze(-1)
 
-    def forward(self, obs: dict[str, torch.Tensor], local: torch.Tensor):
-        """``local`` (B,) in {0, 1}: which rows get the road term. Returns (x_c, x_l), each
-        (B, N_VEHICLES * state); absent vehicles are zero. The road branch runs only on
-        the rows that use it, and not at all when none does (the basic policy, LM, GM)."""
+    def forward(self, obs: dict[str, torch.Tensor], local: torch.Tensor | None):
+        """``local`` (B,) in {0, 1}: which rows get the road term (None: no row, as for LM
+        and GM). Returns (x_c, x_l), each (B, N_VEHICLES * state); absent vehicles are
+        zero. The road branch runs only on the rows that use it, and not at all when none
+        does."""
         x_c = self.vehicle_term(obs) * obs["vehicle_mask"].unsqueeze(-1)
+        if local is None:
+            return x_c.flatten(1), x_c.flatten(1)
         rows = torch.nonzero(local > 0.5).squeeze(1)
         if rows.numel() == 0:
             x_l = x_c

@@ -26,8 +26,9 @@ def mean_adjacency(edges: torch.Tensor, edge_mask: torch.Tensor, node_mask: torc
     rows = torch.arange(batch, device=edges.device).view(batch, 1).expand_as(src)
     weight = edge_mask * node_mask.gather(1, src) * node_mask.gather(1, dst)
     adj = torch.zeros(batch, n_nodes, n_nodes, device=edges.device, dtype=node_mask.dtype)
-    index = (rows.repeat(1, 2), torch.cat([dst, src], 1), torch.cat([src, dst], 1))
-    adj.index_put_(index, weight.repeat(1, 2), accumulate=True)
+    # cat, not repeat: the same tensors, at a fraction of repeat's cost on these sizes
+    index = (torch.cat([rows, rows], 1), torch.cat([dst, src], 1), torch.cat([src, dst], 1))
+    adj.index_put_(index, torch.cat([weight, weight], 1), accumulate=True)
     adj = adj.clamp_(max=1.0)
     adj.diagonal(dim1=1, dim2=2).zero_()  # a self-link is not a neighbour
     return adj / adj.sum(dim=2, keepdim=True).clamp(min=1.0)

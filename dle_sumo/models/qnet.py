@@ -12,21 +12,21 @@ from torch import nn
 from dle_sumo import spec
 from dle_sumo.models.encoders import DecisionEncoder, NetSize, mlp
 
+BASIC_KEYS = ("vehicles", "vehicle_mask", "local_mask")  # what x_c and the flags read
+
 
 class QNetwork(nn.Module):
     def __init__(self, size: NetSize, use_local: bool, n_actions: int = len(spec.ACTIONS)):
         super().__init__()
         self.use_local = use_local
+        # the observation keys it reads: the lane-node block only with local data in use
+        self.input_keys = tuple(spec.observation_space().spaces) if use_local else BASIC_KEYS
         self.encoder = DecisionEncoder(size)
         self.head = mlp([self.encoder.state_dim, size.head, size.head, n_actions], False)
 
-    def local_flags(self, obs: dict[str, torch.Tensor]) -> torch.Tensor:
-        flags = obs["local_mask"][:, 0]
-        return flags if self.use_local else torch.zeros_like(flags)
-
     def encode(self, obs: dict[str, torch.Tensor]):
         """(x, x_c, x_l): x is the state the policy acts on (x_l where local data is on)."""
-        local = self.local_flags(obs)
+        local = obs["local_mask"][:, 0] if self.use_local else None
         x_c, x_l = self.encoder(obs, local)
         return x_l, x_c, x_l  # x_l equals x_c on rows without local data
 

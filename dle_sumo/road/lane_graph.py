@@ -44,6 +44,16 @@ class LaneGraph:
     lcs: LcsRows = field(repr=False)  # offsets along the graph, per reference node
     lanes_by_id: MappingProxyType = field(repr=False)  # lane id -> index into lane_ids
 
+    def __post_init__(self):
+        # lane id -> (first node, spacing, last index on the lane) as Python numbers:
+        # node_at runs for every vehicle at every decision, and numpy scalars are slow
+        self._nodes_of_lane = {
+            lane_id: (int(first), float(spacing), int(count) - 1)
+            for lane_id, first, spacing, count in zip(
+                self.lane_ids, self.lane_first, self.lane_spacing, self.lane_count, strict=True
+            )
+        }
+
     @property
     def n_nodes(self) -> int:
         return len(self.offset)
@@ -58,9 +68,8 @@ class LaneGraph:
 
     def node_at(self, lane_id: str, lane_pos: float) -> int:
         """The lane node nearest a position on a lane (the vehicle's reference node)."""
-        i = self.lanes_by_id[lane_id]
-        k = int(lane_pos / self.lane_spacing[i] + 0.5)
-        return int(self.lane_first[i] + min(max(k, 0), self.lane_count[i] - 1))
+        first, spacing, last = self._nodes_of_lane[lane_id]
+        return first + min(max(int(lane_pos / spacing + 0.5), 0), last)
 
 
 def _read_net(net_file: Path):
