@@ -69,6 +69,40 @@ def test_lm_ignores_local_data():
     assert torch.equal(q, net(obs))
 
 
+def test_networks_read_only_their_input_keys():
+    """LM and GM act and learn on the vehicle keys alone; DLE gets every key."""
+    rng = np.random.default_rng(0)
+    lm = make_agent("lm", AgentConfig(batch_size=4, learning_starts=0), ["a"])
+    dle = make_agent("dle", AgentConfig(batch_size=4, learning_starts=0), ["a"])
+    assert set(lm.policy.input_keys) == {"vehicles", "vehicle_mask", "local_mask"}
+    assert set(dle.policy.input_keys) == set(spec.observation_space().spaces)
+    obs = random_obs(rng, False)
+    vehicles_only = {k: obs[k] for k in lm.policy.input_keys}
+    q = lm.policy(to_torch(obs, "cpu", single=True))
+    assert torch.equal(q, lm.policy(to_torch(vehicles_only, "cpu", single=True)))
+    for agent in (lm, dle):
+        agent.begin_episode(random_obs(rng, True), {}, "a")
+        for t in range(8):
+            agent.store(t % 5, 0.5, False, random_obs(rng, True))
+        _, b = agent.learner.sample(rng)
+        assert set(b["obs"]) - {"road"} == set(agent.policy.input_keys)
+        assert np.isfinite(agent.update(rng, 0.1)["td_loss"])
+
+
+def test_to_torch_shares_arrays_of_its_dtype_and_copies_the_others():
+    obs = random_obs(np.random.default_rng(0), True)
+    out = to_torch(obs, "cpu")
+    assert np.shares_memory(out["nodes"].numpy(), obs["nodes"])  # float32 as stored
+    frozen = obs["vehicles"].copy()
+    frozen.flags.writeable = False  # torch must not share a read-only array
+    odd = {"vehicles": frozen, "edges": obs["edges"].astype(np.int32)}
+    t = to_torch(odd, "cpu", single=True)
+    assert t["vehicles"].shape == (1, *frozen.shape) and t["edges"].dtype == torch.int64
+    assert not np.shares_memory(t["vehicles"].numpy(), frozen)
+    assert torch.equal(t["vehicles"][0], torch.as_tensor(frozen.copy()))
+    assert torch.equal(t["edges"][0], torch.as_tensor(obs["edges"]))
+
+
 def test_replay_ring_wraps_and_keeps_next_obs():
     rng = np.random.default_rng(0)
     buf = ReplayBuffer(capacity=7, space=spec.observation_space())
