@@ -15,7 +15,6 @@ def to_torch(obs: dict[str, np.ndarray], device: torch.device, single: bool = Fa
         value = np.asarray(value)
         if value.dtype != dtype or not value.flags.writeable:
             value = value.astype(dtype)  # a copy torch may share (and own)
-        t = torch.from_numpy(value)  # shares the array: several times cheaper per decision
-        t = t if device in ("cpu", torch.device("cpu")) else t.to(device)
+        t = torch.from_numpy(value).to(device)  # shares the array on the CPU: no copy
         out[key] = t.unsqueeze(0) if single else t
     return out

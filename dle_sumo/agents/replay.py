@@ -18,6 +18,8 @@ from gymnasium import spaces
 from dle_sumo import spec
 from dle_sumo.errors import DLEError
 
+SLOT_FIELDS = ("action", "reward", "terminated", "has_step", "ep_step")  # besides obs
+
 
 class Batch(TypedDict):
     """Sampled transitions with n-step returns (``ReplayBuffer.batch``)."""
@@ -153,13 +155,17 @@ class ReplayBuffer:
                 parts.append(onehot)
         return np.concatenate(parts, axis=1).astype(np.float32)
 
+    def _slot_arrays(self) -> dict[str, np.ndarray]:
+        """Every per-slot array, by its name in a saved state."""
+        named = {f"obs/{k}": v for k, v in self.obs.items()}
+        named.update({k: getattr(self, k) for k in SLOT_FIELDS})
+        return named
+
     def state_dict(self) -> dict:
         """The filled slots only: a checkpoint of a young run's buffer is as large as
-        what it holds, not as the preallocated ring (60,000 slots, ~180 MB)."""
+        what it holds, not as the preallocated ring (60,000 slots, 196 MB)."""
         n = min(self.written, self.capacity)
-        keys = ("action", "reward", "terminated", "has_step", "ep_step")
-        state: dict[str, Any] = {f"obs/{k}": v[:n] for k, v in self.obs.items()}
-        state.update({k: getattr(self, k)[:n] for k in keys})
+        state: dict[str, Any] = {k: v[:n] for k, v in self._slot_arrays().items()}
         state.update(head=self.head, written=self.written, started=self.started)
         return state
 
@@ -170,10 +176,7 @@ class ReplayBuffer:
             raise DLEError(
                 f"replay buffer state holds {n} slots, more than this buffer's {self.capacity}"
             )
-        arrays = {**{f"obs/{k}": v for k, v in self.obs.items()},
-                  **{k: getattr(self, k) for k in ("action", "reward", "terminated",
-                                                    "has_step", "ep_step")}}  # fmt: skip
-        for key, array in arrays.items():
+        for key, array in self._slot_arrays().items():
             array[:n] = state[key]
             array[n:] = 0
         self.head, self.written, self.started = state["head"], state["written"], state["started"]
