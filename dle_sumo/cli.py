@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import os
 import sys
 from types import ModuleType
 
@@ -36,7 +37,10 @@ SUBCOMMANDS = {
         "dle_sumo.experiments.scale",
         "the scaling study: n_s = 2, 4, 8 generated regions and held-out ones (zero-shot)",
     ),
-    "bench": ("dle_sumo.experiments.bench", "speed benchmarks (env, train)"),
+    "bench": (
+        "dle_sumo.experiments.bench",
+        "speed and memory benchmarks (env, train, graph, memory)",
+    ),
 }
 
 
@@ -49,7 +53,10 @@ class OneLineParser(argparse.ArgumentParser):
 
 
 def build_parser(argv: list[str]) -> tuple[argparse.ArgumentParser, ModuleType | None]:
-    parser = OneLineParser(prog="dle-sumo", description=__doc__.splitlines()[0])
+    parser = OneLineParser(
+        prog="dle-sumo",
+        description="DLE planner on SUMO: regions, local data, training, the paper's study",
+    )
     sub = parser.add_subparsers(dest="command", required=True)
     chosen = next((a for a in argv if not a.startswith("-")), None)
     module = None
@@ -74,6 +81,10 @@ def main(argv: list[str] | None = None) -> int:
     except KeyboardInterrupt:
         print("interrupted", file=sys.stderr)
         return 130
+    except BrokenPipeError:  # the reader went away (| head): Python's documented recipe,
+        # stdout to devnull so that the flush at exit does not fail a second time
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return 1
 
 
 if __name__ == "__main__":

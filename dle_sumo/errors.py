@@ -148,11 +148,14 @@ def writable_dir(path: str | Path, what: str = "--out", shown: Path | None = Non
 
 
 def writable_file(path: str | Path, what: str = "--out") -> Path:
-    """A file path that can be written: not a directory, its folder writable or creatable."""
+    """A file path that can be written: not a directory, its folder writable or creatable.
+    The folder is made here, before the work whose result the file is: a write at the
+    end must not fail on a missing folder and lose that work."""
     path = Path(path)
     if path.is_dir():
         raise DLEError(f"{what} {path}: is a directory, not a file")
     if path.exists() and not os.access(path, os.W_OK):
         raise DLEError(f"{what} {path}: exists and is not writable")
     writable_dir(path.parent, what, shown=path)
+    path.parent.mkdir(parents=True, exist_ok=True)
     return path

@@ -161,6 +161,25 @@ def symlink_escape(work: Path) -> list[str]:
     return ["build-net", str(folder)]
 
 
+def routes_with(element: str):
+    """The region's ego vType given ``element`` (a param, an include), read by ``regions``."""
+
+    def make(work: Path) -> list[str]:
+        folder = work / "region"
+        text = (folder / "routes.rou.xml").read_text()
+        start = text.index("<vType")
+        end = text.index(">", start)
+        closed = text[end - 1] == "/"
+        head = text[: end - 1] + ">" if closed else text[: end + 1]
+        rest = text[end + 1 :]
+        (folder / "routes.rou.xml").write_text(
+            head + element + ("</vType>" if closed else "") + rest
+        )
+        return ["regions", str(folder)]
+
+    return make
+
+
 def no_traffic(work: Path) -> list[str]:
     folder = work / "region"
     text = (folder / "routes.rou.xml").read_text()
@@ -395,6 +414,25 @@ CASES: list[Case] = [
         r"may not hold --fcd-output",
     ),  # fmt: skip
     Case("sumo_options config file", region_with("sumo_options", '["-c", "x.sumocfg"]'), "-c"),
+    Case(
+        "sumo_options summary", region_with("sumo_options", '["--summary", "s.xml"]'), "--summary"
+    ),
+    Case("sumo_options = form", region_with("sumo_options", '["--tripinfo=/tmp/t"]'), "--tripinfo"),
+    Case("sumo_options glued -c", region_with("sumo_options", '["-cevil.sumocfg"]'), "-cevil"),
+    Case(
+        "sumo_options additional",
+        region_with("sumo_options", '["-a", "x.add.xml"]'),
+        "may not hold -a",
+    ),
+    Case(
+        "route file device output",
+        routes_with('<param key="device.ssm.file" value="/tmp/dle_sweep_ssm.xml"/>'),
+        r"device\.ssm\.file",
+    ),  # fmt: skip
+    Case(
+        "route file device on", routes_with('<param key="has.ssm.device" value="true"/>'), "has.ssm"
+    ),
+    Case("route file include", routes_with('<include href="/tmp/other.xml"/>'), "<include>"),
     # manifest against the net (the env's _load)
     Case("depart_pos past the edge", env_with("ego.depart_pos", "[5.0, 5000.0]"), "length"),
     Case("conflict_zone past route", env_with("ego.conflict_zone", "[0.0, 1e5]"), "route"),
@@ -427,6 +465,15 @@ CASES: list[Case] = [
         "outside",
     ),
     Case("build-net config file", netconvert_line("netconvert -c conf.netccfg"), r"-c"),
+    Case(
+        "build-net glued -c",
+        netconvert_line("netconvert -cevil.netccfg"),
+        r"short option -cevil",
+        nothing_at("region/escaped.net.xml"),
+    ),  # fmt: skip
+    Case(
+        "build-net -vc cluster", netconvert_line("netconvert -vc evil.netccfg"), r"short option -vc"
+    ),
     Case("build-net unparsable", netconvert_line('netconvert "open'), r"cannot be parsed"),
     Case("build-net symlink out", symlink_escape, "outside", nothing_at("escaped.net.xml")),
     # collect: route files without traffic, values, output paths
@@ -515,6 +562,27 @@ CASES: list[Case] = [
         cli("train", "--resume", "{run}", "--steps", "5"),
         r"--steps cannot be used with --resume",
     ),  # fmt: skip
+    Case(
+        "train dle without a container",
+        cli("train", "--agent", "dle", "--regions", "{work}/region", "--steps", "10",
+            "--out", "{work}/r"),
+        r"no local-data container",
+        nothing_at("r"),
+    ),  # fmt: skip
+    Case(
+        "train mapped reward empty range",
+        cli(*TRAIN, "--env-reward-speed", "-1.1", "--out", "{work}/r"),
+        r"speed must exceed collision \+ politeness",
+        nothing_at("r"),
+    ),  # fmt: skip
+    Case(
+        "train resume with threads",
+        cli("train", "--resume", "{run}", "--threads", "2"),
+        r"--threads cannot be used with --resume",
+    ),  # fmt: skip
+    Case(
+        "train device cudafoo", cli(*TRAIN, "--device", "cudafoo", "--out", "{work}/r"), "cudafoo"
+    ),
     Case("train out a file", cli(*TRAIN, "--out", "{file}"), r"is a file"),
     Case("train out unwritable", cli(*TRAIN, "--out", "/proc/dle_sweep_run"), r"cannot write"),
     Case("train out under a file", cli(*TRAIN, "--out", "{file}/sub"), r"is a file"),

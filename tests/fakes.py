@@ -58,6 +58,9 @@ class FakeDLEEnv(gym.Env):
         self.action_space = gym.spaces.Discrete(len(spec.ACTIONS))
         self.resets = 0
 
+    def load_local_data(self) -> None:
+        """The real env's up-front container check; the fake's local data is made up."""
+
     def _info(self, rewards=None, crashed=False, speed=0.0, changed=False):
         return {
             "region": self.region,

@@ -95,10 +95,10 @@ def test_ego_route_not_in_the_net(region_copy):
 
 
 def test_sumo_that_fails_to_start(region_copy):
-    edit_manifest(region_copy, "warmup = 20.0", 'warmup = 20.0\nsumo_options = ["--no-such-opt"]')
+    edit_manifest(region_copy, "warmup = 20.0", 'warmup = 20.0\nsumo_options = ["--scale", "x1"]')
     with pytest.raises(DLEError) as e:
         make_env(region_copy)
-    assert_one_line(e, "SUMO failed to start", "no-such-opt")
+    assert_one_line(e, "SUMO failed to start", "x1")
 
 
 def test_cli_prints_one_line_and_exits_2(region_copy):

@@ -143,7 +143,7 @@ def test_build_net_rebuilds_a_valid_region(region_copy, capsys):
         ("netconvert --output-file=../x.net.xml", "'../x.net.xml', outside"),
         ("netconvert --node-files a.nod.xml,../b.nod.xml", "'../b.nod.xml', outside"),
         ("netconvert --configuration-file x.netccfg", "may not use --configuration-file"),
-        ("netconvert -o/tmp/x.net.xml", "'-o/tmp/x.net.xml', outside"),
+        ("netconvert -o/tmp/x.net.xml", "short option -o/tmp/x.net.xml"),
     ],
 )
 def test_build_net_runs_only_netconvert_inside_the_folder(region_copy, line, part):
@@ -247,6 +247,10 @@ def test_output_paths(tmp_path):
         checks.writable_dir(afile / "sub")
     with pytest.raises(DLEError, match="is a directory"):
         checks.writable_file(tmp_path)
+    # a file's folder is made up front: the write at the end of the work cannot fail on it
+    target = tmp_path / "made" / "here" / "trace.json"
+    assert checks.writable_file(target) == target and target.parent.is_dir()
+    assert not target.exists()
     with pytest.raises(DLEError, match="cannot write in /proc"):
         checks.writable_dir("/proc/dle_sumo_out")
 

@@ -93,6 +93,25 @@ def test_actions_change_speed_and_lane(env):
     assert not info["lane_changed"] and info["ego_lane"] == 1 - start_lane
 
 
+def test_the_others_are_the_nearest_vehicles_nearest_first(env):
+    env.reset(seed=2)
+    for _ in range(8):
+        obs, _, terminated, truncated, _ = env.step(spec.IDLE)
+        assert not (terminated or truncated)
+    inner = env.unwrapped
+    vehicle = inner.sumo.vehicle
+    ego = np.array(vehicle.getPosition("ego"))
+    squared = sorted(
+        float(np.sum((np.array(vehicle.getPosition(v)) - ego) ** 2))
+        for v in vehicle.getIDList()
+        if v != "ego"
+    )
+    assert len(squared) > spec.N_VEHICLES - 1  # there is a choice to make
+    chosen = [float(np.sum((np.array(o.position) - ego) ** 2)) for o in inner._others]
+    assert chosen == squared[: spec.N_VEHICLES - 1]
+    assert obs["vehicle_mask"].sum() == spec.N_VEHICLES
+
+
 def test_episode_truncates_at_the_horizon(env):
     env.reset(seed=3)
     horizon = env.unwrapped.regions[0].horizon

@@ -53,3 +53,28 @@ def test_several_regions_in_one_env(road_region, blocked_region):
         assert env.reset(seed=0, options={"region": "blocked"})[1]["region"] == "blocked"
     finally:
         env.close()
+
+
+def test_a_folder_with_a_loaded_id_but_another_path_is_refused(region_copy, tmp_path):
+    import shutil
+
+    from dle_sumo.errors import DLEError
+
+    twin = tmp_path / "twin"
+    shutil.copytree(region_copy, twin)  # the same id, another folder
+    env = gym.make(ENV_ID, region=str(region_copy))
+    try:
+        env.reset(seed=0, options={"region": str(region_copy)})  # the loaded folder: fine
+        with pytest.raises(DLEError, match="which this env loaded from another folder"):
+            env.reset(seed=0, options={"region": str(twin)})
+    finally:
+        env.close()
+
+
+def test_a_mapped_reward_needs_a_rising_range():
+    from dle_sumo.env.reward import RewardConfig
+    from dle_sumo.errors import DLEError
+
+    with pytest.raises(DLEError, match=r"\[-1.1, -1.1\] to \[0, 1\]"):
+        RewardConfig(speed=-1.1)  # w_v = w_c + w_p: the mapping would divide by zero
+    RewardConfig(speed=-1.1, mode="raw")  # the raw sum has no range to map

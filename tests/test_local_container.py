@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import re
 import zipfile
 
 import numpy as np
@@ -100,7 +101,9 @@ def test_stale_container_is_refused(collected, region, tmp_path):
     graph = build_lane_graph(edited.net_file)
     load_node_features(edited, graph)  # matches before the edit
     edited.net_file.write_text(edited.net_file.read_text() + "<!-- edited -->\n")
-    with pytest.raises(DLEError, match=r"stale container.*dle-sumo collect test_local"):
+    # a folder outside networks/ is named by its path: a command a user can run as shown
+    expected = f"stale container.*'dle-sumo collect {re.escape(str(edited.folder))}'"
+    with pytest.raises(DLEError, match=expected):
         load_node_features(edited, graph)
 
 
@@ -112,7 +115,9 @@ def test_container_of_a_copied_folder_is_refused(collected, region, tmp_path):
     copied = load_region(folder)
     assert copied.id == "copied"
     cont.save_container(collected[0], copied.local_data_file)
-    with pytest.raises(DLEError, match=r"belongs to region.*dle-sumo collect copied"):
+    with pytest.raises(
+        DLEError, match=f"belongs to region.*dle-sumo collect {re.escape(str(folder.resolve()))}"
+    ):
         load_node_features(copied, build_lane_graph(copied.net_file))
 
 

@@ -313,3 +313,15 @@ def test_replay_storage_follows_the_observation_space():
         assert out[key].dtype == box.dtype, key
     assert out["signal"][0].tolist() == [0, 999, 1000]
     assert np.array_equal(out["vehicles"][0], first["vehicles"])  # float32 kept exactly
+
+
+def test_gm_refuses_two_regions_at_one_global_position():
+    from dle_sumo.models.moe import MixtureOfExperts
+
+    moe = MixtureOfExperts(NetSize(), ["a", "b"])
+    moe.set_position("a", (0.0, 0.0))
+    moe.set_position("a", (5.0, 5.0))  # a region keeps its first anchor
+    with pytest.raises(DLEError, match=r"'a' and 'b' share global_position \[0.0, 0.0\]"):
+        moe.set_position("b", (0.0, 0.0))
+    moe.set_position("b", (1000.0, 0.0))
+    assert moe.route((900.0, 0.0)) == 1 and moe.route((5.0, 5.0)) == 0

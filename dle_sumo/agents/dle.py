@@ -75,7 +75,7 @@ class DLELearner(DQNLearner):
     def load_state_dict(self, state: dict) -> None:
         self.mine_c.load_state_dict(state["mine_c"])
         self.mine_l.load_state_dict(state["mine_l"])
-        self.shuffle.set_state(state["shuffle"])
+        self.shuffle.set_state(state["shuffle"].cpu())  # CPU bytes, wherever the load mapped them
         super().load_state_dict(state)
 
 

@@ -18,8 +18,10 @@ raises a DLEError until ``reset``.
 
 from __future__ import annotations
 
+import heapq
 import math
 from dataclasses import dataclass
+from operator import itemgetter
 from pathlib import Path
 
 import gymnasium as gym
@@ -156,6 +158,12 @@ class DLESumoEnv(gym.Env):
                 )
         return _RegionData(region, graph, allowed, length, RouteLine.from_net(net, route))
 
+    def load_local_data(self) -> None:
+        """Loads every region's local-data container now, not on the first episode that
+        uses it: a missing or stale one then fails before a training run starts."""
+        for data in self._regions:
+            self._local(data)
+
     def _local(self, data: _RegionData) -> tuple[np.ndarray, np.ndarray]:
         if data.local is None:
             from dle_sumo.local.features import load_node_features
@@ -177,7 +185,15 @@ class DLESumoEnv(gym.Env):
 
     def _data_of(self, name) -> _RegionData:
         key = str(name)
-        data = self._by_id.get(key) or self._by_id.get(load_region(key).id)
+        data = self._by_id.get(key)
+        if data is None:  # a folder: the one this env loaded under its id, or refused
+            named = load_region(key)
+            data = self._by_id.get(named.id)
+            if data is not None and data.region.folder != named.folder:
+                raise DLEError(
+                    f"region '{key}' has id '{named.id}', which this env loaded from "
+                    f"another folder ({data.region.folder})"
+                )
         if data is None:
             raise DLEError(f"region '{key}' is not one of this env's {list(self._by_id)}")
         return data
@@ -349,14 +365,17 @@ class DLESumoEnv(gym.Env):
     def _observe(self) -> dict[str, np.ndarray]:
         vehicle = self._session.sumo.vehicle
         self._ego = ego = self._read(vehicle, EGO)
-        ids = [v for v in vehicle.getIDList() if v != EGO]
-        others: list[VehicleState] = []
-        if ids:
-            xy = np.array([vehicle.getPosition(v) for v in ids])
-            dist = np.sum((xy - np.array(ego.position)) ** 2, axis=1)
-            nearest = np.argsort(dist, kind="stable")[: spec.N_VEHICLES - 1]
-            others = [self._read(vehicle, ids[i], tuple(xy[i])) for i in nearest]
-        self._others = others
+        # the nearest others by squared distance, ties in SUMO's id order (nsmallest is
+        # stable); plain Python: for a few dozen vehicles numpy's per-call cost dominates
+        ex, ey = ego.position
+        position = vehicle.getPosition
+        candidates = []
+        for vid in vehicle.getIDList():
+            if vid != EGO:
+                x, y = xy = position(vid)
+                candidates.append(((x - ex) * (x - ex) + (y - ey) * (y - ey), vid, xy))
+        nearest = heapq.nsmallest(spec.N_VEHICLES - 1, candidates, key=itemgetter(0))
+        self._others = others = [self._read(vehicle, vid, xy) for _, vid, xy in nearest]
         obs, self._ref = self._builder.build(ego, others, self._episode_local_data)
         return obs
 

@@ -166,13 +166,16 @@ class ObservationBuilder:
         veh = np.zeros((spec.N_VEHICLES, spec.VEHICLE_FEATURES), dtype=np.float32)
         veh[:n_v, : spec.V_IS_EGO] = rows
         veh[0, spec.V_IS_EGO] = 1.0
-        np.clip(veh, -spec.BOUND, spec.BOUND, out=veh)
+        # np.clip's values, without its wrapper's per-call cost on this small array
+        np.minimum(veh, spec.BOUND, out=veh)
+        np.maximum(veh, -spec.BOUND, out=veh)
         v_mask = np.zeros(spec.N_VEHICLES, dtype=np.float32)
         v_mask[:n_v] = 1.0
 
         index = self._scratch
         index[win.nodes] = np.arange(len(win.nodes))
-        links = np.stack([v_nodes, g.successor[v_nodes]], axis=1)
+        links = np.empty((n_v, spec.LINKS_PER_VEHICLE), dtype=np.int64)
+        links[:, 0], links[:, 1] = v_nodes, g.successor[v_nodes]
         in_window = np.where(links >= 0, index[links], -1)
         index[win.nodes] = -1
         vehicle_nodes = np.zeros((spec.N_VEHICLES, spec.LINKS_PER_VEHICLE), dtype=np.int64)

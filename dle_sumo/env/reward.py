@@ -42,6 +42,12 @@ class RewardConfig:
         low, high = self.speed_range
         if not low < high:
             raise DLEError(f"reward config: speed_range must rise, got {self.speed_range}")
+        floor, top = self.collision + self.politeness, self.speed
+        if self.mode == "mapped" and not floor < top:
+            raise DLEError(
+                f"reward config: mode 'mapped' maps [collision + politeness, speed] = "
+                f"[{floor}, {top}] to [0, 1], so speed must exceed collision + politeness"
+            )
 
 
 @dataclass(frozen=True)

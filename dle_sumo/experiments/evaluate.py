@@ -12,6 +12,7 @@ the same ``evaluate_agent``, on the validation seeds.
 from __future__ import annotations
 
 import json
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -23,9 +24,10 @@ from dle_sumo.agents.factory import make_agent
 from dle_sumo.env import crashes
 from dle_sumo.env.config import EnvConfig
 from dle_sumo.errors import DLEError, positive_int, region_list, writable_dir
-from dle_sumo.experiments.metrics import mean_ci
+from dle_sumo.experiments.metrics import CI_LEVEL, mean_ci
 from dle_sumo.experiments.runner import run_episode
 from dle_sumo.experiments.setup import check_device, check_env_config, make_env, set_threads
+from dle_sumo.files.atomic import write_text_atomic
 from dle_sumo.regions import distinct_regions
 
 EVAL_SEED_BASE = 1_000_000  # final evaluations: seeds 1_000_000 + i, the same for all runs
@@ -33,7 +35,7 @@ CURVE_SEED_BASE = 2_000_000  # training-curve evaluations: 2_000_000 + i
 
 
 def evaluate_agent(
-    env, agent, regions, episodes, local, seed_base, level=0.95, local_from=None
+    env, agent, regions, episodes, local, seed_base, level=CI_LEVEL, local_from=None
 ) -> dict:
     """Greedy episodes on seeds seed_base + i in each region; per-region summaries.
     ``local_from`` (region -> region) gives a region another region's local data."""
@@ -165,7 +167,7 @@ def evaluate(
         tags = "+".join(Path(r).name for r in regions)  # a region may be given as a folder
         data = ("local" if local else "nolocal") + ("-swapped" if local_from else "")
         name = f"evaluation_{saved['model']}_{data}_{tags}.json"
-        (run_dir / name).write_text(json.dumps(result, indent=2))
+        write_text_atomic(run_dir / name, json.dumps(result, indent=2))
     return result
 
 
@@ -174,7 +176,9 @@ def add_arguments(parser) -> None:
 
     parser.add_argument("run_dir", type=Path, help="a training run directory")
     parser.add_argument("--regions", required=True, help="comma-separated region names")
-    parser.add_argument("--episodes", type=positive_int, default=100)
+    parser.add_argument(
+        "--episodes", type=positive_int, default=100, help="test episodes per region (default 100)"
+    )
     parser.add_argument(
         "--local",
         action=argparse.BooleanOptionalAction,
@@ -211,4 +215,10 @@ def main(args) -> int:
         for k, v in result.items()
     }
     print(json.dumps(shown, indent=2))
+    if args.model == "best" and result["model"] == "final":
+        print(
+            f"note: {args.run_dir} has no best.pt (no selection evaluation ran): these are "
+            f"its final weights, model.pt",
+            file=sys.stderr,
+        )
     return 0

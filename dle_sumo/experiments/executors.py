@@ -142,3 +142,10 @@ def exit_with_parent(parent: int, every: float = 1.0) -> None:
         os._exit(1)
 
     threading.Thread(target=watch, name="exit-with-parent", daemon=True).start()
+
+
+def ran_on(executor: str, workers: int | None) -> str:
+    """Where a study's runs went, for its closing line."""
+    if executor == "ray":
+        return "Ray"
+    return f"{workers} process{'' if workers == 1 else 'es'}"

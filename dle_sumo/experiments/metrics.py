@@ -14,6 +14,8 @@ from statistics import NormalDist
 
 import numpy as np
 
+CI_LEVEL = 0.9  # the paper's intervals: training curves' shading, the study's ± over seeds
+
 
 def apr(policy_means: dict[str, float], reference_means: dict[str, float]) -> float:
     """sum_i G^i_pi / sum_i G^i_ref over the regions in ``policy_means``."""
@@ -40,7 +42,7 @@ def t_quantile(p: float, dof: int) -> float:
     return z + g1 / dof + g2 / dof**2 + g3 / dof**3
 
 
-def mean_ci(values, level: float = 0.95) -> tuple[float, float]:
+def mean_ci(values, level: float = CI_LEVEL) -> tuple[float, float]:
     """(mean, half-width of the two-sided ``level`` confidence interval)."""
     x = np.asarray(values, dtype=float)
     if x.size < 2:

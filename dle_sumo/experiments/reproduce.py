@@ -22,7 +22,7 @@ from dataclasses import asdict, replace
 from pathlib import Path
 
 from dle_sumo.errors import DLEError, writable_dir
-from dle_sumo.experiments.executors import check_executor, run_jobs
+from dle_sumo.experiments.executors import check_executor, ran_on, run_jobs
 from dle_sumo.experiments.flags import add_config_flags, config_from_args
 from dle_sumo.experiments.study.plan import (
     QUICK,
@@ -106,6 +106,7 @@ STUDY_FILES = (
     "study.json",
     "test.json",
     "scripted.json",
+    "case_study.json",
 )
 
 
@@ -161,7 +162,7 @@ def main(args: argparse.Namespace) -> int:
     writable_dir(cfg.out)  # a file or an unwritable place fails now, not after the runs
     summary = reproduce(cfg)
     print(markdown(summary))
-    where = "Ray" if cfg.executor == "ray" else f"{summary['workers']} processes"
+    where = ran_on(cfg.executor, summary["workers"])
     print(f"wall time {summary['wall_s']:.0f} s on {where}; "
           f"results in {cfg.out}")  # fmt: skip
     return 0

@@ -24,7 +24,7 @@ from dataclasses import replace
 from pathlib import Path
 
 from dle_sumo.errors import writable_dir
-from dle_sumo.experiments.executors import check_executor
+from dle_sumo.experiments.executors import check_executor, ran_on
 from dle_sumo.experiments.flags import add_config_flags, config_from_args
 from dle_sumo.experiments.reproduce import check_settings, clear_stale_temps, execute, timing
 from dle_sumo.experiments.study.plan import to_json, write
@@ -103,6 +103,6 @@ def main(args: argparse.Namespace) -> int:
     writable_dir(cfg.out)
     summary = scale_study(cfg)
     print(markdown_scale(summary))
-    where = "Ray" if cfg.executor == "ray" else f"{summary['workers']} processes"
+    where = ran_on(cfg.executor, summary["workers"])
     print(f"wall time {summary['wall_s']:.0f} s on {where}; results in {cfg.out}")
     return 0

@@ -6,6 +6,8 @@ It sits below ``train`` and ``evaluate`` so that neither imports the other's hel
 
 from __future__ import annotations
 
+import re
+
 import numpy as np
 import torch
 
@@ -19,10 +21,10 @@ def set_threads(n: int) -> None:
 
 
 def check_device(device: str) -> str:
+    if not re.fullmatch(r"cpu|cuda(:\d+)?", device):
+        raise DLEError(f"--device: expected cpu or cuda[:N], got '{device}'")
     if device.startswith("cuda") and not torch.cuda.is_available():
         raise DLEError(f"--device: '{device}' requested but CUDA is not available here")
-    if not (device == "cpu" or device.startswith("cuda")):
-        raise DLEError(f"--device: expected cpu or cuda[:N], got '{device}'")
     return device
 
 

@@ -205,17 +205,31 @@ def append_line(path: Path, line: dict) -> None:
         f.write(json.dumps(line) + "\n")
 
 
-def start_run(cfg: TrainConfig, files: RunFiles) -> None:
-    """A new run directory: its config and empty logs."""
+def refuse_existing_run(files: RunFiles) -> None:
     if files.checkpoint.exists():
         raise DLEError(
             f"{files.out}: already holds a run (use --resume {files.out} to continue it)"
         )
+
+
+def start_run(cfg: TrainConfig, files: RunFiles) -> None:
+    """A new run directory: its config and empty logs."""
+    refuse_existing_run(files)
     files.out.mkdir(parents=True, exist_ok=True)
     write_text_atomic(files.config, json.dumps(cfg.to_dict(), indent=2))
     for path in (files.metrics, files.evals):
         path.write_text("")
     files.best.unlink(missing_ok=True)  # left by a run killed before its first checkpoint
+
+
+def open_run(env, agent: Agent, cfg: TrainConfig, files: RunFiles, resume: bool) -> None:
+    """Checks the env and loads the regions' local data, then starts a new run's folder:
+    a refused region leaves no half-made run folder behind."""
+    check_env_config(env, cfg.env_config, f"run {files.out}")
+    if agent.use_local:
+        env.unwrapped.load_local_data()
+    if not resume:
+        start_run(cfg, files)
 
 
 def resume_run(files: RunFiles, agent: Agent, rng: np.random.Generator, device: str) -> LoopState:
@@ -240,7 +254,7 @@ def resume_run(files: RunFiles, agent: Agent, rng: np.random.Generator, device: 
         raise DLEError(f"{files.checkpoint}: not a dle-sumo checkpoint (missing agent)")
     agent.load_state_dict(state["agent"])
     rng.bit_generator.state = state["numpy_rng"]
-    torch.set_rng_state(state["torch_rng"])
+    torch.set_rng_state(state["torch_rng"].cpu())  # CPU bytes, wherever the load mapped them
     restore_log(files.metrics, state["metrics_bytes"], files.out)
     restore_log(files.evals, state["evals_bytes"], files.out)
     return loop
@@ -407,7 +421,7 @@ def train(
     set_threads(cfg.threads)
     files = RunFiles(Path(cfg.out))
     if not resume:
-        start_run(cfg, files)
+        refuse_existing_run(files)
     agent = make_agent(cfg.agent, cfg.agent_config, list(cfg.regions), cfg.device, cfg.seed)
     rng = np.random.default_rng(cfg.seed)
     loop = LoopState(next_ckpt=cfg.checkpoint_every)
@@ -417,9 +431,9 @@ def train(
             return files.out
     own_env = env is None
     env = make_env(cfg.regions, cfg.env_config) if own_env else env
-    check_env_config(env, cfg.env_config, f"run {files.out}")
-    monitor.start(loop.step)
     try:
+        open_run(env, agent, cfg, files, resume)
+        monitor.start(loop.step)
         while True:
             if loop.step >= loop.next_eval:
                 line = evaluate_and_select(env, agent, cfg, loop, files)
@@ -488,8 +502,9 @@ class Monitor:
             self.bar.close()
 
 
-# with --resume only these may be given: a resumed run keeps the rest from its config.json
-RESUME_OPTIONS = ("progress", "threads")
+# with --resume only these may be given: a resumed run keeps the rest from its config.json,
+# its thread count included (torch's sums split by thread: another count, other floats)
+RESUME_OPTIONS = ("progress",)
 
 
 def add_arguments(parser) -> None:
@@ -513,10 +528,10 @@ def _resume(args) -> int:
     writable_dir(args.resume, "--resume")
     try:
         cfg = TrainConfig.from_dict(json.loads(path.read_text()))
-    except (json.JSONDecodeError, TypeError, KeyError) as exc:
+    except (ValueError, TypeError, KeyError) as exc:  # JSONDecodeError is a ValueError
         raise DLEError(f"{path}: malformed run config ({exc})") from None
     cfg = replace(cfg, out=str(args.resume))
-    cfg = config_from_args(args, cfg)  # progress, threads
+    cfg = config_from_args(args, cfg)  # progress
     train(cfg, resume=True, tensorboard=args.tensorboard)
     print(args.resume)
     return 0

@@ -171,14 +171,12 @@ def collect_sumo(
 
 
 TRAFFIC_TAGS = ("vehicle", "flow", "trip", "personFlow", "person", "container")
-TRAFFIC_OPTIONS = frozenset({"-r", "--route-files", "-a", "--additional-files"})
 
 
 def check_traffic(region: Region) -> None:
     """Refuses a route file that defines no traffic: collecting it would write an empty
-    container over the region's own. (Traffic from files in sumo_options is not read.)"""
-    if any(o.split("=")[0] in TRAFFIC_OPTIONS for o in region.sumo_options):
-        return  # the post-run check still refuses a run that saw no vehicle
+    container over the region's own. (sumo_options may name no route or additional file:
+    the route file is all the traffic.)"""
     try:
         for _event, elem in ET.iterparse(region.route_file, events=("start",)):
             if elem.tag in TRAFFIC_TAGS:

@@ -269,7 +269,7 @@ def load_container(path: str | Path, region: Region, graph: LaneGraph) -> Contai
     """Reads a container and refuses one that was not built from this region's net."""
     container = read_container(path)
     meta = container.meta
-    rebuild = f"rebuild it with 'dle-sumo collect {region.id}'"
+    rebuild = f"rebuild it with 'dle-sumo collect {region.cli_name}'"
     if meta.get("net_sha256") != region.net_checksum():
         raise DLEError(
             f"{path}: stale container, built from a different {region.net_file.name} "

@@ -16,7 +16,7 @@ def load_node_features(region: Region, graph: LaneGraph) -> tuple[np.ndarray, np
     if not region.local_data_file.is_file():
         raise DLEError(
             f"{region.local_data_file}: no local-data container; build it with "
-            f"'dle-sumo collect {region.id}'"
+            f"'dle-sumo collect {region.cli_name}'"
         )
     container = load_container(region.local_data_file, region, graph)
     return normalised(container)

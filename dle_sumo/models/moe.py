@@ -11,6 +11,7 @@ import math
 
 from torch import nn
 
+from dle_sumo.errors import DLEError
 from dle_sumo.models.encoders import NetSize
 from dle_sumo.models.qnet import QNetwork
 
@@ -25,7 +26,15 @@ class MixtureOfExperts(nn.Module):
     def set_position(self, region: str, position) -> None:
         """Anchors a region's expert at the first global position seen there."""
         if region in self.regions and region not in self.positions:
-            self.positions[region] = (float(position[0]), float(position[1]))
+            anchor = (float(position[0]), float(position[1]))
+            for other, at in self.positions.items():
+                if at == anchor:
+                    raise DLEError(
+                        f"GM routes by global position, and regions {other!r} and {region!r} "
+                        f"share global_position {list(anchor)}: one expert would drive both "
+                        f"(give them distinct positions in their region.toml)"
+                    )
+            self.positions[region] = anchor
 
     def route(self, position) -> int:
         """Index of the expert nearest ``position``; expert 0 until any anchor is known."""

@@ -9,6 +9,7 @@ from __future__ import annotations
 import hashlib
 import re
 import tomllib
+import xml.etree.ElementTree as ET
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -59,6 +60,11 @@ class Region:
     @property
     def local_data_file(self) -> Path:
         return self.folder / "local_data.npz"
+
+    @property
+    def cli_name(self) -> str:
+        """How a command names this region: its id if it is shipped, else its folder."""
+        return self.id if self.folder == NETWORKS_DIR / self.id else str(self.folder)
 
     def net_checksum(self) -> str:
         """sha256 of the net without its XML comments: netconvert stamps the build time into
@@ -148,12 +154,23 @@ def _lanes(ego: dict, path: Path) -> tuple[int, ...]:
     return tuple(lanes)
 
 
-# SUMO options that write files (relative to the process's folder, not the region's) or
-# read a configuration that could: a region folder may not make SUMO write anywhere
-_WRITING_OPTION = re.compile(
-    r"^--?([\w.-]*-output|(error-|message-)?log|output-prefix|save-[\w.-]+"
-    r"|configuration-file)$|^-[clC]$"
+# The SUMO options a region may set: behaviour settings that name no file. Everything else
+# is refused, since SUMO has hundreds of options, aliases and short forms, and some read
+# further options or files (-c, -a) or write files anywhere (--summary, --tripinfo, ...):
+# a list of the allowed ones, not of the bad ones.
+ALLOWED_SUMO_OPTIONS = (
+    "time-to-teleport[.*]", "time-to-impatience", "collision.*", "lateral-resolution",
+    "lanechange.*", "default.*", "step-method.ballistic", "ignore-junction-blocker",
+    "max-depart-delay", "eager-insert", "random-depart-offset", "scale",
+    "extrapolate-departpos", "ignore-route-errors",
+)  # fmt: skip
+_ALLOWED_OPTION = re.compile(
+    r"^--(time-to-teleport(\.[\w.-]+)?|time-to-impatience|collision\.[\w.-]+"
+    r"|lateral-resolution|lanechange\.[\w.-]+|default\.[\w.-]+|step-method\.ballistic"
+    r"|ignore-junction-blocker|max-depart-delay|eager-insert|random-depart-offset|scale"
+    r"|extrapolate-departpos|ignore-route-errors)$"
 )
+_NUMBER = re.compile(r"^-[\d.]")  # a negative number: a value, not an option
 
 
 # the start time is the manifest's 'begin': given to SUMO here, warm-up would count from 0
@@ -166,17 +183,39 @@ def _sumo_options(data: dict, path: Path) -> tuple[str, ...]:
         raise DLEError(f"{path}: field 'sumo_options' must be a list of strings, got {options!r}")
     for option in options:
         name = option.split("=", 1)[0]
-        if _WRITING_OPTION.match(name):
-            raise DLEError(
-                f"{path}: field 'sumo_options' may not hold {name} (SUMO options that write "
-                f"files or read a configuration are not allowed in a region folder)"
-            )
+        if not name.startswith("-") or _NUMBER.match(name):
+            continue  # the value of the option before it
         if _BEGIN_OPTION.match(name):
             raise DLEError(
                 f"{path}: field 'sumo_options' may not hold {name}: set the manifest's "
                 f"'begin' field instead (the warm-up counts from it)"
             )
+        if not _ALLOWED_OPTION.match(name):
+            raise DLEError(
+                f"{path}: field 'sumo_options' may not hold {name}: a region may set only "
+                f"SUMO behaviour options that name no file (--{', --'.join(ALLOWED_SUMO_OPTIONS)})"
+            )
     return tuple(options)
+
+
+# Route-file content that would make SUMO write files (a device's output, e.g. the ssm
+# device's device.ssm.file, or its default file in the working folder) or read another
+# file: refused, as options that do so are.
+_DEVICE_KEY = ("device.", "has.")
+
+
+def _check_route_file(route_file: Path, path: Path) -> None:
+    try:
+        for _event, elem in ET.iterparse(route_file, events=("start",)):
+            key = elem.get("key", "") if elem.tag == "param" else ""
+            if elem.tag == "include" or key.startswith(_DEVICE_KEY):
+                what = f"<param key='{key}'>" if key else f"<{elem.tag}>"
+                raise DLEError(
+                    f"{route_file}: {what} is not allowed in a region's route file (SUMO "
+                    f"devices write files, includes read other files); referenced by {path}"
+                )
+    except ET.ParseError as exc:
+        raise DLEError(f"{route_file}: malformed route file ({exc})") from None
 
 
 def load_region(name_or_path: str | Path) -> Region:
@@ -225,6 +264,7 @@ def load_region(name_or_path: str | Path) -> Region:
     for kind, file in (("net", region.net_file), ("routes", region.route_file)):
         if not file.is_file():
             raise DLEError(f"{path}: {kind} file {file} does not exist")
+    _check_route_file(region.route_file, path)
     _check_timing(region, path)
     return region
 

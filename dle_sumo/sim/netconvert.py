@@ -9,6 +9,7 @@ may run nothing but netconvert and may name no file outside the folder.
 from __future__ import annotations
 
 import argparse
+import re
 import shlex
 import subprocess
 from pathlib import Path
@@ -19,7 +20,10 @@ from dle_sumo.sim.binaries import sumo_binary
 
 PROGRAM = "netconvert"
 # options that make netconvert read further options (which could name any file)
-REFUSED = frozenset({"-c", "--configuration-file", "--configuration"})
+REFUSED = frozenset({"--configuration-file", "--configuration"})
+# short options are refused altogether: they cluster and take glued values (-vc f, -cf),
+# so a short -c hides too easily; every netconvert option has a long name
+_SHORT = re.compile(r"^-[A-Za-z]")
 TIMEOUT_S = 600
 
 
@@ -37,6 +41,12 @@ def netconvert_words(line: str, folder: Path, manifest: Path) -> list[str]:
         )
     for word in words[1:]:
         option, eq, value = word.partition("=") if word.startswith("-") else ("", "", word)
+        if _SHORT.match(option):
+            raise DLEError(
+                f"{manifest}: field 'netconvert' may not use the short option {option} "
+                f"(short options can hide -c, a configuration file naming files outside "
+                f"{folder}): write the long name (e.g. --node-files for -n)"
+            )
         if option in REFUSED:
             raise DLEError(
                 f"{manifest}: field 'netconvert' may not use {option} (a configuration file "

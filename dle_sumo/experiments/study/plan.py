@@ -27,9 +27,6 @@ CASE_POLICIES = ("LM_12", "DLE")  # the case study compares these two
 CASE_SEED = 3_000_000  # its one fixed episode seed
 
 
-CI_LEVEL = 0.9
-
-
 @dataclass(frozen=True)
 class StudyConfig:
     """The full study's defaults; ``QUICK`` is the few-minutes preset."""

@@ -29,7 +29,7 @@ def run_job(job: dict) -> dict:
         tests = _test(job, run_dir, env)
         if job["policy"] in CASE_POLICIES:
             case = case_study(run_dir, job["regions"][-1], env)
-            (run_dir / "case_study.json").write_text(json.dumps(case))
+            write(run_dir / "case_study.json", json.dumps(case))
     finally:
         env.close()
     result = {

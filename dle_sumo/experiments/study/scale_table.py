@@ -11,8 +11,7 @@ from pathlib import Path
 
 import numpy as np
 
-from dle_sumo.experiments.metrics import apr, mean_ci
-from dle_sumo.experiments.study.plan import CI_LEVEL
+from dle_sumo.experiments.metrics import CI_LEVEL, apr, mean_ci
 from dle_sumo.experiments.study.scale_plan import (
     OWN,
     SCALE_POLICIES,

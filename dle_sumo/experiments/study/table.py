@@ -8,8 +8,8 @@ from dataclasses import asdict
 
 import numpy as np
 
-from dle_sumo.experiments.metrics import apr
-from dle_sumo.experiments.study.plan import CI_LEVEL, POLICIES, StudyConfig, pair_regions
+from dle_sumo.experiments.metrics import CI_LEVEL, apr
+from dle_sumo.experiments.study.plan import POLICIES, StudyConfig, pair_regions
 
 
 # -- the table ---------------------------------------------------------------------------
