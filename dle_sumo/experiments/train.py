@@ -47,6 +47,7 @@ from dle_sumo.errors import (
 )
 from dle_sumo.experiments.evaluate import CURVE_SEED_BASE, evaluate_agent
 from dle_sumo.experiments.flags import add_config_flags, config_from_args, given_flags
+from dle_sumo.experiments.metrics import CI_LEVEL
 from dle_sumo.experiments.runner import run_episode
 from dle_sumo.experiments.scalars import ScalarLogger
 from dle_sumo.experiments.setup import (
@@ -304,7 +305,7 @@ def evaluate_and_select(
     eligible = loop.step >= cfg.select_after * cfg.steps
     episodes = cfg.select_episodes if eligible and cfg.select_episodes else cfg.eval_episodes
     result = evaluate_agent(
-        env, agent, cfg.regions, episodes, agent.use_local, CURVE_SEED_BASE, level=0.9
+        env, agent, cfg.regions, episodes, agent.use_local, CURVE_SEED_BASE, level=CI_LEVEL
     )
     per_region = result["regions"]
     line = {
