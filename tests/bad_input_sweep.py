@@ -564,8 +564,17 @@ CASES: list[Case] = [
     ),  # fmt: skip
     Case(
         "train dle without a container",
-        cli("train", "--agent", "dle", "--regions", "{work}/region", "--steps", "10",
-            "--out", "{work}/r"),
+        cli(
+            "train",
+            "--agent",
+            "dle",
+            "--regions",
+            "{work}/region",
+            "--steps",
+            "10",
+            "--out",
+            "{work}/r",
+        ),
         r"no local-data container",
         nothing_at("r"),
     ),  # fmt: skip
