@@ -159,16 +159,19 @@ def _lanes(ego: dict, path: Path) -> tuple[int, ...]:
 # further options or files (-c, -a) or write files anywhere (--summary, --tripinfo, ...):
 # a list of the allowed ones, not of the bad ones.
 ALLOWED_SUMO_OPTIONS = (
-    "time-to-teleport[.*]", "time-to-impatience", "collision.*", "lateral-resolution",
-    "lanechange.*", "default.*", "step-method.ballistic", "ignore-junction-blocker",
-    "max-depart-delay", "eager-insert", "random-depart-offset", "scale",
-    "extrapolate-departpos", "ignore-route-errors",
+    "time-to-teleport", "time-to-teleport.*", "time-to-impatience", "collision.*",
+    "lateral-resolution", "lanechange.*", "default.*", "step-method.ballistic",
+    "ignore-junction-blocker", "max-depart-delay", "eager-insert", "random-depart-offset",
+    "scale", "extrapolate-departpos", "ignore-route-errors",
 )  # fmt: skip
+# an entry "name.*" allows every sub-option "name.x"; any other entry, that option alone
 _ALLOWED_OPTION = re.compile(
-    r"^--(time-to-teleport(\.[\w.-]+)?|time-to-impatience|collision\.[\w.-]+"
-    r"|lateral-resolution|lanechange\.[\w.-]+|default\.[\w.-]+|step-method\.ballistic"
-    r"|ignore-junction-blocker|max-depart-delay|eager-insert|random-depart-offset|scale"
-    r"|extrapolate-departpos|ignore-route-errors)$"
+    "^--("
+    + "|".join(
+        re.escape(o[:-2]) + r"\.[\w.-]+" if o.endswith(".*") else re.escape(o)
+        for o in ALLOWED_SUMO_OPTIONS
+    )
+    + ")$"
 )
 _NUMBER = re.compile(r"^-[\d.]")  # a negative number: a value, not an option
 

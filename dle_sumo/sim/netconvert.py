@@ -53,7 +53,7 @@ def netconvert_words(line: str, folder: Path, manifest: Path) -> list[str]:
                 f"could name files outside {folder}); put the options on the line"
             )
         if option and not eq:
-            if "/" in option or "\\" in option:  # a value glued to a short option
+            if "/" in option or "\\" in option:  # a path where an option name belongs
                 _check_inside("/", folder, manifest, shown=option)
             continue  # a bare option name (or a negative number)
         for part in value.split(","):  # netconvert takes comma-separated file lists
