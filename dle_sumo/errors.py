@@ -12,6 +12,7 @@ each naming where the value came from, the value and the range allowed.
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import math
 import os
 import tempfile
@@ -61,8 +62,8 @@ def number(
 
 def check_fields(config, where: str) -> None:
     """A config dataclass's values against its ``RANGES`` ((lo, hi[, lo_open]) per field,
-    each item of a tuple field; an int ``lo`` marks an integer field) and ``CHOICES``: one
-    DLEError naming the field."""
+    each item of a tuple field; an int ``lo`` marks an integer field), its ``bool`` fields
+    and ``CHOICES``: one DLEError naming the field."""
     for name, (lo, hi, *rest) in getattr(config, "RANGES", {}).items():
         value = getattr(config, name)
         for item in value if isinstance(value, tuple) else (value,):
@@ -71,6 +72,10 @@ def check_fields(config, where: str) -> None:
             if type(lo) is int and not isinstance(item, int):  # an integer field's range
                 raise DLEError(f"{where}: {name} must be an integer, got {item!r}")
             number(f"{where}: {name}", item, lo, hi, bool(rest and rest[0]))
+    for f in dataclasses.fields(config):
+        value = getattr(config, f.name)
+        if f.type in ("bool", bool) and not isinstance(value, bool):
+            raise DLEError(f"{where}: {f.name} must be true or false, got {value!r}")
     for name, allowed in getattr(config, "CHOICES", {}).items():
         value = getattr(config, name)
         if value not in allowed:

@@ -285,6 +285,23 @@ def test_train_api_refuses_duplicate_regions_and_negative_seeds(tmp_path):
         validate(TrainConfig("lm", ("merge_1",), 10, str(tmp_path), seed=-1))
 
 
+def test_config_switches_must_be_booleans():
+    """A config.json's "dueling": "no" is truthy: it would build the dueling head it
+    declines, so a switch that is not a JSON boolean is refused, naming the field."""
+    from dle_sumo.agents.config import AgentConfig
+    from dle_sumo.models.encoders import NetSize
+    from dle_sumo.sim.session import SimConfig
+
+    with pytest.raises(DLEError) as excinfo:
+        AgentConfig.from_dict(
+            {**AgentConfig().to_dict(), "size": {**NetSize().__dict__, "dueling": "no"}}
+        )
+    one_line(excinfo, "network size: dueling must be true or false", "'no'")
+    with pytest.raises(DLEError, match="sim config: gui must be true or false, got 1"):
+        SimConfig(gui=1)
+    assert NetSize(dueling=True).dueling
+
+
 def test_aggregator_refuses_nan_snapshots(road_region):
     from dle_sumo.local.aggregate import Aggregator, Snapshot
     from dle_sumo.road.lane_graph import build_lane_graph

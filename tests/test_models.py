@@ -60,6 +60,22 @@ def test_absent_vehicles_have_no_effect():
     assert torch.allclose(q, net(obs))
 
 
+def test_dueling_head_splits_value_and_advantage():
+    """Q's mean over actions is the value stream; Q minus that mean is the advantage
+    stream minus its own mean; the plain head (dueling off) has no such streams."""
+    torch.manual_seed(0)
+    net = QNetwork(NetSize(dueling=True), use_local=False)
+    x = net.encode(batch(5, 0))[0]
+    q = net.head(x)
+    h = net.head.body(x)
+    value, advantage = net.head.value(h), net.head.advantage(h)
+    assert torch.allclose(q.mean(dim=1, keepdim=True), value, atol=1e-5)
+    assert torch.allclose(q - value, advantage - advantage.mean(dim=1, keepdim=True), atol=1e-5)
+    plain = QNetwork(NetSize(), use_local=False)
+    assert not hasattr(plain.head, "value")
+    assert count_parameters(net) == count_parameters(plain) + NetSize().head + 1
+
+
 def test_lm_ignores_local_data():
     torch.manual_seed(0)
     net = QNetwork(NetSize(), use_local=False)

@@ -43,14 +43,18 @@ def mlp(dims: list[int], last_relu: bool = True) -> MLP:
 
 @dataclass(frozen=True)
 class NetSize:
-    """Widths of the network. ``hidden``: the encoders and GraphSAGE; ``state``: the
+    """The network's shape. ``hidden``: the encoders and GraphSAGE; ``state``: the
     per-vehicle decision state (the flat state is N_VEHICLES * state); ``head``: the
-    Q-network's two hidden layers."""
+    Q-network's two hidden layers; ``dueling``: whether the head ends in value and
+    advantage streams (``qnet.DuelingHead``) or in one linear layer."""
 
     hidden: int = 32  # width of the encoders and GraphSAGE
     state: int = 32  # per-vehicle decision state (the flat state is N_VEHICLES times it)
     head: int = 128  # the Q-network's two hidden layers
     sage_layers: int = 2  # GraphSAGE layers over the lane-node graph
+    # end the head in value and advantage streams (dueling DQN); off by default: a
+    # 3-seed probe found no net safety gain (docs/learner.md)
+    dueling: bool = False
 
     RANGES: ClassVar[dict] = {
         name: (1, None) for name in ("hidden", "state", "head", "sage_layers")
