@@ -119,6 +119,25 @@ def test_ego_vtype_not_in_the_route_file(region_copy):
     assert_one_line(e, "region.toml", "cannot insert the ego", "no_such_type")
 
 
+@pytest.mark.parametrize("keep", [100, 5000, 0.9])
+def test_a_truncated_checkpoint_says_so(tmp_path, keep):
+    """Cut short at any point (torch's errors then differ: a miniz paragraph, or
+    OSError: [Errno 22]), a saved model is refused in one line that says it is cut short."""
+    import torch
+
+    from dle_sumo.agents.checkpoint import load, save_atomic
+
+    whole = tmp_path / "whole.pt"
+    save_atomic({"policy": {"w": torch.randn(300, 300)}}, whole)
+    data = whole.read_bytes()
+    cut = tmp_path / "model.pt"
+    cut.write_bytes(data[: keep if isinstance(keep, int) else int(keep * len(data))])
+    with pytest.raises(DLEError) as e:
+        load(cut)
+    assert_one_line(e, "model.pt", "not a readable checkpoint", "cut short or damaged")
+    assert load(whole)["policy"]["w"].shape == (300, 300)
+
+
 def test_corrupt_model_file_in_a_run_dir(tmp_path):
     (tmp_path / "model.pt").write_bytes(b"not a checkpoint")
     done = subprocess.run(
