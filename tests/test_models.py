@@ -160,13 +160,69 @@ def test_replay_state_holds_the_filled_slots_and_restores_the_ring(episodes):
     again.load_state_dict(state)
     for key, array in buf.obs.items():
         assert np.array_equal(array, again.obs[key]), key
-    for key in ("action", "reward", "terminated", "has_step", "ep_step", "head", "written"):
+    buf.update_priorities(np.array([0, 2]), np.array([3.0, -0.5]))
+    state = buf.state_dict()
+    again.load_state_dict(state)
+    fields = ("action", "reward", "terminated", "has_step", "ep_step", "priority", "head")
+    for key in (*fields, "written", "max_priority"):
         assert np.array_equal(getattr(buf, key), getattr(again, key)), key
     idx = buf.sample_indices(20, np.random.default_rng(1), window=2)
     assert np.array_equal(idx, again.sample_indices(20, np.random.default_rng(1), window=2))
+    drawn = [b.sample_prioritized(20, np.random.default_rng(1), 0.4, 2) for b in (buf, again)]
+    assert all(np.array_equal(a, b) for a, b in zip(*drawn, strict=True))
     small = ReplayBuffer(capacity=3, space=spec.observation_space())
     with pytest.raises(DLEError, match="holds .* slots, more than this buffer's 3"):
         small.load_state_dict(state)
+
+
+def test_prioritized_sampling_follows_the_priorities():
+    """P(i) ~ priority^alpha over the stored transitions, the weights (N P(i))^-beta over
+    their largest; a new transition gets the largest priority seen; the pending slot and,
+    with a window, slots without an intact window are never drawn."""
+    rng = np.random.default_rng(0)
+    alpha, beta = 0.5, 0.4
+    buf = ReplayBuffer(capacity=12, space=spec.observation_space(), alpha=alpha)
+    buf.start_episode(random_obs(rng, False))
+    for t in range(4):
+        buf.add(t, 0.0, False, random_obs(rng, False))
+    buf.update_priorities(np.arange(4), np.array([1.0, 3.0, 0.0, -7.0]))
+    assert buf.max_priority == pytest.approx(7.001**alpha)
+    buf.add(4, 0.0, True, random_obs(rng, False))
+    assert buf.priority[4] == pytest.approx(7.001**alpha)  # a new one: the largest seen
+    expected = (np.abs([1.0, 3.0, 0.0, 7.0, 7.0]) + 1e-3) ** alpha
+    expected /= expected.sum()
+    idx, weights = buf.sample_prioritized(40_000, np.random.default_rng(1), beta)
+    assert set(idx) <= set(range(5))  # never the pending slot 5
+    share = np.bincount(idx, minlength=5) / idx.size
+    assert np.allclose(share, expected, atol=0.01), share
+    w = (5 * expected[idx]) ** -beta
+    assert np.allclose(weights, w / w.max(), rtol=1e-5)
+    ring = ReplayBuffer(capacity=6, space=spec.observation_space(), alpha=alpha)
+    ring.start_episode(random_obs(rng, False))
+    for t in range(9):  # one long episode wraps the ring: the oldest windows are cut
+        ring.add(t % 5, 0.0, False, random_obs(rng, False))
+    cut = ~ring.valid(np.arange(6), window=3) & ring.has_step
+    assert cut.any()
+    windowed, _ = ring.sample_prioritized(2_000, np.random.default_rng(2), beta, window=3)
+    assert ring.valid(windowed, window=3).all()
+
+
+def test_uniform_replay_is_the_default_off_switch():
+    """priority_alpha = 0 samples as before prioritized replay existed: the same indices
+    as ``sample_indices`` from the same generator, and no weights."""
+    cfg = AgentConfig(batch_size=8, learning_starts=0, priority_alpha=0.0)
+    agent = make_agent("lm", cfg, ["a"])
+    rng = np.random.default_rng(0)
+    agent.learner.buffer.start_episode(random_obs(rng, False))
+    for t in range(30):
+        agent.learner.buffer.add(t % 5, 1.0, False, random_obs(rng, False))
+    idx, batch = agent.learner.sample(np.random.default_rng(3))
+    assert "weight" not in batch
+    assert np.array_equal(idx, agent.learner.buffer.sample_indices(8, np.random.default_rng(3)))
+    prioritized = make_agent("lm", replace(cfg, priority_alpha=0.6), ["a"])
+    prioritized.learner.buffer.load_state_dict(agent.learner.buffer.state_dict())
+    _, batch = prioritized.learner.sample(np.random.default_rng(3), importance=0.4)
+    assert batch["weight"].shape == (8,) and float(batch["weight"].max()) == 1.0
 
 
 def test_n_step_returns_stop_at_the_episode_end():

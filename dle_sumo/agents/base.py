@@ -45,8 +45,11 @@ class Agent(Protocol):
         """The step taken from the last stored observation, and the one it led to."""
         ...
 
-    def update(self, rng: np.random.Generator, beta: float) -> dict[str, float]:
-        """One learner update; its losses by name (empty when nothing could be learned)."""
+    def update(
+        self, rng: np.random.Generator, beta: float, importance: float = 1.0
+    ) -> dict[str, float]:
+        """One learner update; its losses by name (empty when nothing could be learned).
+        ``beta``: DLE's MINE weight; ``importance``: prioritized replay's exponent."""
         ...
 
     def state_dict(self) -> dict:

@@ -40,6 +40,13 @@ class AgentConfig:
     eps_start: float = 1.0  # exploration: epsilon at the start ...
     eps_end: float = 0.05  # ... and after its decay
     eps_fraction: float = 0.25  # share of the run over which epsilon decays linearly
+    # prioritized replay (Schaul et al. 2016): transitions drawn with probability
+    # ~ (|TD error| + 1e-3)^alpha, so the rare crash that teaches yielding is replayed
+    # more often; 0: uniform replay
+    priority_alpha: float = 0.6
+    # its importance-sampling exponent at the start of the run, raised linearly to 1 by
+    # the end (full correction of the sampling bias once the values settle)
+    priority_beta: float = 0.4
     # DLE
     local_prob: float = 0.5  # share of DLE's episodes that get local data
     alpha: float = 1.0  # weight of I(Y; X_l) against I(S; X_c)
@@ -65,6 +72,8 @@ class AgentConfig:
         "eps_start": (0.0, 1.0),
         "eps_end": (0.0, 1.0),
         "eps_fraction": (0.0, 1.0),
+        "priority_alpha": (0.0, 1.0),
+        "priority_beta": (0.0, 1.0),
         "local_prob": (0.0, 1.0),
         "alpha": (0.0, None),
         "beta_start": (0.0, None),
@@ -82,6 +91,11 @@ class AgentConfig:
         span = max(1, int(self.eps_fraction * total))
         frac = min(1.0, step / span)
         return self.eps_start + frac * (self.eps_end - self.eps_start)
+
+    def importance_exponent(self, step: int, total: int) -> float:
+        """Prioritized replay's beta: priority_beta at the start, 1 at the end."""
+        frac = min(1.0, step / max(1, total))
+        return self.priority_beta + frac * (1.0 - self.priority_beta)
 
     def beta(self, step: int, total: int) -> float:
         span = max(1, int(self.beta_fraction * total))

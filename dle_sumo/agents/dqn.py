@@ -30,7 +30,7 @@ class DQNLearner:
         self.target = copy.deepcopy(net).requires_grad_(False)
         self._online_params: list[torch.Tensor] = list(net.parameters())
         self._target_params: list[torch.Tensor] = list(self.target.parameters())
-        self.buffer = ReplayBuffer(capacity, spec.observation_space())
+        self.buffer = ReplayBuffer(capacity, spec.observation_space(), cfg.priority_alpha)
         self.updates = 0
         # fused: one kernel for all parameters (several times faster than the per-tensor
         # loop for these many small tensors)
@@ -47,8 +47,16 @@ class DQNLearner:
 
     window: int | None = None  # DLE: batches need intact trajectory windows of this length
 
-    def sample(self, rng: np.random.Generator):
-        idx = self.buffer.sample_indices(self.cfg.batch_size, rng, self.window)
+    def sample(self, rng: np.random.Generator, importance: float = 1.0):
+        """A batch: uniform, or by priority with importance-sampling weights
+        (``batch["weight"]``, exponent ``importance``) when ``priority_alpha`` > 0."""
+        weights = None
+        if self.cfg.priority_alpha > 0:
+            idx, weights = self.buffer.sample_prioritized(
+                self.cfg.batch_size, rng, importance, self.window
+            )
+        else:
+            idx = self.buffer.sample_indices(self.cfg.batch_size, rng, self.window)
         raw = self.buffer.batch(idx, self.cfg.n_step, self.cfg.gamma, self.net.input_keys)
         pair = [to_torch(raw[k], self.device) for k in ("obs", "next_obs")]
         if self.net.use_local:
@@ -56,28 +64,38 @@ class DQNLearner:
         batch: dict[str, Any] = dict(zip(("obs", "next_obs"), pair, strict=True))
         for key in ("action", "reward", "discount"):
             batch[key] = torch.as_tensor(raw[key], device=self.device)
+        if weights is not None:
+            batch["weight"] = torch.as_tensor(weights, device=self.device)
         return idx, batch
 
-    def td_loss(self, batch, x: torch.Tensor) -> torch.Tensor:
+    def td_loss(self, batch, x: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
         """TD loss against the n-step target R + gamma^n Q_target(s', argmax_a Q(s', a))
-        (double DQN); ``x`` is the encoded decision state of ``batch["obs"]``."""
+        (double DQN), weighted per sample under prioritized replay; and the TD errors.
+        ``x`` is the encoded decision state of ``batch["obs"]``."""
         q = self.net.head(x).gather(1, batch["action"].view(-1, 1)).squeeze(1)
         with torch.no_grad():
             best = self.net(batch["next_obs"]).argmax(dim=1, keepdim=True)
             q_next = self.target(batch["next_obs"]).gather(1, best).squeeze(1)
             target = batch["reward"] + batch["discount"] * q_next
-        if self.cfg.loss == "mse":
-            return F.mse_loss(q, target)
-        return F.smooth_l1_loss(q, target)
+        error = (q - target).detach()
+        if "weight" not in batch:  # uniform replay: the plain mean
+            loss = F.mse_loss(q, target) if self.cfg.loss == "mse" else F.smooth_l1_loss(q, target)
+            return loss, error
+        per_sample = F.mse_loss if self.cfg.loss == "mse" else F.smooth_l1_loss
+        return (batch["weight"] * per_sample(q, target, reduction="none")).mean(), error
 
     def extra_loss(self, idx, batch, encoded, beta: float) -> tuple[torch.Tensor | None, dict]:
         """A loss added to the TD loss (DLE's L_enb); ``encoded`` = (x, x_c, x_l)."""
         return None, {}
 
-    def update(self, rng: np.random.Generator, beta: float = 0.0) -> dict[str, float]:
-        idx, batch = self.sample(rng)
+    def update(
+        self, rng: np.random.Generator, beta: float = 0.0, importance: float = 1.0
+    ) -> dict[str, float]:
+        """One update; ``beta``: DLE's MINE weight; ``importance``: prioritized replay's
+        importance-sampling exponent (``AgentConfig.importance_exponent``)."""
+        idx, batch = self.sample(rng, importance)
         encoded = self.net.encode(batch["obs"])
-        td = self.td_loss(batch, encoded[0])
+        td, error = self.td_loss(batch, encoded[0])
         extra, logs = self.extra_loss(idx, batch, encoded, beta)
         loss = td if extra is None else td + extra
         self.optimizer.zero_grad(set_to_none=True)
@@ -85,6 +103,8 @@ class DQNLearner:
         for group in self.clip_groups():
             torch.nn.utils.clip_grad_norm_(group, self.cfg.max_grad_norm)
         self.optimizer.step()
+        if self.cfg.priority_alpha > 0:
+            self.buffer.update_priorities(idx, error.cpu().numpy())
         self.updates += 1
         if self.cfg.tau > 0:  # soft (Polyak) target updates
             with torch.no_grad():
@@ -162,8 +182,10 @@ class DQNAgent(Agent):
     def store(self, action: int, reward: float, terminated: bool, next_obs: Observation) -> None:
         self.learner.buffer.add(action, reward, terminated, next_obs)
 
-    def update(self, rng: np.random.Generator, beta: float) -> dict[str, float]:
-        return self.learner.update(rng, beta)
+    def update(
+        self, rng: np.random.Generator, beta: float, importance: float = 1.0
+    ) -> dict[str, float]:
+        return self.learner.update(rng, beta, importance)
 
     def state_dict(self) -> dict:
         return {"learner": self.learner.state_dict()}

@@ -57,11 +57,13 @@ class GMAgent(Agent):
     def store(self, action: int, reward: float, terminated: bool, next_obs: Observation) -> None:
         self.learners[self.current].buffer.add(action, reward, terminated, next_obs)
 
-    def update(self, rng: np.random.Generator, beta: float) -> dict[str, float]:
+    def update(
+        self, rng: np.random.Generator, beta: float, importance: float = 1.0
+    ) -> dict[str, float]:
         learner = self.learners[self.current]
         if len(learner.buffer) < self.cfg.batch_size:
             return {}
-        return learner.update(rng, beta)
+        return learner.update(rng, beta, importance)
 
     def state_dict(self) -> dict:
         return {

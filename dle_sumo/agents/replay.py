@@ -18,7 +18,8 @@ from gymnasium import spaces
 from dle_sumo import spec
 from dle_sumo.errors import DLEError
 
-SLOT_FIELDS = ("action", "reward", "terminated", "has_step", "ep_step")  # besides obs
+SLOT_FIELDS = ("action", "reward", "terminated", "has_step", "ep_step", "priority")  # + obs
+PRIORITY_EPS = 1e-3  # added to |TD error|: no stored transition's priority is ever 0
 
 
 class Batch(TypedDict):
@@ -32,10 +33,11 @@ class Batch(TypedDict):
 
 
 class ReplayBuffer:
-    def __init__(self, capacity: int, space: spaces.Dict):
+    def __init__(self, capacity: int, space: spaces.Dict, alpha: float = 0.0):
         """``space``: the env's observation space; each key is stored in the most compact
-        dtype its box allows (``spec.storage_dtype``) and sampled back in the box's own."""
-        self.capacity = capacity
+        dtype its box allows (``spec.storage_dtype``) and sampled back in the box's own.
+        ``alpha``: prioritized replay's exponent (``sample_prioritized``)."""
+        self.capacity, self.alpha = capacity, alpha
         boxes = {key: cast(spaces.Box, box) for key, box in space.spaces.items()}
         self.dtypes = {key: box.dtype for key, box in boxes.items()}
         self.obs = {
@@ -47,6 +49,11 @@ class ReplayBuffer:
         self.terminated = np.zeros(capacity, dtype=np.uint8)
         self.has_step = np.zeros(capacity, dtype=bool)  # slot holds a full transition
         self.ep_step = np.zeros(capacity, dtype=np.int64)
+        # prioritized replay: (|TD error| + eps)^alpha of a transition when last sampled
+        # (new ones get the largest seen, so each is sampled soon; 0: no transition);
+        # unused under uniform sampling
+        self.priority = np.zeros(capacity, dtype=np.float64)
+        self.max_priority = 1.0
         self.head = 0  # the slot of the current (pending) observation
         self.written = 0  # observations ever written
         self.started = False
@@ -58,6 +65,7 @@ class ReplayBuffer:
         for key, array in self.obs.items():
             array[self.head] = obs[key]
         self.has_step[self.head] = False
+        self.priority[self.head] = 0.0  # the pending slot holds no transition yet
         self.ep_step[self.head] = ep_step
         self.written += 1
 
@@ -69,6 +77,7 @@ class ReplayBuffer:
         k = self.head
         self.action[k], self.reward[k], self.terminated[k] = action, reward, terminated
         self.has_step[k] = True
+        self.priority[k] = self.max_priority
         self._write_obs(next_obs, int(self.ep_step[k]) + 1)
 
     def __len__(self) -> int:
@@ -91,6 +100,36 @@ class ReplayBuffer:
         # almost nothing valid (a tiny buffer): fall back to any stored transition
         candidates = np.flatnonzero(self.has_step)
         return candidates[rng.integers(0, candidates.size, size=n)]
+
+    def sample_prioritized(
+        self, n: int, rng: np.random.Generator, beta: float, window: int | None = None
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """n transitions drawn with probability P(i) ~ (|TD error_i| + eps)^alpha
+        (Schaul et al. 2016, proportional variant), and their importance-sampling weights
+        (N P(i))^-beta, divided by their largest. A cumulative sum and a binary search per
+        batch, no sum tree (60,000 slots: ~0.15 ms). With ``window``, draws whose window
+        the ring no longer holds (the few oldest slots) are drawn again."""
+        filled = min(self.written, self.capacity)
+        p = self.priority[:filled]
+        cdf = np.cumsum(p)
+        if filled == 0 or cdf[-1] <= 0:
+            return np.zeros(0, dtype=np.int64), np.zeros(0, dtype=np.float32)
+        last = int(np.searchsorted(cdf, cdf[-1]))  # the last transition: where a draw
+        # rounded up to the total lands
+        idx = np.minimum(np.searchsorted(cdf, rng.random(n) * cdf[-1], side="right"), last)
+        for _ in range(100):
+            redo = ~self.valid(idx, window)
+            if not redo.any():
+                break
+            draw = rng.random(int(redo.sum())) * cdf[-1]
+            idx[redo] = np.minimum(np.searchsorted(cdf, draw, side="right"), last)
+        weights = (np.count_nonzero(p) * p[idx] / cdf[-1]) ** -beta
+        return idx, (weights / weights.max()).astype(np.float32)
+
+    def update_priorities(self, idx: np.ndarray, td_error: np.ndarray) -> None:
+        priority = (np.abs(td_error).astype(np.float64) + PRIORITY_EPS) ** self.alpha
+        self.priority[idx] = priority
+        self.max_priority = max(self.max_priority, float(priority.max()))
 
     def valid(self, idx: np.ndarray, window: int | None = None) -> np.ndarray:
         ok = self.has_step[idx]
@@ -167,6 +206,7 @@ class ReplayBuffer:
         n = min(self.written, self.capacity)
         state: dict[str, Any] = {k: v[:n] for k, v in self._slot_arrays().items()}
         state.update(head=self.head, written=self.written, started=self.started)
+        state["max_priority"] = self.max_priority
         return state
 
     def load_state_dict(self, state: dict) -> None:
@@ -180,6 +220,7 @@ class ReplayBuffer:
             array[:n] = state[key]
             array[n:] = 0
         self.head, self.written, self.started = state["head"], state["written"], state["started"]
+        self.max_priority = float(state["max_priority"])
 
 
 def y_dim(h: int) -> int:

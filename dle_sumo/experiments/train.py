@@ -324,7 +324,12 @@ def evaluate_and_select(
 
 
 def learning_step(
-    agent: Agent, cfg: AgentConfig, step: int, beta: float, rng: np.random.Generator
+    agent: Agent,
+    cfg: AgentConfig,
+    step: int,
+    beta: float,
+    rng: np.random.Generator,
+    importance: float = 1.0,
 ) -> tuple[dict[str, float], float] | None:
     """The learner's share of env step ``step`` (counted from 1): an update every
     ``train_every`` steps from ``learning_starts`` on; its losses and its wall time.
@@ -332,7 +337,7 @@ def learning_step(
     if step < cfg.learning_starts or step % cfg.train_every:
         return None
     t0 = time.perf_counter()
-    losses = agent.update(rng, beta)
+    losses = agent.update(rng, beta, importance)
     return losses, time.perf_counter() - t0
 
 
@@ -348,7 +353,8 @@ def train_episode(env, agent: Agent, cfg: TrainConfig, loop: LoopState, rng) -> 
         loop.step += 1
         log.epsilon = acfg.epsilon(loop.step, cfg.steps)
         log.beta = acfg.beta(loop.step, cfg.steps)
-        learned = learning_step(agent, acfg, loop.step, log.beta, rng)
+        importance = acfg.importance_exponent(loop.step, cfg.steps)
+        learned = learning_step(agent, acfg, loop.step, log.beta, rng, importance)
         if learned is not None:
             losses, seconds = learned
             log.learner_seconds += seconds
