@@ -41,9 +41,9 @@ class AgentConfig:
     eps_end: float = 0.05  # ... and after its decay
     eps_fraction: float = 0.25  # share of the run over which epsilon decays linearly
     # prioritized replay (Schaul et al. 2016): transitions drawn with probability
-    # ~ (|TD error| + 1e-3)^alpha, so the rare crash that teaches yielding is replayed
-    # more often; 0: uniform replay
-    priority_alpha: float = 0.6
+    # ~ (|TD error| + 1e-3)^alpha (Rainbow: 0.6); 0: uniform replay, the default: a full
+    # study with 0.6 failed as many safety checks and crashed more (docs/learner.md)
+    priority_alpha: float = 0.0
     # its importance-sampling exponent at the start of the run, raised linearly to 1 by
     # the end (full correction of the sampling bias once the values settle)
     priority_beta: float = 0.4
