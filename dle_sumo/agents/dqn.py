@@ -68,21 +68,20 @@ class DQNLearner:
             batch["weight"] = torch.as_tensor(weights, device=self.device)
         return idx, batch
 
-    def td_loss(self, batch, x: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
+    def td_loss(self, batch, x: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor | None]:
         """TD loss against the n-step target R + gamma^n Q_target(s', argmax_a Q(s', a))
-        (double DQN), weighted per sample under prioritized replay; and the TD errors.
-        ``x`` is the encoded decision state of ``batch["obs"]``."""
+        (double DQN); under prioritized replay weighted per sample, with the TD errors
+        for the new priorities (else None). ``x``: the encoded state of ``batch["obs"]``."""
         q = self.net.head(x).gather(1, batch["action"].view(-1, 1)).squeeze(1)
         with torch.no_grad():
             best = self.net(batch["next_obs"]).argmax(dim=1, keepdim=True)
             q_next = self.target(batch["next_obs"]).gather(1, best).squeeze(1)
             target = batch["reward"] + batch["discount"] * q_next
-        error = (q - target).detach()
+        loss = F.mse_loss if self.cfg.loss == "mse" else F.smooth_l1_loss
         if "weight" not in batch:  # uniform replay: the plain mean
-            loss = F.mse_loss(q, target) if self.cfg.loss == "mse" else F.smooth_l1_loss(q, target)
-            return loss, error
-        per_sample = F.mse_loss if self.cfg.loss == "mse" else F.smooth_l1_loss
-        return (batch["weight"] * per_sample(q, target, reduction="none")).mean(), error
+            return loss(q, target), None
+        weighted = (batch["weight"] * loss(q, target, reduction="none")).mean()
+        return weighted, (q - target).detach()
 
     def extra_loss(self, idx, batch, encoded, beta: float) -> tuple[torch.Tensor | None, dict]:
         """A loss added to the TD loss (DLE's L_enb); ``encoded`` = (x, x_c, x_l)."""
@@ -103,7 +102,7 @@ class DQNLearner:
         for group in self.clip_groups():
             torch.nn.utils.clip_grad_norm_(group, self.cfg.max_grad_norm)
         self.optimizer.step()
-        if self.cfg.priority_alpha > 0:
+        if error is not None:
             self.buffer.update_priorities(idx, error.cpu().numpy())
         self.updates += 1
         if self.cfg.tau > 0:  # soft (Polyak) target updates
