@@ -9,6 +9,7 @@ from __future__ import annotations
 import argparse
 import importlib
 import os
+import re
 import sys
 from types import ModuleType
 
@@ -44,8 +45,46 @@ SUBCOMMANDS = {
 }
 
 
+# what argparse takes for a negative number rather than an option: its own pattern
+# misses e-notation and inf/nan, so '--env-reward-collision -1e-3' read as an unknown option
+NEGATIVE_NUMBER = re.compile(r"^-(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?$|^-(inf|infinity|nan)$", re.I)
+
+
+def _once(base: type[argparse.Action]) -> type[argparse.Action]:
+    """``base`` refusing its option a second time: argparse keeps the last value silently
+    (``--agent lm ... --agent gm`` would train gm)."""
+
+    class Once(base):  # type: ignore[valid-type,misc]
+        def __call__(self, parser, namespace, values, option_string=None):
+            if self.dest in parser.given:
+                first = parser.given[self.dest]
+                both = "" if first == option_string else f" (as {first} and {option_string})"
+                raise argparse.ArgumentError(self, f"given more than once{both}: give it once")
+            parser.given[self.dest] = option_string
+            super().__call__(parser, namespace, values, option_string)
+
+    return Once
+
+
 class OneLineParser(argparse.ArgumentParser):
-    """argparse's errors as one line, like a DLEError (its usage block buries the cause)."""
+    """argparse's errors as one line, like a DLEError (its usage block buries the cause);
+    an option that takes one value refused when given twice; negative numbers in
+    e-notation read as values."""
+
+    SINGLE = ("store", "store_const", "store_true", "store_false", argparse.BooleanOptionalAction)
+    given: dict[str, str | None]  # dest -> the option that set it, in the parse under way
+
+    def __init__(self, *args, **kwargs):
+        super().__init__(*args, **kwargs)
+        self._negative_number_matcher = NEGATIVE_NUMBER
+        for name in (None, *self.SINGLE):  # None: add_argument's default, "store"
+            base = self._registry_get("action", name or "store", name or "store")
+            self.register("action", name, _once(base))
+        self.given = {}
+
+    def parse_known_args(self, args=None, namespace=None):
+        self.given = {}
+        return super().parse_known_args(args, namespace)
 
     def error(self, message: str):
         message = " ".join(message.split())

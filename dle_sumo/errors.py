@@ -13,9 +13,11 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
+import functools
 import math
 import os
 import tempfile
+import typing
 from pathlib import Path
 
 
@@ -62,8 +64,14 @@ def number(
 
 def check_fields(config, where: str) -> None:
     """A config dataclass's values against its ``RANGES`` ((lo, hi[, lo_open]) per field,
-    each item of a tuple field; an int ``lo`` marks an integer field), its ``bool`` fields
-    and ``CHOICES``: one DLEError naming the field."""
+    each item of a tuple field; an int ``lo`` marks an integer field), its nested configs'
+    types, its ``bool`` fields, ``CHOICES`` and ``LIMITS`` (``check_limits``): one
+    DLEError naming the field."""
+    cls: type = type(config)
+    for name, kind in _nested_configs(cls).items():
+        value = getattr(config, name)
+        if not isinstance(value, kind):  # a dict or a string where a config belongs
+            raise DLEError(f"{where}: {name} must be a {kind.__name__}, got {type(value).__name__}")
     for name, (lo, hi, *rest) in getattr(config, "RANGES", {}).items():
         value = getattr(config, name)
         for item in value if isinstance(value, tuple) else (value,):
@@ -80,6 +88,57 @@ def check_fields(config, where: str) -> None:
         value = getattr(config, name)
         if value not in allowed:
             raise DLEError(f"{where}: {name} must be one of {', '.join(allowed)}, got {value!r}")
+    check_limits(config, where)
+
+
+@functools.cache
+def _nested_configs(cls: type) -> dict[str, type]:
+    """The fields of ``cls`` that hold a config dataclass, and its type."""
+    if not dataclasses.is_dataclass(cls):
+        return {}
+    hints = typing.get_type_hints(cls)
+    return {
+        f.name: hints[f.name]
+        for f in dataclasses.fields(cls)
+        if isinstance(hints[f.name], type) and dataclasses.is_dataclass(hints[f.name])
+    }
+
+
+def check_limits(config, where: str, limits: dict | None = None) -> None:
+    """Bounds on products of fields: settings each in its range can multiply into a run
+    that never finishes (a 60 s decision of 1 ms SUMO steps). ``limits`` (by default the
+    config's ``LIMITS``) maps factors to (bound, what the product counts); a factor is a
+    field, dotted into nested configs, or with a leading '/' a divisor; a bound is a
+    number or a field."""
+    limits = getattr(config, "LIMITS", {}) if limits is None else limits
+    for factors, (bound, what) in limits.items():
+        names, shown, product = limit_terms(factors, lambda name: _dotted(config, name))
+        top = _dotted(config, bound) if isinstance(bound, str) else bound
+        if not product <= top:
+            limit = f"{bound} = {top:g}" if isinstance(bound, str) else f"{top:g}"
+            values = f"{shown} = {product:g}" if len(factors) > 1 else f"{product:g}"
+            raise DLEError(f"{where}: {names} = {values} must be <= {limit} ({what})")
+
+
+def limit_terms(factors: tuple[str, ...], value=None) -> tuple[str, str, float]:
+    """A ``LIMITS`` key as text ('a x b / c'), its values as text and their product
+    (``value``: a factor's value by name; None: names only)."""
+    names, shown, product = "", "", 1.0
+    for i, factor in enumerate(factors):
+        name = factor.lstrip("/")
+        op = (" / " if factor.startswith("/") else " x ") if i else ""
+        names += op + name
+        if value is not None:
+            v = float(value(name))
+            shown += f"{op}{v:g}"
+            product = product / v if factor.startswith("/") else product * v
+    return names, shown, product
+
+
+def _dotted(config, name: str):
+    for part in name.split("."):
+        config = getattr(config, part)
+    return config
 
 
 # -- argparse types: a bad value is refused while parsing, before any work ------------------

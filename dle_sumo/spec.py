@@ -31,7 +31,7 @@ The replay buffer derives its compact storage from these facts (``storage_dtype`
 
 from __future__ import annotations
 
-from typing import Any, TypedDict
+from typing import Any, NotRequired, TypedDict
 
 import numpy as np
 from gymnasium import spaces
@@ -87,8 +87,9 @@ class StepInfo(TypedDict):
     ego_heading: float  # rad
     local_data: bool  # local data given this episode
     step: int  # decisions taken this episode
-    crash: dict[str, Any] | None  # env.crashes.Crash.to_dict() on the crashing step
-    ego_lost: str | None  # "teleported" / "removed" when SUMO took the ego away
+    # present only on the step they happen (each key one type for the env's whole life)
+    crash: NotRequired[dict[str, Any]]  # env.crashes.Crash.to_dict(), on the crashing step
+    ego_lost: NotRequired[str]  # "teleported" / "removed", when SUMO took the ego away
 
 
 def observation_space() -> spaces.Dict:

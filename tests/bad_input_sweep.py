@@ -153,12 +153,128 @@ def twin_ids_in_env(work: Path):
     return call
 
 
+def step_with(action: object):
+    """An API case: one step of the test region with an action outside the space."""
+
+    def make(work: Path):
+        def call() -> None:
+            import gymnasium as gym
+
+            from dle_sumo.env import ENV_ID
+            from dle_sumo.env.config import EnvConfig, SimConfig
+
+            config = EnvConfig(sim=SimConfig(warm_states=1))
+            env = gym.make(ENV_ID, region=str(work / "region"), config=config)
+            try:
+                env.reset(seed=0)
+                env.step(action)
+            finally:
+                env.close()
+
+        return call
+
+    return make
+
+
 def symlink_escape(work: Path) -> list[str]:
     folder = work / "region"
     (folder / "out.net.xml").symlink_to(work / "escaped.net.xml")
     line = NETCONVERT.replace("net.net.xml", "out.net.xml")
     manifest(folder, "netconvert", repr_toml(line))
     return ["build-net", str(folder)]
+
+
+# -- issue 25, region folders sealed: makers and after-checks
+SEALED = "dle_sweep_sealed"  # a name the sweep never writes in $HOME
+
+
+def in_home(*names: str):
+    """An after-check: none of these exist in the home folder (SUMO expands ${HOME}, ~)."""
+
+    def check(work: Path) -> str | None:
+        made = [n for n in names if (Path.home() / n).exists()]
+        return f"wrote {', '.join(made)} in {Path.home()}" if made else None
+
+    return check
+
+
+def starts_with(name: str, head: bytes):
+    """An after-check: the file (relative to the work folder) still starts as it did."""
+
+    def check(work: Path) -> str | None:
+        return None if (work / name).read_bytes().startswith(head) else f"{name} was replaced"
+
+    return check
+
+
+def manifest_plus(text: str, command: str = "regions"):
+    """The manifest with raw TOML appended (a table, a deep array), run through ``command``."""
+
+    def make(work: Path) -> list[str]:
+        path = work / "region" / "region.toml"
+        path.write_text(path.read_text() + text)
+        return [command, str(work / "region")]
+
+    return make
+
+
+def sublane_lc2013(work: Path) -> list[str]:
+    """The sublane model on, the ego's vType of LC2013 (SUMO fails at its insertion)."""
+    routes = work / "region" / "routes.rou.xml"
+    routes.write_text(routes.read_text().replace('id="ego"', 'id="ego" laneChangeModel="LC2013"'))
+    return region_with("sumo_options", '["--lateral-resolution", "0.8"]')(work)
+
+
+def outside_link(name: str, command: str = "regions"):
+    """The region's ``name`` moved out of the folder and linked back in by a symlink."""
+
+    def make(work: Path) -> list[str]:
+        (work / "region" / name).rename(work / f"outside_{name}")
+        (work / "region" / name).symlink_to(work / f"outside_{name}")
+        return [command, str(work / "region")]
+
+    return make
+
+
+def container_outside(work: Path):
+    """An API case: the region's local_data.npz a symlink to a container outside it."""
+    _write_container(work / "region", work / "outside.npz", lambda arrays: None)
+    (work / "region" / "local_data.npz").symlink_to(work / "outside.npz")
+
+    def call() -> None:
+        from dle_sumo.local.features import load_node_features
+        from dle_sumo.regions import load_region
+        from dle_sumo.road.lane_graph import build_lane_graph
+
+        region = load_region(work / "region")
+        load_node_features(region, build_lane_graph(region.net_file))
+
+    return call
+
+
+def full_disk(work: Path):
+    """An API case: collect from FCD onto a disk that fills while the container is written."""
+    argv = fcd_with()(work)
+
+    def call() -> None:
+        import errno
+        from unittest import mock
+
+        from dle_sumo.cli import build_parser
+
+        parser, module = build_parser(argv)
+        args = parser.parse_args(argv)
+        full = OSError(errno.ENOSPC, "No space left on device")
+        assert module is not None
+        with mock.patch("os.fsync", side_effect=full):
+            module.main(args)
+
+    return call
+
+
+def no_temporaries(work: Path) -> str | None:
+    left = [p.name for p in work.glob(".*.tmp")] + [p.name for p in work.glob("out.npz")]
+    return f"left {', '.join(left)}" if left else None
 
 
 def routes_with(element: str):
@@ -346,6 +462,97 @@ def _torch(obj):
     return write
 
 
+# -- issue 25, ranges that finish: makers and after-checks
+def make_regions(*extra: str):
+    """MAKE_REGIONS with the options in ``extra`` (pairs) in place of its own: an option
+    given twice is refused, not taken from its last spelling."""
+    base = list(zip(MAKE_REGIONS[1::2], MAKE_REGIONS[2::2], strict=True))
+    kept = [a for option, value in base if option not in extra[::2] for a in (option, value)]
+    return cli(MAKE_REGIONS[0], *kept, *extra)
+
+
+def region_run(fields: dict[str, str], *argv: str):
+    """The test region with manifest fields set (raw TOML), run through a command line."""
+    run = cli(*argv)
+
+    def make(work: Path) -> list[str]:
+        for key, value in fields.items():
+            manifest(work / "region", key, value)
+        return run(work)
+
+    make.slow = run.slow  # type: ignore[attr-defined]
+    return make
+
+
+def diverging_run(work: Path):
+    """An API case: training whose TD loss turns NaN after 30 updates (the fake env),
+    as a too large step size makes it."""
+
+    def call():
+        sys.path.insert(0, str(TESTS))
+        from fakes import FakeDLEEnv
+
+        from dle_sumo.agents.config import AgentConfig
+        from dle_sumo.agents.dqn import DQNLearner
+        from dle_sumo.experiments.train import TrainConfig, train
+
+        update = DQNLearner.update
+
+        def diverged(self, *args, **kwargs):
+            losses = update(self, *args, **kwargs)
+            return {**losses, "td_loss": float("nan")} if self.updates > 30 else losses
+
+        agent = AgentConfig(learning_starts=50, buffer_size=500, batch_size=8)
+        cfg = TrainConfig(
+            agent="lm", regions=("fake_1",), steps=400, out=str(work / "run"), eval_every=1000,
+            eval_episodes=1, checkpoint_every=100, progress=False, agent_config=agent,
+        )  # fmt: skip
+        DQNLearner.update = diverged  # type: ignore[method-assign]
+        try:
+            train(cfg, env=FakeDLEEnv(["fake_1"]))
+        finally:
+            DQNLearner.update = update  # type: ignore[method-assign]
+
+    return call
+
+
+diverging_run.slow = True  # type: ignore[attr-defined]
+
+
+def checkpoint_finite(work: Path) -> str | None:
+    """An after-check: the run's last checkpoint is the good one before the divergence."""
+    import torch
+
+    from dle_sumo.agents.checkpoint import load
+
+    state = load(work / "run" / "checkpoint.pt")
+    tensors = [state["agent"]["learner"]["net"][k] for k in state["agent"]["learner"]["net"]]
+    if not all(bool(torch.isfinite(t).all()) for t in tensors if t.is_floating_point()):
+        return "the checkpoint holds non-finite weights"
+    return None if state["loop"]["step"] <= 200 else f"checkpoint at step {state['loop']['step']}"
+
+
+def env_config(**fields):
+    """An API case: an EnvConfig made with these fields."""
+
+    def make(work: Path):
+        from dle_sumo.env.config import EnvConfig
+
+        return lambda: EnvConfig(**fields)
+
+    return make
+
+
+def out_link(work: Path) -> list[str]:
+    """make-regions --out a symbolic link to a folder (a rename would swap the link)."""
+    (work / "target").mkdir()
+    (work / "link").symlink_to(work / "target")
+    return make_regions("--out", "{work}/link")(work)
+
+
+# -- end ranges makers
+
+
 TRAIN = ("train", "--agent", "lm", "--regions", "merge_1", "--steps", "10")
 NETCONVERT = (
     "netconvert --node-files plain.nod.xml --edge-files plain.edg.xml "
@@ -480,6 +687,11 @@ CASES: list[Case] = [
     Case("collect no traffic", no_traffic, r"defines no traffic", container_kept),
     Case("collect seconds nan", collect_args("--seconds", "nan"), r"--seconds.*nan"),
     Case("collect seconds inf", collect_args("--seconds", "inf"), r"--seconds.*inf"),
+    Case(
+        "collect a day of runs x 200",
+        collect_args("--runs", "200", "--seconds", "86400"),
+        r"--runs x --seconds / step_length = 200 x 86400 / 0.1 = 172,800,000 SUMO steps",
+    ),
     Case("collect seconds negative", collect_args("--seconds", "-1"), r"--seconds"),
     Case("collect runs 0", collect_args("--runs", "0"), r"--runs"),
     Case("collect every 0", collect_args("--every", "0"), r"--every"),
@@ -644,7 +856,7 @@ CASES: list[Case] = [
     Case("regions unknown option", cli("regions", "--bogus"), r"unrecognized arguments"),
     # make-regions: bad ranges and outputs, refused before anything is written
     *[
-        Case(f"make-regions {name}", cli(*MAKE_REGIONS, *extra), expect, nothing_at("gen"))
+        Case(f"make-regions {name}", make_regions(*extra), expect, nothing_at("gen"))
         for name, extra, expect in [
             ("empty interval", ("--range", "tau=1.8,1.2"), r"tau = \(1.8, 1.2\) is empty"),
             ("lane count 0", ("--range", "main_lanes=0,2"), r"main_lanes .*\[1, 5\], got 0"),
@@ -660,14 +872,14 @@ CASES: list[Case] = [
     ],
     Case(
         "make-regions side road longer",
-        cli(*MAKE_REGIONS, "--family", "tjunction", "--range", "side_length=100,600"),
+        make_regions("--family", "tjunction", "--range", "side_length=100,600"),
         r"side road longer than the road",
         nothing_at("gen"),
     ),  # fmt: skip
-    Case("make-regions out a file", cli(*MAKE_REGIONS, "--out", "{file}"), r"is a file"),
+    Case("make-regions out a file", make_regions("--out", "{file}"), r"is a file"),
     Case(
         "make-regions out not generated",
-        cli(*MAKE_REGIONS, "--out", "{work}/region"),
+        make_regions("--out", "{work}/region"),
         r"make-regions did not write",
     ),  # fmt: skip
     # run directories of the wrong shape
@@ -716,6 +928,356 @@ CASES: list[Case] = [
         run_dir_with({"model.pt": _torch([1, 2])}, "evaluate", "{run}", "--regions", "merge_1"),
         r"model.pt: not a dle-sumo checkpoint",
     ),  # fmt: skip
+    # -- issue 25: region folders sealed (manifest, routes, netconvert, sumo_options, collect)
+    # build-net: what netconvert would expand (${VAR}, ~) refused before it runs
+    *[
+        Case(
+            f"build-net {what}",
+            netconvert_line(NETCONVERT + extra),
+            r"may not hold '[$~].*netconvert expands",
+            in_home(f"{SEALED}.net.xml", f"{SEALED}.nod.xml", f"{SEALED}.log", f"{SEALED}.cfg"),
+        )
+        for what, extra in [
+            ("${HOME} out", f" --output-file ${{HOME}}/{SEALED}.net.xml"),
+            ("~ out", f" --output-file ~/{SEALED}.net.xml"),
+            ("${HOME} plain prefix", f" --plain-output-prefix ${{HOME}}/{SEALED}"),
+            ("${HOME} log", f" --log ${{HOME}}/{SEALED}.log"),
+            ("${HOME} saved config", f" --save-configuration ${{HOME}}/{SEALED}.cfg"),
+            ("${OUTSIDE} input", " --type-files ${DLE_SWEEP_OUTSIDE}/types.typ.xml"),
+        ]
+    ],
+    Case(
+        "build-net ${UNSET} absolute",
+        lambda work: netconvert_line(
+            NETCONVERT.replace("net.net.xml", f"${{DLE_SWEEP_UNSET}}{work}/escaped.net.xml")
+        )(work),
+        r"may not hold '\$\{DLE_SWEEP_UNSET\}",
+        nothing_at("escaped.net.xml"),
+    ),  # fmt: skip
+    # build-net: no output over the region's own files or the line's inputs
+    Case(
+        "build-net out over the manifest",
+        netconvert_line(NETCONVERT.replace("net.net.xml", "region.toml")),
+        r"would write --output-file region.toml over region.toml",
+        starts_with("region/region.toml", b"netconvert = "),
+    ),  # fmt: skip
+    Case(
+        "build-net --output synonym over the manifest",
+        netconvert_line(NETCONVERT.replace("--output-file net.net.xml", "--output region.toml")),
+        r"would write --output region.toml over region.toml",
+        starts_with("region/region.toml", b"netconvert = "),
+    ),  # fmt: skip
+    Case(
+        "build-net plain prefix over its inputs",
+        netconvert_line(NETCONVERT + " --plain-output-prefix plain"),
+        r"would write --plain-output-prefix plain over plain\.nod\.xml",
+        starts_with("region/plain.nod.xml", b"<nodes>"),
+    ),  # fmt: skip
+    Case(
+        "build-net log over its input",
+        netconvert_line(NETCONVERT + " --log plain.edg.xml"),
+        r"over plain\.edg\.xml",
+        starts_with("region/plain.edg.xml", b"<edges>"),
+    ),  # fmt: skip
+    Case(
+        "build-net out over the routes",
+        netconvert_line(NETCONVERT.replace("net.net.xml", "routes.rou.xml")),
+        r"over routes\.rou\.xml",
+        starts_with("region/routes.rou.xml", b"<routes>"),
+    ),  # fmt: skip
+    Case(
+        "build-net --output-prefix",
+        netconvert_line(NETCONVERT.replace("net.net.xml", "toml") + " --output-prefix region."),
+        r"may not use --output-prefix",
+        starts_with("region/region.toml", b"netconvert = "),
+    ),  # fmt: skip
+    Case(
+        "build-net another net than the manifest's",
+        netconvert_line(NETCONVERT.replace("net.net.xml", "other.net.xml")),
+        r"writes other\.net\.xml, but the manifest's net is net\.net\.xml",
+        nothing_at("region/other.net.xml"),
+    ),  # fmt: skip
+    # build-net: a line that builds nothing, netconvert's own error
+    Case("build-net bare netconvert", netconvert_line("netconvert"), r"writes no net"),
+    Case("build-net --help", netconvert_line("netconvert --help"), r"writes no net"),
+    Case(
+        "build-net --help with an output",
+        netconvert_line(NETCONVERT + " --help"),
+        r"exited without writing net\.net\.xml",
+    ),  # fmt: skip
+    Case(
+        "build-net lone configuration file",
+        netconvert_line("netconvert evil.netccfg"),
+        r"'evil.netccfg', which follows no option: netconvert would read it as a configuration",
+    ),  # fmt: skip
+    Case(
+        "build-net netconvert's own error",
+        netconvert_line(NETCONVERT + " --default.speed fast"),
+        r"netconvert failed .*: Error: While processing option 'default.speed': 'fast' is not",
+    ),  # fmt: skip
+    # a region's files read only from inside it
+    Case("manifest a symlink out", outside_link("region.toml"), r"outside the region folder"),
+    Case("routes a symlink out", outside_link("routes.rou.xml"), r"'routes'.*must name a file"),
+    Case("local data a symlink out", container_outside, r"container .*outside the region"),
+    Case("net with a comma", region_with("net", '"net.net.xml,x"'), r"'net'.*may not hold"),
+    Case("routes with ${", region_with("routes", '"${HOME}/r.rou.xml"'), r"'routes'.*'\$'"),
+    # manifest fields: unknown keys, bounds, control characters, nesting
+    Case("manifest key warm_up", region_with("warm_up", "30.0"), r"'warm_up' \(did you mean"),
+    Case("manifest unknown table", manifest_plus("[egg]\nx = 1\n"), r"unknown field 'egg'"),
+    Case(
+        "manifest unknown ego key",
+        region_with("ego.depart_poss", "[1.0, 2.0]"),
+        r"'ego.depart_poss' \(did you mean 'ego.depart_pos'\?\) in \[ego\]",
+    ),  # fmt: skip
+    Case("global_position 1e308", region_with("global_position", "[1e308, 0.0]"), r"1e\+07"),
+    Case("name escapes", region_with("name", r'"x\u001b[2Jy"'), r"'name' holds control.*\\x1b"),
+    Case("name newline", region_with("name", r'"a\nb"'), r"'name' holds control characters"),
+    Case("id 300 characters", region_with("id", '"' + "a" * 300 + '"'), r"'id'.*at most 64"),
+    Case("pair with a bell", region_with("pair", r'"a\u0007"'), r"'pair' holds control char"),
+    Case(
+        "manifest nested 100000 deep",
+        manifest_plus("deep = " + "[" * 100_000 + "]" * 100_000 + "\n"),
+        r"malformed manifest \(arrays or tables nested too deep\)",
+    ),  # fmt: skip
+    # sumo_options: values of the allowed options
+    *[
+        Case(f"sumo_options {shown}", region_with("sumo_options", value), expect)
+        for shown, value, expect in [
+            ("scale nan", '["--scale", "nan"]', r"--scale must be finite .*got nan"),
+            ("teleport nan", '["--time-to-teleport", "nan"]', r"--time-to-teleport .*nan"),
+            ("action step 0", '["--default.action-step-length", "0"]', r"\[0.001, 60\]"),
+            ("collisions off", '["--collision.action", "none"]', r"report collisions"),
+            ("scale a word", '["--scale", "x1"]', r"--scale must be a number, got 'x1'"),
+            ("scale without value", '["--scale"]', r"--scale needs a value"),
+            ("bool a word", '["--eager-insert", "maybe"]', r"one of false, true"),
+            ("${HOME}", '["--default.carfollowmodel", "${HOME}"]', r"may not hold '\$'"),
+            ("lone word", '["x.sumocfg"]', r"follows no option"),
+            ("misspelt", '["--scal", "2"]', r"may not hold --scal \(did you mean --scale\?\)"),
+        ]
+    ],
+    Case("sumo_options sublane with LC2013", sublane_lc2013, r"laneChangeModel 'LC2013'"),
+    Case(
+        "collect SUMO's own error",
+        lambda work: [
+            *region_with("sumo_options", '["--default.carfollowmodel", "x1"]', "collect")(work),
+            "--quiet",
+        ],
+        r"SUMO failed to start .*: Error: Unknown model 'x1'",
+        nothing_at("region/local_data.npz"),
+    ),  # fmt: skip
+    # collect: outputs over inputs, duplicate inputs, spans, a full disk
+    *[
+        Case(
+            f"collect out over {name}",
+            cli("collect", "{work}/region", "--from-fcd", "{file}", "--out", f"{{work}}/{name}"),
+            expect,
+            starts_with(name, head),
+        )
+        for name, head, expect in [
+            ("region/net.net.xml", b"<?xml", r"lies in the region folder"),
+            ("region/region.toml", b"id = ", r"lies in the region folder"),
+            ("afile", b"x", r"is the input"),
+        ]
+    ],
+    Case(
+        "collect out in a shipped region",
+        cli("collect", "{work}/region", "--from-fcd", "{file}", "--out", f"{MERGE_1}/{SEALED}.npz"),
+        r"lies in the region folder .*merge_1",
+        lambda work: f"wrote {SEALED}.npz" if Path(MERGE_1, f"{SEALED}.npz").exists() else None,
+    ),  # fmt: skip
+    Case(
+        "collect FCD twice",
+        cli("collect", "{work}/region", "--from-fcd", "{file}", "{work}/./afile", "--out", "o.npz"),
+        r"the same FCD file as .*afile",
+        nothing_at("o.npz"),
+    ),  # fmt: skip
+    Case(
+        "collect FCD a directory",
+        cli("collect", "{work}/region", "--from-fcd", "{work}", "--out", "{work}/o.npz"),
+        r"is a directory, not an FCD file",
+    ),  # fmt: skip
+    Case(
+        "collect every past the span",
+        collect_args("--every", "1000000", "--runs", "1", "--seconds", "5"),
+        r"--every 1000000: a snapshot every 100000 s is longer than the 5 s",
+        nothing_at("region/local_data.npz"),
+    ),  # fmt: skip
+    Case("collect disk full", full_disk, r"out.npz: cannot write .*nothing was", no_temporaries),
+    # -- end region folders sealed
+    # -- issue 25: run folders, checkpoints, locks and temporaries
+    # a stranger's model whose pickle names a command: refused unloaded, the command not run
+    *[
+        Case(
+            f"{name} pickled command",
+            run_dir_with(
+                {
+                    file: _torch(
+                        {
+                            "policy": type(
+                                "Command",
+                                (),
+                                {
+                                    "__reduce__": lambda self: (
+                                        subprocess.call,
+                                        (["touch", "MARKER"],),
+                                    )
+                                },
+                            )()
+                        }
+                    )
+                },
+                *argv,
+            ),
+            rf"{file}: refused: it holds a pickled subprocess.call, which loading would run",
+            nothing_at("MARKER"),
+        )
+        for name, file, argv in [
+            ("resume checkpoint.pt", "checkpoint.pt", ("train", "--resume", "{run}")),
+            ("evaluate model.pt", "model.pt", ("evaluate", "{run}", "--regions", "merge_1")),
+            ("play best.pt", "best.pt", ("play", "{run}", "--region", "merge_1")),
+        ]
+    ],
+    Case(
+        "resume checkpoint.pt of pickled numpy",
+        run_dir_with(
+            {"checkpoint.pt": _torch({"loop": {}, "numpy_rng": np.zeros(3)})},
+            "train",
+            "--resume",
+            "{run}",
+        ),
+        r"checkpoint.pt: written by an older dle-sumo .* cannot be loaded safely",
+    ),
+    # -- end run folders
+    # -- issue 25: ranges that finish, values checked (CLI, configs, training, make-regions)
+    # products of settings each in range, refused before SUMO starts (nothing written)
+    *[
+        Case(f"train {name}", region_run(fields, *argv), expect, nothing_at("r"))
+        for name, fields, argv, expect in [
+            (
+                "60 s decisions of 1 ms steps",
+                {"decision_period": "60.0", "step_length": "0.001"},
+                (
+                    "train",
+                    "--agent",
+                    "lm",
+                    "--regions",
+                    "{work}/region",
+                    "--steps",
+                    "10",
+                    "--out",
+                    "{work}/r",
+                ),
+                r"'decision_period' / 'step_length' = 60.0 / 0.001 = 60000 must be <= 1000",
+            ),
+            (
+                "warmup 3600 x 16 states",
+                {"warmup": "3600.0"},
+                (
+                    "train",
+                    "--agent",
+                    "lm",
+                    "--regions",
+                    "{work}/region",
+                    "--steps",
+                    "10",
+                    "--out",
+                    "{work}/r",
+                ),
+                r"sim.warm_states x region.warmup = 16 x 3600 = 57600 must be <= 14400",
+            ),
+            (
+                "extra warm-up 1e9",
+                {},
+                (*TRAIN, "--env-sim-extra-warmup", "1e9", "--out", "{work}/r"),
+                r"sim.extra_warmup / region.step_length = 1e\+09 / 0.1 .* must be <= 6000",
+            ),
+            (
+                "warm states 100000",
+                {},
+                (*TRAIN, "--env-sim-warm-states", "100000", "--out", "{work}/r"),
+                r"sim.warm_states = 100000 must be <= 256",
+            ),
+            (
+                "batch above the buffer",
+                {},
+                (*TRAIN, "--batch-size", "128", "--buffer-size", "100", "--out", "{work}/r"),
+                r"batch_size = 128 must be <= buffer_size = 100",
+            ),
+            (
+                "buffer below learning-starts",
+                {},
+                (*TRAIN, "--buffer-size", "500", "--out", "{work}/r"),
+                r"learning_starts = 1000 must be <= buffer_size = 500",
+            ),
+            ("n-step 100000", {}, (*TRAIN, "--n-step", "100000"), r"--n-step.*\[1, 100\]"),
+            ("lr 1e30", {}, (*TRAIN, "--lr", "1e30"), r"--lr: must be finite and in \(0, 1\]"),
+            ("buffer-size 1", {}, (*TRAIN, "--buffer-size", "1"), r"--buffer-size.*>= 2"),
+            ("gamma 1.0", {}, (*TRAIN, "--gamma", "1.0"), r"--gamma.*\[0, 0.999\]"),
+            (
+                "weights of -1e308",
+                {},
+                (*TRAIN, "--env-reward-collision", "-1e308", "--env-reward-politeness", "-1e308"),
+                r"--env-reward-collision: must be finite and in \[-1000, 1000\]",
+            ),
+            ("agent twice", {}, (*TRAIN, "--agent", "gm"), r"--agent: given more than once"),
+            (
+                "progress and no-progress",
+                {},
+                (*TRAIN, "--progress", "--no-progress"),
+                r"--progress/--no-progress: given more than once \(as --progress and --no-",
+            ),
+            (  # -1e-3 read as a number, not as an unknown option
+                "negative e-notation",
+                {},
+                (
+                    *TRAIN,
+                    "--env-reward-collision",
+                    "-1e-3",
+                    "--env-reward-speed",
+                    "-1.1",
+                    "--out",
+                    "{work}/r",
+                ),
+                r"\[collision \+ politeness, speed\] = \[-0.101, -1.1\]",
+            ),
+        ]
+    ],  # fmt: skip
+    Case("regions option twice", cli("regions", "--json", "--json"), r"--json: given more"),
+    Case(
+        "training stops at a NaN TD loss",
+        diverging_run,
+        r"training stopped at env step \d+: td_loss = nan .* last checkpoint is left",
+        checkpoint_finite,
+    ),  # fmt: skip
+    Case(
+        "env config reward a dict",
+        env_config(reward={"mode": "raw"}),
+        r"env config: reward must be a RewardConfig, got dict",
+    ),  # fmt: skip
+    Case("env config sim a string", env_config(sim="x"), r"env config: sim must be a SimConfig"),
+    *[
+        Case(f"make-regions {name}", make_regions(*extra), expect, nothing_at("gen"))
+        for name, extra, expect in [
+            ("main_vph 0", ("--range", "main_vph=0,0"), r"main_vph .*\[1, 3600\], got 0"),
+            (
+                "range twice",
+                ("--range", "tau=1.2,1.4", "--range", "tau=1.5,1.6"),
+                r"--range tau: given twice \(tau=1.2,1.4 and tau=1.5,1.6\)",
+            ),
+            ("out .", ("--out", "."), r"--out \.: name the folder itself"),
+        ]
+    ],
+    Case("make-regions out a symlink", out_link, r"--out .*link: is a symbolic link"),
+    # -- end ranges
+    # -- issue 25: the env's step and info
+    Case("step nan", step_with(float("nan")), r"action nan is not in the action space Discrete"),
+    Case("step a string", step_with("left"), r"action 'left' is not in the action space"),
+    Case("step None", step_with(None), r"action None is not in the action space"),
+    Case("step a list", step_with([1, 2]), r"action \[1, 2\] is not in the action space"),
+    Case("step a float", step_with(1.0), r"action 1.0 is not in the action space"),
+    Case("step a bool", step_with(True), r"action True is not in the action space"),
+    Case("step 5", step_with(5), r"action 5 is not in the action space Discrete\(5\)"),
+    # -- end env
 ]
 
 

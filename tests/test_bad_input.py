@@ -95,7 +95,8 @@ def test_ego_route_not_in_the_net(region_copy):
 
 
 def test_sumo_that_fails_to_start(region_copy):
-    edit_manifest(region_copy, "warmup = 20.0", 'warmup = 20.0\nsumo_options = ["--scale", "x1"]')
+    options = 'sumo_options = ["--default.carfollowmodel", "x1"]'  # a model SUMO does not know
+    edit_manifest(region_copy, "warmup = 20.0", f"warmup = 20.0\n{options}")
     with pytest.raises(DLEError) as e:
         make_env(region_copy)
     assert_one_line(e, "SUMO failed to start", "x1")

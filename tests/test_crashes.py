@@ -128,9 +128,9 @@ def test_a_normal_episode_has_no_crash_record(road_region):
     env = gym.make(ENV_ID, region=str(road_region))
     try:
         _, info = env.reset(seed=0)
-        assert info["crash"] is None
+        assert "crash" not in info
         for _ in range(10):  # slow and in lane: no collision on this light road
             _, _, terminated, _, info = env.step(spec.SLOWER)
-            assert not terminated and info["crash"] is None and not info["crashed"]
+            assert not terminated and "crash" not in info and not info["crashed"]
     finally:
         env.close()

@@ -40,7 +40,7 @@ def test_driving_into_a_stopped_leader_collides_and_terminates(blocked_region):
                     break
             assert terminated and info["crashed"] and not truncated
             assert info["rewards"]["collision"] == 1.0 and reward < 0.231  # (w_v - w_p) / 1.3
-            assert info["ego_lost"] is None
+            assert "ego_lost" not in info
     finally:
         env.close()
 

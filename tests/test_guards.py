@@ -82,7 +82,7 @@ def stop_until_lost(env, seeds: int = 4):
             result = env.step(spec.SLOWER)
             if result[2] or result[3]:
                 break
-        if result[4]["ego_lost"]:
+        if result[4].get("ego_lost"):
             return result
     pytest.fail("SUMO took the ego away in none of the episodes")
 
@@ -125,7 +125,7 @@ def test_an_ego_at_its_route_end_still_arrives(region_copy):
         terminated = truncated = False
         while not (terminated or truncated):
             _, _, terminated, truncated, info = env.step(spec.FASTER)
-        assert terminated and info["passed"] and info["ego_lost"] is None
+        assert terminated and info["passed"] and "ego_lost" not in info
 
 
 # -- one env per process ----------------------------------------------------------------
@@ -198,12 +198,14 @@ def test_resume_cuts_back_what_was_logged_after_the_checkpoint_and_clears_temps(
     out = Path(cfg.out)
     with open(out / "metrics.jsonl", "ab") as f:
         f.write(b'{"step": 2')  # the killed run's last, cut line
-    stale = [out / ".checkpoint.pt.0a1b2c3d.tmp", out / ".model.pt.x_4k9qzt.tmp"]  # killed
-    for path in stale:
+    stale = [out / ".checkpoint.pt.dle-0a1b2c3d4e5f.tmp", out / ".model.pt.dle-9f8e7d6c5b4a.tmp"]
+    mine = out / ".notes.0a1b2c3d.tmp"  # a user's file: not ours to delete
+    for path in [*stale, mine]:
         path.write_bytes(b"half a file")
     train(cfg, env=FakeDLEEnv(list(REGIONS)), resume=True)
     rows = [json.loads(line) for line in (out / "metrics.jsonl").read_text().splitlines()]
     assert rows[-1]["step"] == 400 and not any(path.exists() for path in stale)
+    assert mine.exists()
 
 
 def test_logs_are_on_disk_before_each_checkpoint(tmp_path, monkeypatch):
@@ -252,12 +254,13 @@ def test_a_study_clears_the_stale_temps_of_its_own_files_only(tmp_path):
     run = tmp_path / "merge" / "DLE" / "seed_0"
     run.mkdir(parents=True)
     stale = [
-        tmp_path / ".results.json.0a1b2c3d.tmp",
+        tmp_path / ".results.json.dle-0a1b2c3d4e5f.tmp",
         tmp_path / "results.json.tmp",  # as older versions named them
-        run / ".checkpoint.pt.k2_x9qzt.tmp",
+        run / ".checkpoint.pt.dle-0123456789ab.tmp",
         run / "test.json.tmp",
     ]
     kept = [run / "checkpoint.pt", tmp_path / "notes.tmp", tmp_path / "merge" / "x" / "a.tmp"]
+    kept += [tmp_path / ".results.json.0a1b2c3d.tmp"]  # not our name: a user's file
     for path in stale + kept:
         path.parent.mkdir(parents=True, exist_ok=True)
         path.write_bytes(b"x")

@@ -53,10 +53,15 @@ class Agent(Protocol):
         ...
 
     def state_dict(self) -> dict:
-        """Everything a resumed run needs (weights, optimisers, buffers)."""
+        """Everything a resumed run needs (weights, optimisers, buffers), as tensors and
+        plain data only: checkpoints are loaded with ``weights_only`` (no numpy, no
+        objects), so a stranger's file cannot run code."""
         ...
 
-    def load_state_dict(self, state: dict) -> None: ...
+    def load_state_dict(self, state: dict) -> None:
+        """Raises KeyError, ValueError or RuntimeError on a state of another shape (the
+        caller names the file: ``checkpoint.restore``)."""
+        ...
 
     def policy_state_dict(self) -> dict:
         """What ``model.pt`` / ``best.pt`` hold: enough to act, nothing to train."""

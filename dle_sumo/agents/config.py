@@ -17,6 +17,9 @@ from dle_sumo.errors import check_fields
 from dle_sumo.models.encoders import NetSize
 
 LOSSES = ("mse", "huber")
+# gamma below 1 (at 1 nothing bounds the Q-values): 1 / (1 - 0.999) = 1,000 decisions
+MAX_GAMMA = 0.999
+MAX_N_STEP = 100  # n_step and window: steps each sampled transition walks, per batch
 
 
 @dataclass(frozen=True)
@@ -59,13 +62,13 @@ class AgentConfig:
     size: NetSize = field(default_factory=NetSize)
 
     RANGES: ClassVar[dict] = {
-        "gamma": (0.0, 1.0, True),
-        "lr": (0.0, None, True),
+        "gamma": (0.0, MAX_GAMMA),
+        "lr": (0.0, 1.0, True),
         "batch_size": (1, None),
-        "buffer_size": (1, None),
+        "buffer_size": (2, None),  # its newest slot waits for its next observation
         "learning_starts": (0, None),
         "train_every": (1, None),
-        "n_step": (1, None),
+        "n_step": (1, MAX_N_STEP),
         "tau": (0.0, 1.0),
         "target_every": (1, None),
         "max_grad_norm": (0.0, None, True),
@@ -78,11 +81,15 @@ class AgentConfig:
         "alpha": (0.0, None),
         "beta_start": (0.0, None),
         "beta_fraction": (0.0, 1.0),
-        "window": (1, None),
+        "window": (1, MAX_N_STEP),
         "mine_hidden": (1, None),
         "mine_ema": (0.0, 1.0, True),
     }
     CHOICES: ClassVar[dict] = {"loss": LOSSES}
+    LIMITS: ClassVar[dict] = {
+        ("batch_size",): ("buffer_size", "a batch is drawn from the buffer"),
+        ("learning_starts",): ("buffer_size", "the buffer holds the steps before learning"),
+    }
 
     def __post_init__(self):
         check_fields(self, "agent config")

@@ -126,6 +126,8 @@ class DQNLearner:
         self.target.load_state_dict(state["target"])
         self.optimizer.load_state_dict(state["optimizer"])
         self.buffer.load_state_dict(state["buffer"])
+        if not isinstance(state["updates"], int) or state["updates"] < 0:
+            raise ValueError(f"updates is {state['updates']!r}, not a count")
         self.updates = state["updates"]
 
 

@@ -8,6 +8,7 @@ in the episodes spent there: the sparse updates the paper blames for GM's slow l
 
 from __future__ import annotations
 
+import math
 from typing import cast
 
 import numpy as np
@@ -75,12 +76,28 @@ class GMAgent(Agent):
     def load_state_dict(self, state: dict) -> None:
         for learner, s in zip(self.learners, state["learners"], strict=True):
             learner.load_state_dict(s)
-        self.moe.positions = dict(state["positions"])
-        self.current = state["current"]
+        self.moe.positions = self._positions(state["positions"])
+        current = state["current"]
+        if not isinstance(current, int) or not 0 <= current < len(self.regions):
+            raise ValueError(f"current expert {current!r} is not one of {len(self.regions)}")
+        self.current = current
 
     def policy_state_dict(self) -> dict:
         return {"policy": self.moe.state_dict(), "positions": dict(self.moe.positions)}
 
     def load_policy_state_dict(self, state: dict) -> None:
         self.moe.load_state_dict(state["policy"])
-        self.moe.positions = dict(state["positions"])
+        self.moe.positions = self._positions(state["positions"])
+
+    def _positions(self, saved) -> dict[str, tuple[float, float]]:
+        """Saved expert anchors: regions of this agent, each at two finite coordinates."""
+        if not isinstance(saved, dict):
+            raise ValueError(f"positions is a {type(saved).__name__}, not a table")
+        out = {}
+        for region, at in saved.items():
+            ok = isinstance(at, list | tuple) and len(at) == 2
+            ok = ok and all(isinstance(v, int | float) and math.isfinite(v) for v in at)
+            if region not in self.regions or not ok:
+                raise ValueError(f"positions: {region!r} at {at!r} is no region's anchor")
+            out[region] = (float(at[0]), float(at[1]))
+        return out

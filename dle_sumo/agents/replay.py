@@ -13,6 +13,7 @@ from __future__ import annotations
 from typing import Any, TypedDict, cast
 
 import numpy as np
+import torch
 from gymnasium import spaces
 
 from dle_sumo import spec
@@ -202,25 +203,45 @@ class ReplayBuffer:
 
     def state_dict(self) -> dict:
         """The filled slots only: a checkpoint of a young run's buffer is as large as
-        what it holds, not as the preallocated ring (60,000 slots, 196 MB)."""
+        what it holds, not as the preallocated ring (60,000 slots, 196 MB). The arrays
+        go in as tensors (sharing their memory), so the file needs no pickled numpy."""
         n = min(self.written, self.capacity)
-        state: dict[str, Any] = {k: v[:n] for k, v in self._slot_arrays().items()}
-        state.update(head=self.head, written=self.written, started=self.started)
-        state["max_priority"] = self.max_priority
+        state: dict[str, Any] = {k: torch.from_numpy(v[:n]) for k, v in self._slot_arrays().items()}
+        state.update(head=int(self.head), written=int(self.written), started=self.started)
+        state["max_priority"] = float(self.max_priority)
         return state
 
     def load_state_dict(self, state: dict) -> None:
-        """The saved slots; the ones it did not hold are empty again."""
+        """The saved slots; the ones it did not hold are empty again. Slots of another
+        shape or dtype are refused (a foreign file), never cast."""
+        arrays = self._slot_arrays()
         n = len(state["action"])
         if n > self.capacity:
             raise DLEError(
                 f"replay buffer state holds {n} slots, more than this buffer's {self.capacity}"
             )
-        for key, array in self._slot_arrays().items():
-            array[:n] = state[key]
+        saved = {key: _array(state[key], key) for key in arrays}
+        for key, array in arrays.items():
+            if saved[key].shape != (n, *array.shape[1:]) or saved[key].dtype != array.dtype:
+                raise DLEError(
+                    f"replay buffer {key} is {saved[key].dtype}{list(saved[key].shape)}, "
+                    f"not {array.dtype}{[n, *array.shape[1:]]}"
+                )
+        for key, array in arrays.items():
+            array[:n] = saved[key]
             array[n:] = 0
-        self.head, self.written, self.started = state["head"], state["written"], state["started"]
+        head, written = state["head"], state["written"]
+        if not (isinstance(head, int) and isinstance(written, int) and 0 <= head < self.capacity):
+            raise DLEError(f"replay buffer head {head!r} / written {written!r} out of range")
+        self.head, self.written, self.started = head, written, bool(state["started"])
         self.max_priority = float(state["max_priority"])
+
+
+def _array(value, key: str) -> np.ndarray:
+    """A saved slot array as numpy (saved as a tensor; CPU wherever a load mapped it)."""
+    if not torch.is_tensor(value):
+        raise DLEError(f"replay buffer {key} is a {type(value).__name__}, not a tensor")
+    return value.cpu().numpy()
 
 
 def y_dim(h: int) -> int:

@@ -9,30 +9,65 @@ an env it never saw.
 from __future__ import annotations
 
 import dataclasses
+import types
 from dataclasses import asdict, dataclass, field
 from typing import ClassVar
 
 from dle_sumo.env.reward import RewardConfig
-from dle_sumo.errors import DLEError, check_fields
+from dle_sumo.errors import DLEError, check_fields, check_limits
+from dle_sumo.regions import MANIFEST, Region
 from dle_sumo.sim.session import SimConfig
+
+# What one region under one env config may make SUMO run, so that every setting the
+# command line and the manifests accept finishes: the products are bounded, not only
+# each factor (a 60 s decision of 1 ms steps is 60,000 SUMO steps a decision).
+MAX_WARM_STATES = 256  # warm states per region: each one a SUMO load and a state file
+MAX_WARMUP_S = 4 * 3600.0  # warm_states x warmup: simulated s before a region's first
+MAX_WARMUP_STEPS = 144_000  # episode, and SUMO steps (4 h at 0.1 s; shipped 960 s, 9,600)
+MAX_EXTRA_WARMUP_STEPS = 6_000  # extra_warmup / step_length: before each episode (shipped 50)
+MAX_INSERT_ATTEMPTS = 1_000  # SUMO steps per insertion try of the ego (20 tries)
 
 
 @dataclass(frozen=True)
 class EnvConfig:
     reward: RewardConfig = field(default_factory=RewardConfig)
     sim: SimConfig = field(default_factory=SimConfig)
-    speed_levels: int = 7  # target speeds 0 .. speed limit, evenly spaced
+    speed_levels: int = 7  # target speeds 0 .. speed limit, evenly spaced (at most 100)
     window_ahead: float = 40.0  # m: the lane-node window is centred this far ahead of the ego
     junction_foe_range: float = 60.0  # m: junction foes this close may be held up by the ego
 
     RANGES: ClassVar[dict] = {
-        "speed_levels": (2, None),
+        "speed_levels": (2, 100),
         "window_ahead": (0.0, None),
         "junction_foe_range": (0.0, None, True),
     }
+    LIMITS: ClassVar[dict] = {
+        ("sim.warm_states",): (MAX_WARM_STATES, "warm states per region"),
+        ("sim.insert_attempts",): (MAX_INSERT_ATTEMPTS, "SUMO steps per try to insert the ego"),
+    }
+    # checked with each region (``check_region``): its manifest's timing times these (the
+    # manifest alone bounds its steps per decision, MAX_STEPS_PER_DECISION)
+    REGION_LIMITS: ClassVar[dict] = {
+        ("sim.warm_states", "region.warmup"): (
+            MAX_WARMUP_S, "simulated s of warm-up per region, over its warm states"
+        ),
+        ("sim.warm_states", "region.warmup", "/region.step_length"): (
+            MAX_WARMUP_STEPS, "SUMO steps of warm-up per region, over its warm states"
+        ),
+        ("sim.extra_warmup", "/region.step_length"): (
+            MAX_EXTRA_WARMUP_STEPS, "SUMO steps of extra warm-up before each episode"
+        ),
+    }  # fmt: skip
 
     def __post_init__(self):
         check_fields(self, "env config")
+
+    def check_region(self, region: Region) -> None:
+        """Refuses a region whose timing, under these settings, would make one decision
+        or the warm-up run for hours (each field alone in its range)."""
+        both = types.SimpleNamespace(sim=self.sim, region=region)
+        where = f"{region.folder / MANIFEST} under the env config"
+        check_limits(both, where, self.REGION_LIMITS)
 
     def to_dict(self) -> dict:
         return asdict(self)

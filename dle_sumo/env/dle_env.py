@@ -10,8 +10,8 @@ refused until the first is closed; several envs run in subprocesses
 An episode ends (``terminated``) on the ego's collision or arrival, is ``truncated`` at the
 region's horizon, and is truncated too when SUMO takes the ego away: teleported (stuck for
 ``--time-to-teleport`` s, or its route position jumped further than its speed allows) or
-removed; ``info["ego_lost"]`` then says which ("teleported" / "removed", else None), and
-the observation is the last one before. Truncated, not terminated: the loss is SUMO's
+removed; ``info["ego_lost"]`` then says which ("teleported" / "removed"), and the
+observation is the last one before. Truncated, not terminated: the loss is SUMO's
 doing, not a state of the task, so learners bootstrap from it. ``step`` after the end
 raises a DLEError until ``reset``.
 """
@@ -106,6 +106,7 @@ class DLESumoEnv(gym.Env):
     # -- set-up ----------------------------------------------------------------------
     def _load(self, name) -> _RegionData:
         region = load_region(name)
+        self.config.check_region(region)  # a warm-up that finishes, before SUMO starts
         first = self._folders.setdefault(region.id, region.folder)
         if first != region.folder:  # one id, two folders: the later would shadow the first
             raise DLEError(f"region id '{region.id}' is used by both {first} and {region.folder}")
@@ -273,9 +274,7 @@ class DLESumoEnv(gym.Env):
                 "step() called after the episode ended (terminated or truncated, or a failed "
                 "reset); call reset() to start a new one"
             )
-        action = int(action)
-        if not 0 <= action < len(spec.ACTIONS):
-            raise DLEError(f"action must be in 0..{len(spec.ACTIONS) - 1}, got {action}")
+        action = self._action_index(action)
         region = self._now.region
         lane_changed, crashed, passed, lost = self._drive(action)
         self._steps += 1
@@ -298,11 +297,27 @@ class DLESumoEnv(gym.Env):
         terminated = crashed or passed
         truncated = not terminated and (lost is not None or self._steps >= region.horizon)
         info = self._info(terms, crashed, passed, lane_changed, seen)
-        info["crash"], info["ego_lost"] = crash, lost
+        # present only on the step they happen, so every key keeps one type for the env's
+        # life (Gymnasium's vector envs stack info values by key)
+        if crash is not None:
+            info["crash"] = crash
+        if lost is not None:
+            info["ego_lost"] = lost
         self._action, self._crash_record = spec.ACTIONS[action], crash
         self._ended = terminated or truncated
         obs = self._obs if seen else {k: v.copy() for k, v in self._obs.items()}  # new data
         return obs, float(value), terminated, truncated, info
+
+    def _action_index(self, action) -> int:
+        """The action as an index; anything the action space does not contain (a float,
+        NaN, a string, None, a list, a bool) is refused, naming the space."""
+        if not isinstance(action, bool | np.bool_) and self.action_space.contains(action):
+            return int(action)
+        choices = ", ".join(f"{i} {name}" for i, name in enumerate(spec.ACTIONS))
+        raise DLEError(
+            f"action {action!r} is not in the action space {self.action_space} "
+            f"(an integer: {choices})"
+        )
 
     def _reach(self) -> float:
         """Metres the ego can cover in one decision, with a wide margin: a move further
@@ -485,8 +500,6 @@ class DLESumoEnv(gym.Env):
             "ego_heading": float(ego.heading),
             "local_data": self._episode_local,
             "step": self._steps,
-            "crash": None,
-            "ego_lost": None,
         }
 
     # -- rendering, closing ----------------------------------------------------------

@@ -79,8 +79,10 @@ class ObservationBuilder:
         )
         dist = np.sum((g.position - centre) ** 2, axis=1)
         k = min(spec.N_NODES, g.n_nodes)
-        nodes = np.argpartition(dist, k - 1)[:k] if k < g.n_nodes else np.arange(k)
-        nodes = nodes[np.argsort(dist[nodes], kind="stable")]
+        # the k nearest, equal distances in node order: a stable sort's order is the same
+        # on every CPU, where argpartition's order of ties follows its SIMD kernel
+        # (AVX-512 and AVX2 machines built different windows; docs/environment.md)
+        nodes = np.argsort(dist, kind="stable")[:k]
         ds, dl = self.lcs(ref, nodes)
         dx, dy = self.straight_lcs(ref, g.position[nodes])
         dh = g.heading[nodes] - heading

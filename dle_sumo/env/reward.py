@@ -31,7 +31,8 @@ class RewardConfig:
     mode: str = "mapped"  # "mapped": the paper's [0, 1] scale; "raw": the weighted sum
 
     RANGES: ClassVar[dict] = {
-        **{w: (None, None) for w in ("collision", "speed", "lane_change", "politeness")},
+        # |w| <= 1e3: the mapped range [collision + politeness, speed] stays finite
+        **{w: (-1e3, 1e3) for w in ("collision", "speed", "lane_change", "politeness")},
         "speed_range": (0.0, None),
         "politeness_gap": (0.0, None, True),
     }

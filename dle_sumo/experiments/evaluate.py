@@ -18,11 +18,11 @@ from pathlib import Path
 import numpy as np
 
 from dle_sumo import spec
-from dle_sumo.agents.checkpoint import load
+from dle_sumo.agents.checkpoint import check_finite, load, restore
 from dle_sumo.agents.config import AgentConfig
-from dle_sumo.agents.factory import make_agent
+from dle_sumo.agents.factory import AGENTS, make_agent
 from dle_sumo.env import crashes
-from dle_sumo.env.config import EnvConfig
+from dle_sumo.env.config import EnvConfig, differences
 from dle_sumo.errors import DLEError, positive_int, region_list, writable_dir
 from dle_sumo.experiments.metrics import CI_LEVEL, mean_ci
 from dle_sumo.experiments.runner import run_episode
@@ -88,7 +88,9 @@ MODELS = {"best": "best.pt", "final": "model.pt"}  # which saved policy of a run
 
 def load_policy(run_dir: Path, device: str = "cpu", which: str = "best"):
     """The agent of a run directory with the chosen saved policy weights: ``best`` (the
-    best validation evaluation; the final weights where a run has none) or ``final``."""
+    best validation evaluation; the final weights where a run has none) or ``final``.
+    The file is checked against this code (layout), the run's config.json (agent,
+    regions, settings) and itself (weights that fit the agent and are finite)."""
     path = Path(run_dir) / MODELS[which]
     if which == "best" and not path.is_file():  # a run of an older version, or a tiny one
         path = Path(run_dir) / MODELS["final"]
@@ -101,13 +103,41 @@ def load_policy(run_dir: Path, device: str = "cpu", which: str = "best"):
         raise DLEError(f"{path}: cannot be run by this code: {problem}; retrain the run")
     if "env_config" not in saved:
         raise DLEError(f"{path}: records no env settings (saved by an older dle-sumo); retrain")
-    saved["env_config"] = EnvConfig.from_dict(saved["env_config"], f"{path}: env_config")
+    env_config = EnvConfig.from_dict(saved["env_config"], f"{path}: env_config")
     cfg = AgentConfig.from_dict(saved["agent_config"], f"{path}: agent_config")
+    check_against_run(saved, path, Path(run_dir) / "config.json")
+    saved["env_config"] = env_config
+    if saved["agent"] not in AGENTS or not isinstance(saved["regions"], list):
+        raise DLEError(f"{path}: agent {saved['agent']!r} / regions {saved['regions']!r} unknown")
     agent = make_agent(saved["agent"], cfg, saved["regions"], device)
-    agent.load_policy_state_dict(saved["policy"])
+    restore(path, "its policy", agent.load_policy_state_dict, saved["policy"])
+    check_finite(agent.policy.state_dict(), path, "policy weight")
     agent.policy.eval()
     saved["model"] = which  # the weights actually loaded
     return agent, saved
+
+
+# what a saved model records of its run, and must agree with the run's config.json on
+RECORDED = ("agent", "regions", "agent_config", "env_config")
+
+
+def check_against_run(saved: dict, path: Path, config: Path) -> None:
+    """A model file that disagrees with its run's config.json (another agent's best.pt
+    copied in, edited env settings) is refused; a model file alone is checked by itself."""
+    if not config.is_file():
+        return
+    try:
+        run = json.loads(config.read_text())
+    except (OSError, ValueError) as exc:
+        raise DLEError(f"{config}: not readable as JSON ({exc})") from None
+    if not isinstance(run, dict):
+        raise DLEError(f"{config}: not a run config (a {type(run).__name__})")
+    diff = differences({k: run.get(k) for k in RECORDED}, {k: saved[k] for k in RECORDED})
+    if diff:
+        shown = "; ".join(d.replace("(now ", f"({path.name}: ") for d in diff)
+        raise DLEError(
+            f"{path}: disagrees with {config} on {shown}: one was edited or comes from another run"
+        )
 
 
 def evaluate(

@@ -4,9 +4,11 @@ A field ``n_step`` becomes ``--n-step``; a nested config's fields take its name,
 ``_config``, as a prefix (``env_config.reward.mode`` is ``--env-reward-mode``), except
 the configs a class names in ``FLAT`` (``TrainConfig``'s ``agent_config``: ``--lr``,
 not ``--agent-lr``). The help is the comment written beside (else just above) the field
-in its class, plus its default. Values are checked while parsing: numbers finite and in
-the class's ``RANGES``, strings among its ``CHOICES``; a field's other spellings come
-from its ``ALIASES``. Flags default to None, so ``config_from_args`` knows what was given.
+in its class, plus its default, its range and the ``LIMITS`` on products it is a factor
+of. Values are checked while parsing: numbers finite and in the class's ``RANGES``,
+strings among its ``CHOICES``; the limits when the config is made. A field's other
+spellings come from its ``ALIASES``. Flags default to None, so ``config_from_args`` knows
+what was given.
 """
 
 from __future__ import annotations
@@ -19,11 +21,15 @@ import textwrap
 import tokenize
 import types
 import typing
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from functools import cache
 from typing import Any
 
-from dle_sumo.errors import cli_number
+from dle_sumo.errors import cli_number, describe, limit_terms
+
+# the products a config bounds (errors.check_limits): LIMITS on its own fields, and
+# REGION_LIMITS on them times a region's manifest fields (EnvConfig.check_region)
+LIMIT_TABLES = ("LIMITS", "REGION_LIMITS")
 
 
 @dataclass(frozen=True)
@@ -33,6 +39,7 @@ class Flag:
     kind: Any  # the field's type
     help: str
     config: type  # the dataclass that holds the field
+    limits: tuple[str, ...] = ()  # the bounded products it is a factor of, as text
 
     @property
     def dest(self) -> str:
@@ -83,6 +90,8 @@ def flags(cls: type, path: tuple[str, ...] = (), prefix: str = "") -> list[Flag]
             continue
         option = "--" + (prefix + f.name).replace("_", "-")
         out.append(Flag((*path, f.name), option, kind, comments.get(f.name, ""), cls))
+    notes = limit_notes(cls)
+    out = [replace(f, limits=f.limits + notes.get(f.path[len(path) :], ())) for f in out]
     seen: set[str] = set()
     for flag in out:
         if flag.option in seen:
@@ -91,11 +100,26 @@ def flags(cls: type, path: tuple[str, ...] = (), prefix: str = "") -> list[Flag]
     return out
 
 
+def limit_notes(cls: type) -> dict[tuple[str, ...], tuple[str, ...]]:
+    """Each field path of ``cls`` (nested ones dotted) -> the limits it is a factor of."""
+    notes: dict[tuple[str, ...], tuple[str, ...]] = {}
+    for table in LIMIT_TABLES:
+        for factors, (bound, _what) in getattr(cls, table, {}).items():
+            named = isinstance(bound, str)  # a bound that is a field is limited too
+            text = f"{limit_terms(factors)[0]} <= {bound if named else f'{bound:g}'}"
+            for factor in (*factors, bound) if named else factors:
+                path = tuple(factor.lstrip("/").split("."))
+                notes[path] = (*notes.get(path, ()), text)
+    return notes
+
+
 def _argparse_kwargs(flag: Flag, default: Any) -> dict:
     name = flag.path[-1]
     lo, hi, *rest = getattr(flag.config, "RANGES", {}).get(name, (None, None))
     shown = "required" if default is dataclasses.MISSING else f"default {default}"
     shown = "default: none" if default == () else shown
+    bounds = [describe(lo, hi, bool(rest and rest[0]))] if (lo, hi) != (None, None) else []
+    shown = "; ".join([shown, *bounds, *flag.limits])
     text = f"{flag.help} ({shown})".lstrip().replace("%", "%%")  # argparse %-formats help
     kwargs: dict[str, Any] = {"default": None, "help": text, "metavar": name.upper()}
     kind, args = typing.get_origin(flag.kind), typing.get_args(flag.kind)

@@ -16,18 +16,20 @@ empty, or an earlier make-regions output (which is replaced).
 from __future__ import annotations
 
 import argparse
+import contextlib
 import json
 import os
 import re
 import shutil
 import time
-import uuid
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 
 import numpy as np
 
 from dle_sumo.errors import DLEError, cli_number, nonneg_int, positive_int, writable_dir
+from dle_sumo.files.atomic import remove_stale_temps, temp_path
+from dle_sumo.files.lock import claim
 from dle_sumo.regions import MANIFEST, Region, load_region
 from dle_sumo.regions.families import DECISION_PERIOD, DEPART_POS, HORIZON, WRITERS, RegionFiles
 from dle_sumo.regions.ranges import FAMILIES, FamilyRanges
@@ -197,7 +199,15 @@ def write_ranking(folder: Path, results: list[dict], episodes: int) -> str:
 
 # -- --out: checked first, replaced last ------------------------------------------------------
 def check_out(out: Path) -> None:
-    """--out new, empty or an earlier make-regions output holding nothing else."""
+    """--out new, empty or an earlier make-regions output holding nothing else; named by
+    its own name and no symbolic link, since it is replaced by renaming its parent's
+    entry (a rename of '.' fails half-way, one of a link swaps the link, not the folder)."""
+    if out.name in ("", ".", ".."):
+        raise DLEError(f"--out {out}: name the folder itself ({out.resolve()}), not '.' or '..'")
+    if out.is_symlink():
+        raise DLEError(
+            f"--out {out}: is a symbolic link; give the folder it points to, {out.resolve()}"
+        )
     writable_dir(out)
     if not out.is_dir():
         return
@@ -220,7 +230,7 @@ def check_out(out: Path) -> None:
 def _swap_in(tmp: Path, out: Path) -> None:
     """Renames the complete folder to --out, replacing an earlier output."""
     if out.exists():
-        old = out.parent / f".{out.name}.{uuid.uuid4().hex[:8]}.old"
+        old = temp_path(out, "old")
         os.rename(out, old)
         os.rename(tmp, out)
         shutil.rmtree(old)
@@ -229,18 +239,26 @@ def _swap_in(tmp: Path, out: Path) -> None:
 
 
 def generate(cfg: GenerateConfig, out: Path, log=print) -> dict:
-    """Writes cfg.count regions (and the ranking) to ``out``; returns timings and ranking."""
+    """Writes cfg.count regions (and the ranking) to ``out``; returns timings and ranking.
+    The folder is filled as ``.OUT.dle-<hex>.tmp`` beside ``out``, flocked while it
+    fills, so a rerun clears what a killed run left (and no live run's, nor a user's)."""
     out = Path(out)
     check_out(out)
     out.parent.mkdir(parents=True, exist_ok=True)
-    tmp = out.parent / f".{out.name}.{uuid.uuid4().hex[:8]}.tmp"
+    remove_stale_temps(out.parent, of=out.name)
+    tmp = temp_path(out)
     tmp.mkdir()
+    fd = os.open(tmp, os.O_RDONLY)
     try:
+        with contextlib.suppress(OSError):  # a file system without flock: unmarked
+            claim(fd)
         report = _fill(cfg, tmp, log)
         _swap_in(tmp, out)
     except BaseException:
         shutil.rmtree(tmp, ignore_errors=True)
         raise
+    finally:
+        os.close(fd)
     return report
 
 
@@ -301,6 +319,18 @@ def parse_range(text: str) -> tuple[str, tuple[float, float]]:
         raise DLEError(f"--range {text!r}: expected NAME=LOW,HIGH (two numbers)") from None
 
 
+def parse_ranges(texts: list[str]) -> dict[str, tuple[float, float]]:
+    """The ``--range`` options, each name once (a second would replace the first)."""
+    overrides: dict[str, tuple[float, float]] = {}
+    for text in texts:
+        name, pair = parse_range(text)
+        if name in overrides:
+            low, high = overrides[name]
+            raise DLEError(f"--range {name}: given twice ({name}={low:g},{high:g} and {text})")
+        overrides[name] = pair
+    return overrides
+
+
 def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--family", required=True, choices=sorted(FAMILIES), help="region family")
     p.add_argument("--count", required=True, type=positive_int, help="regions to write")
@@ -327,7 +357,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
 
 
 def main(args: argparse.Namespace) -> int:
-    overrides = dict(parse_range(text) for text in args.range)
+    overrides = parse_ranges(args.range)
     ranges = FAMILIES[args.family]().with_overrides(overrides)
     cfg = GenerateConfig(
         family=args.family, count=args.count, seed=args.seed, ranges=ranges,

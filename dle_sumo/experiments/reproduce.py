@@ -34,6 +34,7 @@ from dle_sumo.experiments.study.plan import (
 )
 from dle_sumo.experiments.study.runs import run_job
 from dle_sumo.experiments.study.table import markdown, summarise
+from dle_sumo.files.lock import FolderLock
 
 
 def params_against_regions(max_regions: int = 8) -> dict:
@@ -57,15 +58,16 @@ def reproduce(cfg: StudyConfig) -> dict:
         cfg = replace(cfg, pairs=tuple(shipped_pairs()))
     out = Path(cfg.out)
     out.mkdir(parents=True, exist_ok=True)
-    jobs = jobs_of(cfg)
-    clear_stale_temps(out, jobs)
-    check_settings(out, cfg)
-    start = time.perf_counter()
-    results = execute(run_job, jobs, cfg, "study runs")
-    summary = {**summarise(cfg, results), **timing(cfg, results, start)}
-    write(out / "results.json", to_json(summary))
-    write(out / "results.md", markdown(summary))
-    write(out / "params.json", to_json(params_against_regions()))
+    with FolderLock(out, "study folder"):  # a second study on --out is refused
+        jobs = jobs_of(cfg)
+        clear_stale_temps(out, jobs)
+        check_settings(out, cfg)
+        start = time.perf_counter()
+        results = execute(run_job, jobs, cfg, "study runs")
+        summary = {**summarise(cfg, results), **timing(cfg, results, start)}
+        write(out / "results.json", to_json(summary))
+        write(out / "results.md", markdown(summary))
+        write(out / "params.json", to_json(params_against_regions()))
     return summary
 
 

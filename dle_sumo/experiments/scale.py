@@ -36,6 +36,7 @@ from dle_sumo.experiments.study.scale_plan import (
     run_scale_job,
 )
 from dle_sumo.experiments.study.scale_table import markdown_scale, summarise_scale
+from dle_sumo.files.lock import FolderLock
 
 
 def generate_config(cfg: ScaleConfig):
@@ -74,19 +75,20 @@ def scale_study(cfg: ScaleConfig) -> dict:
 
     out = Path(cfg.out)
     out.mkdir(parents=True, exist_ok=True)
-    check_settings(out, cfg)
-    start = time.perf_counter()
-    regions = ensure_regions(cfg)
-    jobs = jobs_of_scale(cfg)
-    clear_stale_temps(out, jobs)
-    results = execute(run_scale_job, jobs, cfg, "scale runs")
-    train, held = region_folders(cfg)
-    positions = {g: load_region(g).global_position for g in train + held}
-    summary = {**summarise_scale(cfg, results, positions), **timing(cfg, results, start)}
-    ranking_file = regions / "ranking.md"
-    ranking = ranking_file.read_text() if ranking_file.is_file() else ""
-    write(out / "results.json", to_json(summary))
-    write(out / "results.md", markdown_scale(summary, ranking))
+    with FolderLock(out, "study folder"):  # a second study on --out is refused
+        check_settings(out, cfg)
+        start = time.perf_counter()
+        regions = ensure_regions(cfg)
+        jobs = jobs_of_scale(cfg)
+        clear_stale_temps(out, jobs)
+        results = execute(run_scale_job, jobs, cfg, "scale runs")
+        train, held = region_folders(cfg)
+        positions = {g: load_region(g).global_position for g in train + held}
+        summary = {**summarise_scale(cfg, results, positions), **timing(cfg, results, start)}
+        ranking_file = regions / "ranking.md"
+        ranking = ranking_file.read_text() if ranking_file.is_file() else ""
+        write(out / "results.json", to_json(summary))
+        write(out / "results.md", markdown_scale(summary, ranking))
     return summary
 
 

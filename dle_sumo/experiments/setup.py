@@ -29,13 +29,14 @@ def check_device(device: str) -> str:
 
 
 def make_env(regions, config: EnvConfig | None = None, render_mode: str | None = None):
-    """The real env over the given regions (one per process: libsumo's limit)."""
+    """The real env over the given regions (one per process: libsumo's limit); a region
+    whose timing under ``config`` would not finish is refused before SUMO starts (by the
+    env, ``EnvConfig.check_region``)."""
     import gymnasium
 
+    regions, config = list(regions), config or EnvConfig()
     try:
-        return gymnasium.make(
-            ENV_ID, region=list(regions), config=config or EnvConfig(), render_mode=render_mode
-        )
+        return gymnasium.make(ENV_ID, region=regions, config=config, render_mode=render_mode)
     except gymnasium.error.Error as exc:
         raise DLEError(f"cannot make env {ENV_ID}: {exc}") from None
 

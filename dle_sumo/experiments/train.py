@@ -12,6 +12,9 @@ run ends with the same weights as an uninterrupted one. The finished run's check
 drops the replay buffer (its bulk); ``model.pt`` holds the policy. The logs are fsynced
 before each checkpoint, so they are never shorter than it records: resume cuts them back
 to its lengths, and refuses logs that lost lines (as a crash could before this fsync).
+A checkpoint also records the settings it was trained with: a resume whose config.json
+differs is refused, naming the field. One train at a time writes a run folder
+(``files.lock``: a flock on ``.dle-sumo.lock`` in it).
 
 Run directory: config.json (the run's, learner's and env's settings), metrics.jsonl (one
 line per training episode), evals.jsonl (one line per evaluation, on the validation seeds),
@@ -35,10 +38,10 @@ import torch
 
 from dle_sumo import spec
 from dle_sumo.agents.base import Agent
-from dle_sumo.agents.checkpoint import load, save_atomic
+from dle_sumo.agents.checkpoint import check_finite, load, restore, save_atomic
 from dle_sumo.agents.config import AgentConfig
 from dle_sumo.agents.factory import AGENTS, make_agent
-from dle_sumo.env.config import EnvConfig
+from dle_sumo.env.config import EnvConfig, differences
 from dle_sumo.errors import (
     DLEError,
     check_fields,
@@ -58,6 +61,7 @@ from dle_sumo.experiments.setup import (
     set_threads,
 )
 from dle_sumo.files.atomic import remove_stale_temps, write_text_atomic
+from dle_sumo.files.lock import FolderLock
 from dle_sumo.regions import distinct_regions
 
 
@@ -213,52 +217,115 @@ def refuse_existing_run(files: RunFiles) -> None:
         )
 
 
-def start_run(cfg: TrainConfig, files: RunFiles) -> None:
-    """A new run directory: its config and empty logs."""
+def start_run(cfg: TrainConfig, files: RunFiles, lock: FolderLock) -> None:
+    """A new run directory, locked: its config and empty logs (what a run killed before
+    its first checkpoint left goes)."""
     refuse_existing_run(files)
     files.out.mkdir(parents=True, exist_ok=True)
+    lock.acquire()
+    refuse_existing_run(files)  # again, now that no other train can write one
+    remove_stale_temps(files.out)
     write_text_atomic(files.config, json.dumps(cfg.to_dict(), indent=2))
     for path in (files.metrics, files.evals):
         path.write_text("")
     files.best.unlink(missing_ok=True)  # left by a run killed before its first checkpoint
 
 
-def open_run(env, agent: Agent, cfg: TrainConfig, files: RunFiles, resume: bool) -> None:
+def open_run(
+    env, agent: Agent, cfg: TrainConfig, files: RunFiles, resume: bool, lock: FolderLock
+) -> None:
     """Checks the env and loads the regions' local data, then starts a new run's folder:
     a refused region leaves no half-made run folder behind."""
     check_env_config(env, cfg.env_config, f"run {files.out}")
     if agent.use_local:
         env.unwrapped.load_local_data()
     if not resume:
-        start_run(cfg, files)
+        start_run(cfg, files, lock)
 
 
-def resume_run(files: RunFiles, agent: Agent, rng: np.random.Generator, device: str) -> LoopState:
-    """The loop state, agent, RNGs and logs as the last checkpoint left them."""
+# what a resumed run may change in config.json: where the run is, how it shows progress,
+# which device runs it; everything else must be what its checkpoint was trained with
+WHERE_IT_RUNS = ("out", "progress", "device")
+
+
+def resume_run(
+    files: RunFiles, agent: Agent, rng: np.random.Generator, cfg: TrainConfig, lock: FolderLock
+) -> LoopState:
+    """The loop state, agent, RNGs and logs as the last checkpoint left them, in the locked
+    run folder; a checkpoint trained with other settings than ``cfg`` is refused."""
     if not files.checkpoint.is_file():
         raise DLEError(f"{files.checkpoint}: no checkpoint to resume from")
-    state = load(files.checkpoint, device, keys=CHECKPOINT_KEYS)
+    lock.acquire()
+    remove_stale_temps(files.out)  # of writes a kill cut short
+    state = load(files.checkpoint, "cpu", keys=CHECKPOINT_KEYS)  # moved to the device below
     problem = spec.layout_differences(state.get("layout"))
     if problem:
         raise DLEError(f"{files.checkpoint}: cannot be resumed by this code: {problem}")
-    remove_stale_temps(files.out)  # of checkpoint writes a kill cut short
-    known = {f.name for f in fields(LoopState)}
-    saved = state["loop"]
-    if not isinstance(saved, dict) or not known - {"best_score", "best_step"} <= set(saved):
-        raise DLEError(
-            f"{files.checkpoint}: not a dle-sumo checkpoint (its loop state is malformed)"
-        )
-    loop = LoopState(**{k: v for k, v in saved.items() if k in known})
+    loop = loop_state(state["loop"], files.checkpoint)
     if loop.done:
         return loop
+    check_trained_with(state.get("config"), cfg, files)
     if "agent" not in state:
         raise DLEError(f"{files.checkpoint}: not a dle-sumo checkpoint (missing agent)")
-    agent.load_state_dict(state["agent"])
-    rng.bit_generator.state = state["numpy_rng"]
-    torch.set_rng_state(state["torch_rng"].cpu())  # CPU bytes, wherever the load mapped them
-    restore_log(files.metrics, state["metrics_bytes"], files.out)
-    restore_log(files.evals, state["evals_bytes"], files.out)
+    restore(files.checkpoint, "its agent state", agent.load_state_dict, state["agent"])
+    check_finite(agent.policy.state_dict(), files.checkpoint, "policy weight")
+
+    def set_numpy_rng(saved) -> None:
+        rng.bit_generator.state = saved
+
+    restore(files.checkpoint, "numpy_rng", set_numpy_rng, state["numpy_rng"])
+    restore(
+        files.checkpoint, "torch_rng", lambda t: torch.set_rng_state(t.cpu()), state["torch_rng"]
+    )
+    for name in ("metrics", "evals"):
+        size = state[f"{name}_bytes"]
+        if not isinstance(size, int) or isinstance(size, bool) or size < 0:
+            raise DLEError(f"{files.checkpoint}: {name}_bytes is {size!r}, not a byte count")
+        restore_log(getattr(files, name), size, files.out)
     return loop
+
+
+def loop_state(saved, path: Path) -> LoopState:
+    """A checkpoint's loop counters, each of its type (a hand-made file's are not)."""
+    known = {f.name for f in fields(LoopState)}
+    if not isinstance(saved, dict) or not known - {"best_score", "best_step"} <= set(saved):
+        raise DLEError(f"{path}: not a dle-sumo checkpoint (its loop state is malformed)")
+    loop = LoopState(**{k: v for k, v in saved.items() if k in known})
+    counts = [getattr(loop, f.name) for f in fields(LoopState) if f.type == "int"]
+    score = loop.best_score
+    counts += [] if loop.best_step is None else [loop.best_step]
+    bad = [c for c in counts if not isinstance(c, int) or isinstance(c, bool) or c < 0]
+    bad += [] if isinstance(loop.done, bool) else [loop.done]
+    bad += [] if score is None or _score(score) else [score]
+    if bad:
+        raise DLEError(f"{path}: its loop state holds {bad[0]!r} where a count belongs")
+    return loop
+
+
+def _score(score) -> bool:
+    return (
+        isinstance(score, list)
+        and len(score) == 2
+        and all(isinstance(v, float | int) and not math.isnan(v) for v in score)
+    )
+
+
+def check_trained_with(saved, cfg: TrainConfig, files: RunFiles) -> None:
+    """The settings a checkpoint was trained with against the run's config.json: an
+    edited reward, learning rate, region list or agent would resume as another run."""
+    if not isinstance(saved, dict):
+        raise DLEError(
+            f"{files.checkpoint}: records no training settings (written by an older "
+            "dle-sumo); it cannot be checked against config.json, so it is not resumed"
+        )
+    current = {k: v for k, v in cfg.to_dict().items() if k not in WHERE_IT_RUNS}
+    theirs = {k: v for k, v in saved.items() if k not in WHERE_IT_RUNS}
+    diff = differences(theirs, current)
+    if diff:
+        raise DLEError(
+            f"{files.config}: differs from the settings {files.checkpoint.name} was trained "
+            f"with: {'; '.join(diff)}; put them back, or start a new run to change them"
+        )
 
 
 def model_record(agent: Agent, cfg: TrainConfig, step: int) -> dict:
@@ -285,6 +352,7 @@ def save_checkpoint(
         sync(path)
     state = {
         "layout": spec.layout(),
+        "config": cfg.to_dict(),  # what resume checks config.json against
         "loop": asdict(replace(loop, done=done)),
         "numpy_rng": rng.bit_generator.state,
         "torch_rng": torch.get_rng_state(),
@@ -338,6 +406,13 @@ def learning_step(
         return None
     t0 = time.perf_counter()
     losses = agent.update(rng, beta, importance)
+    bad = {key: value for key, value in losses.items() if not math.isfinite(value)}
+    if bad:  # the weights are lost from here on: stop before a checkpoint saves them
+        shown = ", ".join(f"{key} = {value}" for key, value in bad.items())
+        raise DLEError(
+            f"training stopped at env step {step}: {shown} (the learner diverged: a lower "
+            f"--lr or smaller reward weights?); the last checkpoint is left as it was"
+        )
     return losses, time.perf_counter() - t0
 
 
@@ -431,37 +506,56 @@ def train(
         refuse_existing_run(files)
     agent = make_agent(cfg.agent, cfg.agent_config, list(cfg.regions), cfg.device, cfg.seed)
     rng = np.random.default_rng(cfg.seed)
-    loop = LoopState(next_ckpt=cfg.checkpoint_every)
-    if resume:
-        loop = resume_run(files, agent, rng, cfg.device)
-        if loop.done:
-            return files.out
-    own_env = env is None
-    env = make_env(cfg.regions, cfg.env_config) if own_env else env
+    lock = FolderLock(files.out, "run folder")  # taken once the folder exists
     try:
-        open_run(env, agent, cfg, files, resume)
-        monitor.start(loop.step)
-        while True:
-            if loop.step >= loop.next_eval:
-                line = evaluate_and_select(env, agent, cfg, loop, files)
-                loop.next_eval = past(loop.step, loop.next_eval, cfg.eval_every)
-                monitor.evaluated(line)
-            finished = loop.step >= cfg.steps
-            if finished or loop.step >= loop.next_ckpt:
-                loop.next_ckpt = past(loop.step, loop.next_ckpt, cfg.checkpoint_every)
-                save_checkpoint(files, agent, cfg, loop, rng, done=finished)
-                if stop_after_steps is not None and loop.step >= stop_after_steps:
-                    return files.out
-            if finished:
-                break
-            line = train_episode(env, agent, cfg, loop, rng)
-            append_line(files.metrics, line)
-            monitor.trained(line)
+        loop = LoopState(next_ckpt=cfg.checkpoint_every)
+        if resume:
+            loop = resume_run(files, agent, rng, cfg, lock)
+            if loop.done:
+                return files.out
+        own_env = env is None
+        env = make_env(cfg.regions, cfg.env_config) if own_env else env
+        try:
+            open_run(env, agent, cfg, files, resume, lock)
+            run_loop(env, agent, cfg, files, loop, rng, monitor, stop_after_steps)
+        finally:
+            monitor.close()
+            if own_env:
+                env.close()
     finally:
-        monitor.close()
-        if own_env:
-            env.close()
+        lock.release()
     return files.out
+
+
+def run_loop(
+    env,
+    agent: Agent,
+    cfg: TrainConfig,
+    files: RunFiles,
+    loop: LoopState,
+    rng: np.random.Generator,
+    monitor: Monitor,
+    stop_after_steps: int | None,
+) -> None:
+    """Evaluations, checkpoints and training episodes until the run's steps are done
+    (or, in tests, the first checkpoint past ``stop_after_steps``)."""
+    monitor.start(loop.step)
+    while True:
+        if loop.step >= loop.next_eval:
+            line = evaluate_and_select(env, agent, cfg, loop, files)
+            loop.next_eval = past(loop.step, loop.next_eval, cfg.eval_every)
+            monitor.evaluated(line)
+        finished = loop.step >= cfg.steps
+        if finished or loop.step >= loop.next_ckpt:
+            loop.next_ckpt = past(loop.step, loop.next_ckpt, cfg.checkpoint_every)
+            save_checkpoint(files, agent, cfg, loop, rng, done=finished)
+            if stop_after_steps is not None and loop.step >= stop_after_steps:
+                return
+        if finished:
+            return
+        line = train_episode(env, agent, cfg, loop, rng)
+        append_line(files.metrics, line)
+        monitor.trained(line)
 
 
 class Monitor:

@@ -26,17 +26,21 @@ from dle_sumo.errors import (
     positive_int,
     writable_file,
 )
+from dle_sumo.files.paths import real, written_at
 from dle_sumo.local.aggregate import Aggregator, Snapshot
 from dle_sumo.local.container import FORMAT, VERSION, Container, node_keys, save_container
-from dle_sumo.local.fcd import aggregate_fcd
-from dle_sumo.regions import Region, load_region
+from dle_sumo.local.fcd import aggregate_fcd, check_fcd_files
+from dle_sumo.regions import MANIFEST, Region, load_region
 from dle_sumo.road.lane_graph import LaneGraph, build_lane_graph
-from dle_sumo.sim.session import sumo_args
+from dle_sumo.sim.session import sumo_args, sumo_reported
 
 DEFAULT_RUNS = 8
 DEFAULT_SECONDS = 900.0
 DEFAULT_SEED = 1
 MAX_SECONDS = 86_400.0  # simulated s per run: a day
+# SUMO steps over all runs (the shipped 8 x 900 s at 0.1 s: 72,000): each bound alone
+# allowed a day of 1 ms steps, 86 million a run
+MAX_TOTAL_STEPS = 10_000_000
 
 
 def _container(region: Region, graph: LaneGraph, agg: Aggregator, source: dict) -> Container:
@@ -93,6 +97,18 @@ def collect_sumo(
         )
     if seed < 0:
         raise DLEError(f"--seed must be >= 0 (SUMO's seeds are unsigned), got {seed}")
+    total = runs * seconds / region.step_length
+    if total > MAX_TOTAL_STEPS:
+        raise DLEError(
+            f"--runs x --seconds / step_length = {runs} x {seconds:g} / {region.step_length:g}"
+            f" = {total:,.0f} SUMO steps must be <= {MAX_TOTAL_STEPS:,}"
+        )
+    if every * region.step_length > seconds:  # each snapshot stands for every steps
+        raise DLEError(
+            f"--every {every}: a snapshot every {every * region.step_length:g} s is longer "
+            f"than the {seconds:g} s collected (--seconds); at most "
+            f"{max(1, int(seconds / region.step_length))}"
+        )
     check_traffic(region)
     if libsumo.simulation.isLoaded():
         raise DLEError(
@@ -110,10 +126,8 @@ def collect_sumo(
     bar = tqdm(total=runs * steps, unit="step", desc=f"collect {region.id}", disable=not progress)
     try:
         for s in seeds:
-            try:
+            with sumo_reported(region):
                 libsumo.start(["sumo", *sumo_args(region, s), *extra_sumo])
-            except Exception as exc:  # libsumo raises TraCIException / FatalTraCIError
-                raise DLEError(f"SUMO failed to start for {region.folder}: {exc}") from None
             try:
                 if warmup > 0:
                     libsumo.simulationStep(region.begin + warmup)
@@ -252,16 +266,47 @@ def _source_options(args: argparse.Namespace) -> dict:
     }
 
 
+def _region_folder_of(path: Path) -> Path | None:
+    """The region folder (one holding a manifest) that ``path`` lies in, if any."""
+    return next((d for d in path.parents if (d / MANIFEST).is_file()), None)
+
+
+def output_file(out: Path | None, region: Region, inputs: list[Path]) -> Path:
+    """Where the container goes: not over an input, and in a region folder only as that
+    region's own local_data.npz (its other files, and other regions', are theirs). Checked
+    where the atomic write lands: a symlink at the name is replaced, not followed."""
+    path = Path(out or region.local_data_file)
+    lands = written_at(path)
+    for file in inputs:
+        if lands in (real(file), written_at(file)):
+            raise DLEError(f"--out {path}: is the input {file}, which the container would replace")
+    folder = _region_folder_of(lands)
+    if folder is not None and lands != written_at(region.local_data_file):
+        raise DLEError(
+            f"--out {path}: lies in the region folder {folder}, whose files are its own; "
+            f"write the container to {region.local_data_file.name} of its own region (the "
+            f"default) or outside region folders"
+        )
+    return writable_file(path)
+
+
 def main(args: argparse.Namespace) -> int:
     region = load_region(args.region)
-    out = writable_file(args.out or region.local_data_file)
     options = _source_options(args)
-    if args.from_fcd:
-        container = collect_fcd(region, args.from_fcd, **options)
+    fcd = check_fcd_files(args.from_fcd) if args.from_fcd else []
+    out = output_file(args.out, region, fcd)
+    if fcd:
+        container = collect_fcd(region, fcd, **options)
         timing = None
     else:
         container, timing = collect_sumo(region, progress=not args.quiet, **options)
-    save_container(container, out)
+    try:
+        save_container(container, out)
+    except OSError as exc:  # a full disk (ENOSPC), a quota: the atomic write left nothing
+        raise DLEError(
+            f"{out}: cannot write the container ({exc.strerror or exc}); nothing was "
+            f"written, an earlier container there is left as is"
+        ) from None
     valid = int(container.valid.sum())
     line = (
         f"{out}: {container.n_nodes} lane nodes ({valid} with data), "

@@ -26,6 +26,7 @@ import numpy as np
 
 from dle_sumo.errors import DLEError
 from dle_sumo.files.atomic import write_atomic
+from dle_sumo.files.paths import sealed
 from dle_sumo.local.aggregate import GAP_CAP, SUMS
 from dle_sumo.local.schema import N_STATS, STAT_NAMES, STATS
 from dle_sumo.regions import Region
@@ -266,7 +267,10 @@ def _rule(name: str, lo: float | None, count: bool) -> str:
 
 
 def load_container(path: str | Path, region: Region, graph: LaneGraph) -> Container:
-    """Reads a container and refuses one that was not built from this region's net."""
+    """Reads a container and refuses one that was not built from this region's net, or
+    one in the region's folder that a symlink leads out of (the folder is untrusted)."""
+    if Path(path).absolute().parent == region.folder:
+        sealed(Path(path), region.folder, "local-data container")
     container = read_container(path)
     meta = container.meta
     rebuild = f"rebuild it with 'dle-sumo collect {region.cli_name}'"

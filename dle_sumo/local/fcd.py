@@ -17,6 +17,7 @@ from pathlib import Path
 import numpy as np
 
 from dle_sumo.errors import DLEError
+from dle_sumo.files.paths import real
 from dle_sumo.local.aggregate import Aggregator, Snapshot, first_bad_value
 
 FIELDS = ("id", "lane", "pos", "speed", "angle")
@@ -93,14 +94,30 @@ def _time(elem, path: Path) -> float:
     return value
 
 
+def check_fcd_files(paths: list[Path]) -> list[Path]:
+    """The FCD files, each an existing file, none given twice (under any name: its real
+    path), since a file given twice would count each of its vehicles twice."""
+    seen: dict[Path, Path] = {}
+    for path in map(Path, paths):
+        if path.is_dir():
+            raise DLEError(f"{path}: is a directory, not an FCD file")
+        if not path.is_file():
+            raise DLEError(f"{path}: FCD file does not exist")
+        if real(path) in seen:
+            raise DLEError(
+                f"{path}: the same FCD file as {seen[real(path)]} (given twice, its "
+                f"vehicles would count twice)"
+            )
+        seen[real(path)] = path
+    return list(seen.values())
+
+
 def aggregate_fcd(aggregator: Aggregator, paths: list[Path], begin: float = 0.0) -> dict:
     """Feeds FCD files (each one run) into the aggregator; returns what goes into meta."""
     if not math.isfinite(begin) or begin < 0:
         raise DLEError(f"--begin must be finite and >= 0, got {begin!r}")
     files = []
-    for path in map(Path, paths):
-        if not path.is_file():
-            raise DLEError(f"{path}: FCD file does not exist")
+    for path in check_fcd_files(paths):
         aggregator.new_run()
         previous: tuple[float, list] | None = None
         dt = None

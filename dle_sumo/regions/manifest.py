@@ -6,14 +6,17 @@ code names a region: everything region-specific lives in the folder.
 
 from __future__ import annotations
 
+import difflib
 import hashlib
 import re
 import tomllib
 import xml.etree.ElementTree as ET
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
 from dle_sumo.errors import DLEError, number
+from dle_sumo.files.paths import has_control, leaves, sealed, sumo_expands
 
 MANIFEST = "region.toml"
 _XML_COMMENT = re.compile(rb"<!--.*?-->", re.DOTALL)
@@ -88,7 +91,45 @@ def _get(data: dict, key: str, kind, path: Path, default=None):
     if not isinstance(value, kinds) or isinstance(value, bool) and bool not in kinds:
         names = "/".join(k.__name__ for k in kinds)
         raise DLEError(f"{path}: field '{key}' must be {names}, got {value!r}")
+    if isinstance(value, str):
+        _printable(value, f"field '{key}'", path)
     return value
+
+
+def _printable(text: str, what: str, path: Path) -> None:
+    """Refuses control characters: a terminal escape in a name rewrites the screen it is
+    printed on, a NUL or newline cuts the one-line messages that quote it."""
+    if has_control(text):
+        raise DLEError(f"{path}: {what} holds control characters, got {text!r}")
+
+
+# The manifest's fields ([ego] their own table); any other key is a typo that would
+# silently leave the default in place (warm_up for warmup).
+FIELDS = (
+    "id", "name", "pair", "global_position", "net", "routes", "speed_limit", "horizon",
+    "decision_period", "step_length", "warmup", "netconvert", "sumo_options", "begin",
+    "study", "ego",
+)  # fmt: skip
+EGO_FIELDS = (
+    "route", "origin", "destination", "depart_pos", "depart_lanes", "depart_speed", "vtype",
+    "conflict_zone",
+)  # fmt: skip
+
+
+def _known_keys(data: dict, known: tuple[str, ...], path: Path, table: str = "") -> None:
+    """Refuses keys the manifest does not have, each with its close match if there is one."""
+    unknown = [key for key in data if key not in known]
+    if not unknown:
+        return
+    named = []
+    for key in unknown:
+        close = difflib.get_close_matches(key, known, n=1)
+        named.append(repr(table + key) + (f" (did you mean '{table}{close[0]}'?)" if close else ""))
+    where = f"in [{table[:-1]}]" if table else "at the top"
+    raise DLEError(
+        f"{path}: unknown field{'s' if len(unknown) > 1 else ''} {', '.join(named)} {where} "
+        f"(known: {', '.join(known)})"
+    )
 
 
 def _pair_of_floats(data: dict, key: str, path: Path, default) -> tuple[float, float]:
@@ -106,30 +147,41 @@ def _pair_of_floats(data: dict, key: str, path: Path, default) -> tuple[float, f
 MAX_SPEED_LIMIT = 100.0  # m/s (360 km/h)
 MIN_STEP_LENGTH, MAX_STEP_LENGTH = 0.001, 10.0  # s per SUMO step (SUMO's resolution is 1 ms)
 MAX_DECISION_PERIOD = 60.0  # s per decision
+MAX_STEPS_PER_DECISION = 1_000  # decision_period / step_length (shipped: 10): one that finishes
 MAX_WARMUP = 3600.0  # s simulated before each episode (1e9 hangs the first reset)
 MAX_BEGIN = 7 * 86400.0  # s: a week of recorded demand
 MAX_HORIZON = 100_000  # decisions per episode
 DEPART_SPEED_FACTOR = 1.5  # the ego may enter at up to this times the speed limit
+MAX_COORDINATE = 1e7  # |global_position| (a GM's routing key): beyond it no place on Earth
 _PLAIN_NAME = re.compile(r"[A-Za-z0-9_.-]+")
+MAX_NAME_LENGTH = 64  # id and pair name folders and files: a file name has 255 bytes at most
 
 
 def _plain_name(data: dict, key: str, path: Path) -> str:
     """``id`` and ``pair`` name folders (warm states, study results): a plain name, so a
     copied region folder cannot make anything write outside them."""
     value = _get(data, key, str, path)
-    if not _PLAIN_NAME.fullmatch(value) or value in (".", "..") or value.startswith("-"):
+    plain = _PLAIN_NAME.fullmatch(value) and len(value) <= MAX_NAME_LENGTH
+    if not plain or value in (".", "..") or value.startswith("-"):
         raise DLEError(
-            f"{path}: field '{key}' must be a plain name (letters, digits, _ - ., not '.' or "
-            f"'..', not starting with '-'), got {value!r}"
+            f"{path}: field '{key}' must be a plain name (letters, digits, _ - ., at most "
+            f"{MAX_NAME_LENGTH} characters, not '.' or '..', not starting with '-'), got "
+            f"{value[:MAX_NAME_LENGTH]!r}{'...' if len(value) > MAX_NAME_LENGTH else ''}"
         )
     return value
 
 
 def _inside(folder: Path, key: str, name: str, path: Path) -> Path:
-    """A file the manifest names, which must lie in the region folder."""
-    file = (folder / name).resolve()
-    if Path(name).is_absolute() or not file.is_relative_to(folder.resolve()):
+    """A file the manifest names, which must lie in the region folder, symlinks followed.
+    SUMO reads the name as a comma-separated list and expands ${VAR} and ~ in it: none
+    of these may occur."""
+    if Path(name).is_absolute() or leaves(folder / name, folder):
         raise DLEError(f"{path}: field '{key}' = {name!r} must name a file inside {folder}")
+    if sumo_expands(name) or "," in name:
+        raise DLEError(
+            f"{path}: field '{key}' = {name!r} may not hold '$', '~' or ',' (SUMO expands "
+            f"${{VAR}} and ~ and splits lists at commas, which could lead outside {folder})"
+        )
     return folder / name
 
 
@@ -154,25 +206,34 @@ def _lanes(ego: dict, path: Path) -> tuple[int, ...]:
     return tuple(lanes)
 
 
-# The SUMO options a region may set: behaviour settings that name no file. Everything else
-# is refused, since SUMO has hundreds of options, aliases and short forms, and some read
-# further options or files (-c, -a) or write files anywhere (--summary, --tripinfo, ...):
-# a list of the allowed ones, not of the bad ones.
-ALLOWED_SUMO_OPTIONS = (
-    "time-to-teleport", "time-to-teleport.*", "time-to-impatience", "collision.*",
-    "lateral-resolution", "lanechange.*", "default.*", "step-method.ballistic",
-    "ignore-junction-blocker", "max-depart-delay", "eager-insert", "random-depart-offset",
-    "scale", "extrapolate-departpos", "ignore-route-errors",
-)  # fmt: skip
-# an entry "name.*" allows every sub-option "name.x"; any other entry, that option alone
-_ALLOWED_OPTION = re.compile(
-    "^--("
-    + "|".join(
-        re.escape(o[:-2]) + r"\.[\w.-]+" if o.endswith(".*") else re.escape(o)
-        for o in ALLOWED_SUMO_OPTIONS
-    )
-    + ")$"
-)
+# The SUMO options a region may set: behaviour settings that name no file, each with the
+# values it takes. Everything else is refused, since SUMO has hundreds of options, aliases
+# and short forms, and some read further options or files (-c, -a) or write files anywhere
+# (--summary, --tripinfo, ...): a list of the allowed ones, not of the bad ones. A value
+# rule is a (low, high) range of finite numbers, a set of words (_BOOL: the value may be
+# left out), or None: a word SUMO itself checks (a model's name).
+_BOOL = frozenset({"true", "false"})
+DAY = 86_400.0  # s
+_WAIT = (-1.0, DAY)  # s a vehicle waits before SUMO acts; -1 turns the rule off
+ALLOWED_SUMO_OPTIONS: dict[str, tuple[float, float] | frozenset[str] | None] = {
+    "time-to-teleport": _WAIT, "time-to-teleport.highways": (0.0, DAY),
+    "time-to-teleport.highways.min-speed": (0.0, MAX_SPEED_LIMIT),
+    "time-to-teleport.disconnected": _WAIT, "time-to-teleport.remove": _BOOL,
+    "time-to-teleport.remove-constraint": _BOOL, "time-to-teleport.ride": _WAIT,
+    "time-to-teleport.bidi": _WAIT, "time-to-teleport.railsignal-deadlock": _WAIT,
+    "time-to-impatience": _WAIT, "collision.action": frozenset({"warn", "teleport", "remove"}),
+    "collision.stoptime": (0.0, DAY), "collision.check-junctions": _BOOL,
+    "collision.check-junctions.mingap": (-10.0, 10.0), "collision.mingap-factor": (-1.0, 1.0),
+    "lateral-resolution": (-1.0, 10.0),  # m; -1: no sublane model
+    "lanechange.duration": (0.0, 60.0), "lanechange.overtake-right": _BOOL,
+    "default.action-step-length": (MIN_STEP_LENGTH, MAX_DECISION_PERIOD),
+    "default.speeddev": (-1.0, 1.0), "default.departspeed": None, "default.departlane": None,
+    "default.carfollowmodel": None, "default.emergencydecel": None,
+    "step-method.ballistic": _BOOL, "ignore-junction-blocker": _WAIT, "max-depart-delay": _WAIT,
+    "eager-insert": _BOOL, "random-depart-offset": (0.0, DAY), "scale": (0.0, 100.0),
+    "extrapolate-departpos": _BOOL, "ignore-route-errors": _BOOL,
+}  # fmt: skip
+_WHY_NOT = {("collision.action", "none"): "the env needs SUMO to report collisions"}
 _NUMBER = re.compile(r"^-[\d.]")  # a negative number: a value, not an option
 
 
@@ -184,22 +245,76 @@ def _sumo_options(data: dict, path: Path) -> tuple[str, ...]:
     options = _get(data, "sumo_options", list, path, [])
     if not all(isinstance(o, str) for o in options):
         raise DLEError(f"{path}: field 'sumo_options' must be a list of strings, got {options!r}")
-    for option in options:
-        name = option.split("=", 1)[0]
-        if not name.startswith("-") or _NUMBER.match(name):
-            continue  # the value of the option before it
-        if _BEGIN_OPTION.match(name):
-            raise DLEError(
-                f"{path}: field 'sumo_options' may not hold {name}: set the manifest's "
-                f"'begin' field instead (the warm-up counts from it)"
-            )
-        if not _ALLOWED_OPTION.match(name):
-            raise DLEError(
-                f"{path}: field 'sumo_options' may not hold {name}: a region may set only "
-                f"SUMO behaviour options that name no file (--{', --'.join(ALLOWED_SUMO_OPTIONS)})"
-            )
+    for name, value in sumo_option_pairs(options, path):
+        _check_sumo_option(name, value, path)
     return tuple(options)
 
+
+def sumo_option_pairs(options: Sequence[str], path: Path) -> list[tuple[str, str | None]]:
+    """(option, its value or None) for each option of a sumo_options list, as SUMO pairs
+    them: ``--name=value`` or ``--name`` then the next item unless that is an option."""
+    pairs: list[tuple[str, str | None]] = []
+    for item in options:
+        _printable(item, "field 'sumo_options'", path)
+        if sumo_expands(item):
+            raise DLEError(
+                f"{path}: field 'sumo_options' item {item!r} may not hold '$' or '~' (SUMO "
+                f"expands ${{VAR}} and ~ in option values)"
+            )
+        if item.startswith("-") and not _NUMBER.match(item):
+            name, eq, value = item.partition("=")
+            pairs.append((name, value if eq else None))
+        elif pairs and pairs[-1][1] is None:
+            pairs[-1] = (pairs[-1][0], item)
+        else:
+            raise DLEError(
+                f"{path}: field 'sumo_options' item {item!r} follows no option that takes it "
+                f"(a lone word is a configuration file to SUMO)"
+            )
+    return pairs
+
+
+def _check_sumo_option(name: str, value: str | None, path: Path) -> None:
+    """One option: allowed (ALLOWED_SUMO_OPTIONS), its value of the kind and range it takes."""
+    if _BEGIN_OPTION.match(name):
+        raise DLEError(
+            f"{path}: field 'sumo_options' may not hold {name}: set the manifest's "
+            f"'begin' field instead (the warm-up counts from it)"
+        )
+    option = name[2:] if name.startswith("--") else ""
+    if option not in ALLOWED_SUMO_OPTIONS:
+        close = difflib.get_close_matches(option, ALLOWED_SUMO_OPTIONS, n=1)
+        raise DLEError(
+            f"{path}: field 'sumo_options' may not hold {name}"
+            + (f" (did you mean --{close[0]}?)" if close else "")
+            + ": a region may set only SUMO behaviour options that name no file (--"
+            + ", --".join(ALLOWED_SUMO_OPTIONS) + ")"
+        )  # fmt: skip
+    rule = ALLOWED_SUMO_OPTIONS[option]
+    where = f"{path}: field 'sumo_options' {name}"
+    if value is None and rule is not _BOOL:
+        raise DLEError(f"{where} needs a value")
+    word = value.lower() if rule is _BOOL and value is not None else value
+    if isinstance(rule, frozenset) and word is not None and word not in rule:
+        why = f" ({_WHY_NOT[option, word]})" if (option, word) in _WHY_NOT else ""
+        raise DLEError(f"{where} must be one of {', '.join(sorted(rule))}{why}, got {value!r}")
+    if isinstance(rule, tuple):
+        try:
+            given = float(value)  # type: ignore[arg-type]
+        except ValueError:
+            raise DLEError(f"{where} must be a number, got {value!r}") from None
+        number(where, given, *rule)
+
+
+def _sublane(options: tuple[str, ...], path: Path) -> bool:
+    """Whether the options turn SUMO's sublane model on (--lateral-resolution > 0)."""
+    return any(
+        name == "--lateral-resolution" and float(value or -1) > 0
+        for name, value in sumo_option_pairs(options, path)
+    )
+
+
+SUBLANE_MODEL = "SL2015"  # the one lane-change model SUMO runs with --lateral-resolution
 
 # Route-file content that would make SUMO write files (a device's output, e.g. the ssm
 # device's device.ssm.file, or its default file in the working folder) or read another
@@ -207,7 +322,10 @@ def _sumo_options(data: dict, path: Path) -> tuple[str, ...]:
 _DEVICE_KEY = ("device.", "has.")
 
 
-def _check_route_file(route_file: Path, path: Path) -> None:
+def _check_route_file(route_file: Path, path: Path, sublane: bool = False) -> None:
+    """Refuses devices and includes; with the sublane model on (``sublane``), a vType of
+    another lane-change model than SL2015, which SUMO refuses mid-run (a FatalTraCIError
+    at the vehicle's insertion, after which libsumo is unusable)."""
     try:
         for _event, elem in ET.iterparse(route_file, events=("start",)):
             key = elem.get("key", "") if elem.tag == "param" else ""
@@ -217,23 +335,40 @@ def _check_route_file(route_file: Path, path: Path) -> None:
                     f"{route_file}: {what} is not allowed in a region's route file (SUMO "
                     f"devices write files, includes read other files); referenced by {path}"
                 )
+            model = elem.get("laneChangeModel", SUBLANE_MODEL) if elem.tag == "vType" else ""
+            if sublane and model and model != SUBLANE_MODEL:
+                raise DLEError(
+                    f"{route_file}: vType '{elem.get('id')}' has laneChangeModel {model!r}, "
+                    f"which SUMO refuses with the sublane model that {path}'s sumo_options "
+                    f"turn on (--lateral-resolution): use {SUBLANE_MODEL} or drop the option"
+                )
     except ET.ParseError as exc:
         raise DLEError(f"{route_file}: malformed route file ({exc})") from None
+
+
+def _read_manifest(folder: Path) -> tuple[Path, dict]:
+    """The manifest's path and its TOML, read only from inside the folder."""
+    path = folder / MANIFEST
+    try:
+        data = tomllib.loads(sealed(path, folder, "manifest").read_text())
+    except FileNotFoundError:
+        raise DLEError(f"{path}: manifest not found") from None
+    except tomllib.TOMLDecodeError as exc:
+        raise DLEError(f"{path}: malformed manifest ({exc})") from None
+    except RecursionError:  # tomllib parses nested arrays and tables recursively
+        raise DLEError(f"{path}: malformed manifest (arrays or tables nested too deep)") from None
+    except (OSError, UnicodeDecodeError) as exc:
+        raise DLEError(f"{path}: cannot read manifest ({exc})") from None
+    _known_keys(data, FIELDS, path)
+    return path, data
 
 
 def load_region(name_or_path: str | Path) -> Region:
     """Reads and checks a region's manifest; the files it names must exist."""
     folder = resolve_folder(name_or_path)
-    path = folder / MANIFEST
-    try:
-        data = tomllib.loads(path.read_text())
-    except FileNotFoundError:
-        raise DLEError(f"{path}: manifest not found") from None
-    except tomllib.TOMLDecodeError as exc:
-        raise DLEError(f"{path}: malformed manifest ({exc})") from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise DLEError(f"{path}: cannot read manifest ({exc})") from None
+    path, data = _read_manifest(folder)
     ego = _get(data, "ego", dict, path)
+    _known_keys(ego, EGO_FIELDS, path, "ego.")
     route = _route(ego, path)
     speed_limit = number(
         f"{path}: field 'speed_limit'", _get(data, "speed_limit", float, path),
@@ -267,8 +402,8 @@ def load_region(name_or_path: str | Path) -> Region:
     for kind, file in (("net", region.net_file), ("routes", region.route_file)):
         if not file.is_file():
             raise DLEError(f"{path}: {kind} file {file} does not exist")
-    _check_route_file(region.route_file, path)
-    _check_timing(region, path)
+    _check_route_file(region.route_file, path, _sublane(region.sumo_options, path))
+    check_timing(region, path)
     return region
 
 
@@ -290,12 +425,15 @@ def _route(ego: dict, path: Path) -> list[str]:
                     f"{path}: field 'ego.{key}' must be the id of a (non-internal) edge, "
                     f"got {value!r}"
                 )
+            _printable(value, f"field 'ego.{key}'", path)
         return []
     if "route" not in ego:
         raise DLEError(f"{path}: missing field 'ego.route' (or 'ego.origin' and 'ego.destination')")
     route = _get(ego, "route", list, path)
     if not route or not all(isinstance(e, str) and e for e in route):
         raise DLEError(f"{path}: field 'ego.route' must be a non-empty list of edge ids")
+    for edge in route:
+        _printable(edge, "field 'ego.route'", path)
     return route
 
 
@@ -320,10 +458,13 @@ def _ego(ego: dict, route: list[str], speed_limit: float, path: Path) -> EgoSpec
 
 
 def _window_free(path: Path, key: str, data: dict) -> tuple[float, float]:
-    """A pair of finite numbers (coordinates: any sign)."""
+    """A pair of finite numbers (coordinates: any sign, up to MAX_COORDINATE)."""
     pair = _pair_of_floats(data, key, path, None)
     for value in pair:
-        number(f"{path}: field '{key}' = {list(pair)}: each value", value)
+        number(
+            f"{path}: field '{key}' = {list(pair)}: each value", value,
+            -MAX_COORDINATE, MAX_COORDINATE,
+        )  # fmt: skip
     return pair
 
 
@@ -332,8 +473,9 @@ def _horizon(data: dict, path: Path) -> int:
     return int(number(f"{path}: field 'horizon'", value, 1, MAX_HORIZON))
 
 
-def _check_timing(region: Region, path: Path) -> None:
-    """step_length and decision_period positive, finite, the period a whole number of steps."""
+def check_timing(region: Region, path: Path) -> None:
+    """step_length and decision_period positive, finite, the period a whole number of steps,
+    and at most MAX_STEPS_PER_DECISION of them (each field alone in range is not enough)."""
     number(f"{path}: field 'step_length'", region.step_length, MIN_STEP_LENGTH, MAX_STEP_LENGTH)
     number(
         f"{path}: field 'decision_period'", region.decision_period,
@@ -344,6 +486,12 @@ def _check_timing(region: Region, path: Path) -> None:
         raise DLEError(
             f"{path}: field 'decision_period' = {region.decision_period} must be a whole "
             f"multiple (>= 1) of step_length = {region.step_length}"
+        )
+    if steps > MAX_STEPS_PER_DECISION:
+        raise DLEError(
+            f"{path}: field 'decision_period' / 'step_length' = {region.decision_period} / "
+            f"{region.step_length} = {round(steps)} must be <= {MAX_STEPS_PER_DECISION} "
+            f"(SUMO steps per decision)"
         )
 
 

@@ -192,7 +192,7 @@ class MergeRanges(FamilyRanges):
         "ramp_impatience": (-1.0, 1.0),
         "ramp_strategic": (0.0, 100.0),
         "ramp_left_share": (0.0, 1.0),
-        "main_vph": (0, 3600),
+        "main_vph": (1, 3600),  # not 0: without main-road drivers no style to learn
         "ramp_vph": (0, 3600),
     }
     family: ClassVar[str] = "merge"
@@ -263,7 +263,7 @@ class TJunctionRanges(FamilyRanges):
         "side_impatience": (-1.0, 1.0),
         "side_sigma": (0.0, 1.0),
         "side_ignore_foe": (0.0, 1.0),
-        "main_vph": (0, 3600),
+        "main_vph": (1, 3600),  # not 0: the through drivers' lanes carry the flip
         "opp_vph": (0, 3600),
         "left_vph": (0, 3600),
         "right_vph": (0, 3600),

@@ -30,3 +30,15 @@ def sumo_binary(name: str) -> str:
     if found:
         return found
     raise DLEError(f"SUMO tool '{name}' not found under {sumo_home() / 'bin'} or on PATH")
+
+
+def sumo_error(text: str) -> str:
+    """The first error a SUMO tool wrote, on one line: its "Error: ..." line and the
+    indented lines continuing it (the "Quitting (on error)." after it says nothing)."""
+    lines = text.splitlines()
+    start = next((i for i, line in enumerate(lines) if line.startswith("Error:")), None)
+    if start is None:
+        return ""
+    rest = [line for line in lines[start + 1 :] if line.strip()]
+    more = next((i for i, line in enumerate(rest) if not line[0].isspace()), len(rest))
+    return " ".join(line.strip() for line in [lines[start], *rest[:more]])

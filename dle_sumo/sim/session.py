@@ -26,6 +26,7 @@ import numpy as np
 
 from dle_sumo.errors import DLEError, check_fields
 from dle_sumo.regions import Region
+from dle_sumo.sim.binaries import sumo_binary, sumo_error
 
 EGO = "ego"
 EGO_ROUTE = "ego_route"
@@ -101,24 +102,21 @@ class SumoSession:
 
     # -- lifecycle -------------------------------------------------------------------
     def _load(self, args: list[str], region: Region) -> None:
+        what = "sumo-gui (is the display running?)" if self.config.gui else "SUMO"
         try:
-            with _captured_stderr() as captured:
+            with sumo_reported(region, what):
                 if self._started:
                     self.sumo.load(args)
                 else:
                     self._start(args)
-        except Exception as exc:  # libsumo raises TraCIException / FatalTraCIError
+        except DLEError:
             self._started = False
-            message = _sumo_error(captured.text) or str(exc).strip() or type(exc).__name__
-            what = "sumo-gui (is the display running?)" if self.config.gui else "SUMO"
-            raise DLEError(f"{what} failed to start for {region.folder}: {message}") from None
+            raise
         self.region = region
 
     def _start(self, args: list[str]) -> None:
         if self.config.gui:
             import traci
-
-            from dle_sumo.sim.binaries import sumo_binary
 
             # --start: run without waiting for the play button; --quit-on-end: close with it
             # retries relaunch sumo-gui: a few do for a small net; 60 (traci's) take a minute
@@ -306,32 +304,36 @@ class _Captured:
 
 
 @contextlib.contextmanager
-def _captured_stderr():
+def _captured_stderr(captured: _Captured):
     """SUMO writes its errors to the C-level stderr: catch them so they reach the message."""
     sys.stderr.flush()
     saved = os.dup(2)
-    captured = _Captured()
     with tempfile.TemporaryFile() as file:
         os.dup2(file.fileno(), 2)
         try:
-            yield captured
+            yield
         finally:
             os.dup2(saved, 2)
             os.close(saved)
             file.seek(0)
             captured.text = file.read().decode(errors="replace")
-            if captured.text.strip() and not _sumo_error(captured.text):
+            if captured.text.strip() and not sumo_error(captured.text):
                 sys.stderr.write(captured.text)  # warnings of a start that worked
 
 
-def _sumo_error(text: str) -> str:
-    """SUMO's error lines joined into one: "Error: ..." and their continuation lines."""
-    lines = [line.strip() for line in text.splitlines() if line.strip()]
-    start = next((i for i, line in enumerate(lines) if line.startswith("Error:")), None)
-    if start is None:
-        return ""
-    rest = [line for line in lines[start:] if not line.startswith("Quitting")]
-    return " ".join(rest)
+@contextlib.contextmanager
+def sumo_reported(region: Region, what: str = "SUMO"):
+    """Starting or loading SUMO: a failure becomes one DLEError with SUMO's own error line
+    (libsumo's exception says only "Could not parse commandline options.")."""
+    captured = _Captured()
+    try:
+        with _captured_stderr(captured):
+            yield
+    except DLEError:
+        raise
+    except Exception as exc:  # libsumo raises TraCIException / FatalTraCIError
+        message = sumo_error(captured.text) or str(exc).strip() or type(exc).__name__
+        raise DLEError(f"{what} failed to start for {region.folder}: {message}") from None
 
 
 def heading_from_sumo_angle(angle_deg: float) -> float:
