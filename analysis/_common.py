@@ -37,16 +37,20 @@ def run_dirs(path: Path, pair: str, policy: str) -> list[Path]:
     return sorted((path / pair / policy).glob("seed_*"))
 
 
-def save(fig: plt.Figure, path: Path, name: str) -> list[Path]:
-    """Writes NAME.png and NAME.pdf under RESULTS_DIR/figures."""
-    folder = path / "figures"
-    folder.mkdir(exist_ok=True)
+def figures_of(path: Path) -> Path:
+    """Where a results folder's figures go: RESULTS_DIR/figures."""
+    return path / "figures"
+
+
+def save(fig: plt.Figure, folder: Path, name: str) -> list[Path]:
+    """Writes NAME.png and NAME.pdf into ``folder`` (made if missing), printing each path
+    once as it is written."""
+    folder.mkdir(parents=True, exist_ok=True)
     written = []
     for ext in ("png", "pdf"):
         target = folder / f"{name}.{ext}"
         fig.savefig(target, dpi=150, bbox_inches="tight")
+        print(target)
         written.append(target)
     plt.close(fig)
-    for target in written:
-        print(target)
     return written

@@ -12,7 +12,8 @@ collision (if one) among them.
 Each policy (A, B) is a trace written by ``dle-sumo play --trace FILE.json``, a training
 run directory or a scripted policy of the region check (keep_lane, anticipate); the ones
 not given as traces are played here (one greedy episode each, no training) and their
-traces written beside the figure, so it can be redrawn from them.
+traces written beside the figure (OUT/NAME_<policy>.json), so it can be redrawn from them.
+The figure is OUT/NAME.png and OUT/NAME.pdf; each file written is printed once.
 
 usage: python analysis/plot_case_study.py A B --region R [--seed S] [--out DIR] [--name N]
 """
@@ -30,6 +31,7 @@ from _common import plt, save
 from dle_sumo.env.render import COLOURS, UNKNOWN_COLOUR, draw_on, legend_handles
 from dle_sumo.env.scene import Scene
 from dle_sumo.errors import DLEError
+from dle_sumo.files.atomic import write_text_atomic
 from dle_sumo.regions import load_region
 from dle_sumo.road.lane_graph import build_lane_graph
 
@@ -46,8 +48,9 @@ MARKERS = {  # the ego's decisions in the diagram (idle: unmarked): marker, size
 }
 
 
-def trace_of(source: str, region: str, seed: int, out: Path, name: str) -> dict:
-    """One episode's trace: read from a trace file, or played from a run or a rule."""
+def trace_of(source: str, region: str, seed: int, target: Path) -> dict:
+    """One episode's trace: read from a trace file, or played from a run or a rule (then
+    written to ``target``)."""
     path = Path(source)
     if path.is_file():
         try:
@@ -78,11 +81,19 @@ def trace_of(source: str, region: str, seed: int, out: Path, name: str) -> dict:
     finally:
         env.close()
     data = {"policy": driver.label, "region": region, "local_data": driver.local}
-    (out / "figures").mkdir(parents=True, exist_ok=True)
-    target = out / "figures" / f"{name}_{path.name}.json"
-    target.write_text(json.dumps({**data, "episodes": [episode]}))
+    write_text_atomic(target, json.dumps({**data, "episodes": [episode]}))
     print(target)
     return {**data, "episode": episode}
+
+
+def trace_names(sources: list[str], out: Path, name: str) -> list[Path]:
+    """Where each played trace goes: OUT/NAME_<source>.json, the source a rule's name or a
+    run's folder and seed (LM_12_seed_0: two runs' seed folders share the name seed_0)."""
+    paths = [Path(s) for s in sources]
+    tails = ["_".join(p.resolve().parts[-2:]) if p.is_dir() else p.name for p in paths]
+    if len(set(tails)) < len(tails):  # one source given twice
+        tails = [f"{t}_{letter}" for t, letter in zip(tails, "ab", strict=False)]
+    return [out / f"{name}_{tail}.json" for tail in tails]
 
 
 def nearest_gap(scene: Scene) -> float:
@@ -157,19 +168,24 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument("b", help="the same for the second policy")
     parser.add_argument("--region", required=True)
     parser.add_argument("--seed", type=int, default=0)
-    parser.add_argument("--out", type=Path, default=Path("."), help="figures go to OUT/figures")
+    parser.add_argument(
+        "--out", type=Path, default=Path("."), help="folder of the figure and traces (made)"
+    )
     parser.add_argument("--name", default="case_study")
     args = parser.parse_args(argv)
+    args.out.mkdir(parents=True, exist_ok=True)
+    sources = [args.a, args.b]
+    targets = trace_names(sources, args.out, args.name)
     try:
         traces = [
-            trace_of(s, args.region, args.seed, args.out, args.name) for s in (args.a, args.b)
+            trace_of(s, args.region, args.seed, t) for s, t in zip(sources, targets, strict=True)
         ]
     except DLEError as exc:
         sys.exit(f"error: {exc}")
     scenes = [[Scene.from_dict(d) for d in tr["episode"]["scenes"]] for tr in traces]
     if {tr["episode"]["seed"] for tr in traces} != {traces[0]["episode"]["seed"]}:
         sys.exit("error: the two traces are of different seeds, so of different traffic")
-    region = load_region(scenes[0][0].region)
+    region = load_region(args.region)  # a name or a folder, as the traces were played on
     graph = build_lane_graph(region.net_file)
     marks = moments(*scenes)
 
@@ -209,7 +225,6 @@ def main(argv: list[str] | None = None) -> None:
     seed = traces[0]["episode"]["seed"]
     fig.suptitle(f"{region.id}, seed {seed}: the same traffic, two policies", y=0.998,
                  fontsize=11)  # fmt: skip
-    args.out.mkdir(parents=True, exist_ok=True)
     save(fig, args.out, args.name)
 
 

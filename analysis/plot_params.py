@@ -8,7 +8,7 @@ from __future__ import annotations
 import json
 import sys
 
-from _common import POLICY_COLOURS, plt, results_dir, save
+from _common import POLICY_COLOURS, figures_of, plt, results_dir, save
 
 
 def main() -> None:
@@ -22,7 +22,7 @@ def main() -> None:
     ax.set_title("model size against regions")
     ax.legend()
     ax.grid(alpha=0.3)
-    save(fig, path, "params_vs_regions")
+    save(fig, figures_of(path), "params_vs_regions")
 
 
 if __name__ == "__main__":

@@ -11,7 +11,7 @@ from __future__ import annotations
 import sys
 
 import numpy as np
-from _common import POLICY_COLOURS, load_results, plt, results_dir, save
+from _common import POLICY_COLOURS, figures_of, load_results, plt, results_dir, save
 
 COLOURS = {**POLICY_COLOURS, "LM_all": POLICY_COLOURS["LM_12"], "LM_own": "tab:gray"}
 POLICIES = ("DLE", "GM", "LM_all")
@@ -53,7 +53,7 @@ def against_n_s(path, summary) -> None:
     cfg = summary["config"]
     fig.suptitle(f"{cfg['family']}: {cfg['seeds']} seed(s), 90% CI over seeds"
                  + (" - QUICK preset: noise" if cfg["quick"] else ""))  # fmt: skip
-    save(fig, path, "scale_apr_rc")
+    save(fig, figures_of(path), "scale_apr_rc")
 
 
 def params(path, summary) -> None:
@@ -68,7 +68,7 @@ def params(path, summary) -> None:
     ax.set_ylabel("parameters (trained models)")
     ax.legend()
     ax.grid(alpha=0.3)
-    save(fig, path, "scale_params")
+    save(fig, figures_of(path), "scale_params")
 
 
 def zero_shot(path, summary) -> None:
@@ -100,7 +100,7 @@ def zero_shot(path, summary) -> None:
     ax.set_ylim(min(0.8, np.nanmin(means) - 0.05), max(1.05, np.nanmax(means) + 0.05))
     ax.set_title(f"zero-shot, n_s = {n}")
     ax.legend(loc="lower right")
-    save(fig, path, "scale_zero_shot")
+    save(fig, figures_of(path), "scale_zero_shot")
 
 
 def main() -> None:

@@ -7,7 +7,7 @@ from __future__ import annotations
 
 import sys
 
-from _common import load_results, plt, results_dir, save
+from _common import figures_of, load_results, plt, results_dir, save
 
 
 def cell(value, percent=False):
@@ -38,7 +38,7 @@ def main() -> None:
         f"{cfg['seeds']} seed(s), {cfg['steps']} steps, {cfg['test_episodes']} test episodes"
         + (" - QUICK preset: noise" if cfg["quick"] else "")
     )
-    save(fig, path, "results_table")
+    save(fig, figures_of(path), "results_table")
 
 
 if __name__ == "__main__":

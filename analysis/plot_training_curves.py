@@ -10,7 +10,7 @@ import json
 import sys
 
 import numpy as np
-from _common import POLICY_COLOURS, load_results, plt, results_dir, run_dirs, save
+from _common import POLICY_COLOURS, figures_of, load_results, plt, results_dir, run_dirs, save
 
 from dle_sumo.experiments.metrics import mean_ci
 
@@ -49,7 +49,7 @@ def main() -> None:
         ax.set_ylabel("mean episode reward over the training regions")
         ax.legend(fontsize=8)
         ax.grid(alpha=0.3)
-    save(fig, path, "training_curves")
+    save(fig, figures_of(path), "training_curves")
 
 
 if __name__ == "__main__":

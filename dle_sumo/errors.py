@@ -16,9 +16,11 @@ import dataclasses
 import functools
 import math
 import os
+import sys
 import tempfile
 import typing
 from pathlib import Path
+from typing import Any, ClassVar, Self
 
 
 class DLEError(Exception):
@@ -89,6 +91,90 @@ def check_fields(config, where: str) -> None:
         if value not in allowed:
             raise DLEError(f"{where}: {name} must be one of {', '.join(allowed)}, got {value!r}")
     check_limits(config, where)
+
+
+class Config:
+    """The base of the typed config dataclasses: their values checked on construction
+    (``check_fields``), their asdict() round trip through a run's files, and what a field
+    added after the first saved runs meant before it existed.
+
+    ``OLD_VALUES`` maps each such field to the value that behaves as the code did before
+    the field was added (``NetSize.dueling``: False, the plain head). A config saved
+    without it loads with that value and says so on stderr; a missing field without an
+    old value is refused. The first saved runs are those of observation layout 2
+    (``spec.LAYOUT_VERSION``): older ones are refused by their layout, whatever they
+    hold, as their weights read other inputs."""
+
+    WHERE: ClassVar[str] = "config"  # names the config in its errors
+    OLD_VALUES: ClassVar[dict[str, Any]] = {}
+
+    def __init_subclass__(cls, **kwargs):
+        super().__init_subclass__(**kwargs)
+        for name, value in cls.__dict__.get("OLD_VALUES", {}).items():
+            if name not in cls.__dict__.get("__annotations__", {}):
+                raise TypeError(f"{cls.__name__}.OLD_VALUES names no field {name!r}")
+            if OLD_VALUES.setdefault(name, value) != value:
+                raise TypeError(f"two configs' field {name!r} had different old values")
+
+    def __post_init__(self):
+        check_fields(self, self.WHERE)
+
+    def to_dict(self) -> dict:
+        return dataclasses.asdict(typing.cast(Any, self))
+
+    @classmethod
+    def from_dict(cls, data: dict, where: str | None = None) -> Self:
+        return from_plain(cls, data, where or cls.WHERE)
+
+
+# every config's OLD_VALUES by field name (no two configs give one name two old values):
+# what a comparison of saved settings takes a field missing on one side to have been
+OLD_VALUES: dict[str, Any] = {}
+
+
+def from_plain(cls, data, where: str):
+    """A (nested) config dataclass from its asdict() form. Unknown fields are refused;
+    missing ones take their ``OLD_VALUES`` (one line on stderr naming them all) or are
+    refused: either way a one-line error names them (a config of another version)."""
+    filled: list[tuple[str, Any]] = []
+    config = _from_plain(cls, data, where, "", filled)
+    if filled:
+        names = ", ".join(name for name, _ in filled)
+        values = ", ".join(repr(value) for _, value in filled)
+        print(
+            f"{where}: written before {names}; filled with their old values ({values})",
+            file=sys.stderr,
+        )
+    return config
+
+
+def _from_plain(cls, data, where: str, prefix: str, filled: list) -> Any:
+    if not isinstance(data, dict):
+        raise DLEError(f"{where}: expected a table of settings, got {type(data).__name__}")
+    known = {f.name: f for f in dataclasses.fields(cls)}
+    old = getattr(cls, "OLD_VALUES", {})
+    unknown = sorted(set(data) - set(known))
+    missing = sorted(set(known) - set(data) - set(old))
+    if unknown or missing:
+        parts = [f"unknown field(s) {', '.join(unknown)}"] if unknown else []
+        parts += [f"records no {', '.join(missing)}"] if missing else []
+        raise DLEError(
+            f"{where}: {'; '.join(parts)} (written by another version of dle-sumo; retrain it)"
+        )
+    values = {}
+    for name in known:
+        if name not in data:
+            values[name] = old[name]
+            filled.append((prefix + name, old[name]))
+            continue
+        value = data[name]
+        kind = _nested_configs(cls).get(name)
+        if kind is not None:
+            value = _from_plain(kind, value, f"{where}: {name}", f"{prefix}{name}.", filled)
+        elif isinstance(value, list):
+            value = tuple(value)
+        values[name] = value
+    return cls(**values)
 
 
 @functools.cache

@@ -3,7 +3,8 @@
 All arrays have fixed shapes; absent vehicles, nodes and links are zero and masked.
 
 - ``vehicles`` (N_VEHICLES, VEHICLE_FEATURES): row 0 is the ego, then the nearest
-  vehicles by distance. Features in the lane coordinate system (LCS) of the ego's
+  vehicles by distance; the columns, their scales and which are relative to the ego:
+  ``VEHICLE_COLUMNS``. Features in the lane coordinate system (LCS) of the ego's
   reference lane node n^r_0. The ego row: s / S_SCALE, l / L_SCALE (its offset from
   n^r_0), v_long / V_SCALE, v_lat / VLAT_SCALE, heading relative to its lane / pi, 1.
   The other rows are relative to the ego row, as highway-env's Kinematics observation
@@ -31,7 +32,8 @@ The replay buffer derives its compact storage from these facts (``storage_dtype`
 
 from __future__ import annotations
 
-from typing import Any, NotRequired, TypedDict
+import math
+from typing import Any, NamedTuple, NotRequired, TypedDict, cast
 
 import numpy as np
 from gymnasium import spaces
@@ -39,9 +41,6 @@ from gymnasium import spaces
 from dle_sumo.local.schema import N_STATS
 
 N_VEHICLES = 8  # the ego and its 7 nearest vehicles
-# the columns of a ``vehicles`` row
-V_S, V_L, V_SPEED, V_LAT_SPEED, V_HEADING, V_IS_EGO = range(6)
-VEHICLE_FEATURES = 6
 N_NODES = 64
 NODE_GEOMETRY = 8
 NODE_FEATURES = NODE_GEOMETRY + N_STATS + 1
@@ -58,6 +57,60 @@ LIMIT_SCALE = 30.0  # m/s
 WIDTH_SCALE = 5.0  # m
 BOUND = 5.0  # every float feature is clipped to [-BOUND, BOUND]
 
+
+class VehicleColumn(NamedTuple):
+    """One column of a ``vehicles`` row."""
+
+    name: str
+    scale: float  # the value is divided by this (the other vehicles' rows)
+    relative: bool  # the other rows hold their difference to the ego's value
+    ego_scale: float | None = None  # the ego row's scale where it differs
+    # an angle, wrapped to [-pi, pi); a relative one is taken against the ego's own
+    # heading, which the ego row does not hold (it holds its heading against its lane)
+    angle: bool = False
+
+
+class VehicleLayout(NamedTuple):
+    """What the builder and the models read off a column table (``vehicle_layout``)."""
+
+    position: dict[str, int]  # column name -> its place in a row
+    scales: np.ndarray  # (features,) float32, the other rows'
+    ego_scales: np.ndarray  # (features,) float32, the ego row's
+    relative: np.ndarray  # (features,) bool
+    angles: np.ndarray  # positions of the angle columns
+    against_ego_row: np.ndarray  # positions of the relative columns less the ego row's
+
+
+def vehicle_layout(columns: tuple[VehicleColumn, ...]) -> VehicleLayout:
+    relative = np.array([c.relative for c in columns], dtype=bool)
+    angle = np.array([c.angle for c in columns], dtype=bool)
+    return VehicleLayout(
+        position={c.name: i for i, c in enumerate(columns)},
+        scales=np.array([c.scale for c in columns], dtype=np.float32),
+        ego_scales=np.array([c.ego_scale or c.scale for c in columns], dtype=np.float32),
+        relative=relative,
+        angles=np.flatnonzero(angle),
+        against_ego_row=np.flatnonzero(relative & ~angle),
+    )
+
+
+# the columns of a ``vehicles`` row, in order: the indices, the count, the scales and the
+# relative mask below all derive from this table (a new column: docs/extending.md)
+VEHICLE_COLUMNS = (
+    VehicleColumn("s", S_SCALE, relative=True),  # along the LCS of n^r_0
+    VehicleColumn("l", L_SCALE, relative=True),  # across it
+    VehicleColumn("speed", DV_SCALE, relative=True, ego_scale=V_SCALE),  # longitudinal
+    VehicleColumn("lateral_speed", VLAT_SCALE, relative=False),
+    VehicleColumn("heading", math.pi, relative=True, angle=True),  # the ego's: to its lane
+    VehicleColumn("is_ego", 1.0, relative=False),  # 1 on the ego row
+)
+VEHICLE = vehicle_layout(VEHICLE_COLUMNS)
+VEHICLE_FEATURES = len(VEHICLE_COLUMNS)
+V_S, V_L, V_SPEED, V_LAT_SPEED, V_HEADING, V_IS_EGO = (
+    VEHICLE.position[name] for name in ("s", "l", "speed", "lateral_speed", "heading", "is_ego")
+)
+VEHICLE_SCALES, VEHICLE_RELATIVE = VEHICLE.scales, VEHICLE.relative
+
 # Changes whenever the meaning or shape of an observation changes: saved models record it
 # and are refused under another layout.
 LAYOUT_VERSION = 2  # 2: ego-relative vehicle rows (1: all rows relative to n^r_0)
@@ -66,7 +119,25 @@ ACTIONS = ("lane_left", "idle", "lane_right", "faster", "slower")
 LANE_LEFT, IDLE, LANE_RIGHT, FASTER, SLOWER = range(5)
 
 
-Observation = dict[str, np.ndarray]  # one observation: the keys of observation_space()
+class Observation(TypedDict):
+    """One observation (or a batch of them, each array with a leading batch axis): the
+    keys and shapes of ``observation_space()``."""
+
+    vehicles: np.ndarray  # (N_VEHICLES, VEHICLE_FEATURES) float32, VEHICLE_COLUMNS
+    vehicle_mask: np.ndarray  # (N_VEHICLES,)
+    nodes: np.ndarray  # (N_NODES, NODE_FEATURES) float32
+    node_mask: np.ndarray  # (N_NODES,)
+    edges: np.ndarray  # (N_EDGES, 2) int64, window indices
+    edge_mask: np.ndarray  # (N_EDGES,)
+    vehicle_nodes: np.ndarray  # (N_VEHICLES, LINKS_PER_VEHICLE) int64, window indices
+    vehicle_node_mask: np.ndarray  # (N_VEHICLES, LINKS_PER_VEHICLE)
+    local_mask: np.ndarray  # (1,)
+
+
+def copy_observation(obs: Observation) -> Observation:
+    """An observation with arrays of its own (the env reuses its last one's otherwise)."""
+    arrays = cast(dict[str, np.ndarray], obs)
+    return cast(Observation, {key: value.copy() for key, value in arrays.items()})
 
 
 class StepInfo(TypedDict):
@@ -77,6 +148,7 @@ class StepInfo(TypedDict):
     rewards: dict[str, float]  # the reward's unweighted terms, by weight-field name
     crashed: bool
     passed: bool  # the ego reached the end of its route
+    stalled: bool  # it stood on a free road too long (EnvConfig.stall): terminated
     lane_changed: bool
     speed: float  # m/s
     target_speed: float  # m/s, the chosen speed level

@@ -81,7 +81,7 @@ def test_malformed_net_file(region_copy):
 
 
 def test_malformed_route_file_passes_sumos_message_on(region_copy):
-    (region_copy / "routes.rou.xml").write_text("<routes><vType id='car' accel='fast'/></routes>")
+    (region_copy / "routes.rou.xml").write_text("<routes><vType id='ego' accel='fast'/></routes>")
     with pytest.raises(DLEError) as e:
         make_env(region_copy)
     assert_one_line(e, "SUMO failed to start", str(region_copy), "accel")
@@ -117,7 +117,7 @@ def test_ego_vtype_not_in_the_route_file(region_copy):
     edit_manifest(region_copy, "depart_lanes", 'vtype = "no_such_type"\ndepart_lanes')
     with pytest.raises(DLEError) as e:
         make_env(region_copy)
-    assert_one_line(e, "region.toml", "cannot insert the ego", "no_such_type")
+    assert_one_line(e, "routes.rou.xml: no vType 'no_such_type' for the ego", "region.toml")
 
 
 @pytest.mark.parametrize("keep", [100, 5000, 0.9])

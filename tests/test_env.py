@@ -12,6 +12,7 @@ from gymnasium.utils.passive_env_checker import env_render_passive_checker
 
 from dle_sumo import spec
 from dle_sumo.env import ENV_ID
+from dle_sumo.env.dle_env import nearest_others
 from dle_sumo.env.reward import TERMS
 
 
@@ -107,7 +108,8 @@ def test_the_others_are_the_nearest_vehicles_nearest_first(env):
         if v != "ego"
     )
     assert len(squared) > spec.N_VEHICLES - 1  # there is a choice to make
-    chosen = [float(np.sum((np.array(o.position) - ego) ** 2)) for o in inner._others]
+    nearest = nearest_others(vehicle, tuple(ego))
+    chosen = [float(np.sum((np.array(xy) - ego) ** 2)) for _, xy in nearest]
     assert chosen == squared[: spec.N_VEHICLES - 1]
     assert obs["vehicle_mask"].sum() == spec.N_VEHICLES
 

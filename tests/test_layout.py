@@ -66,13 +66,14 @@ def test_the_observation_contract_registers_no_env():
     assert out.stdout.strip() == "False"
 
 
-def test_experiment_functions_read_in_one_screen():
-    """No function in experiments/ over 60 lines: the loop reads top to bottom."""
+def test_functions_read_in_one_screen():
+    """No function in the package over 60 lines: each reads in one screen."""
     long = []
-    for path in (PACKAGE / "experiments").rglob("*.py"):
+    for path in PACKAGE.rglob("*.py"):
         for node in ast.walk(ast.parse(path.read_text())):
-            if isinstance(node, ast.FunctionDef) and node.end_lineno - node.lineno + 1 > 60:
-                long.append(f"{path.name}:{node.lineno} {node.name}")
+            functions = (ast.FunctionDef, ast.AsyncFunctionDef)
+            if isinstance(node, functions) and node.end_lineno - node.lineno + 1 > 60:
+                long.append(f"{path.relative_to(PACKAGE)}:{node.lineno} {node.name}")
     assert not long, long
 
 
@@ -88,3 +89,11 @@ def test_no_circle_between_packages():
                 edges.setdefault(here, set()).add(there)
     circles = sorted(f"{a} <-> {b}" for a in edges for b in edges[a] if a in edges.get(b, ()))
     assert not circles, circles
+
+
+def test_the_readme_is_a_front_page():
+    """At most 12 kB: install, run, env, regions, train, watch, the results, links; the
+    rest lives in docs/."""
+    readme = PACKAGE.parent / "README.md"
+    assert len(readme.read_bytes()) <= 12_000
+    assert not [line for line in readme.read_text().splitlines() if len(line) > 200]

@@ -67,4 +67,4 @@ def test_ego_row_and_masks(builder):
     # the reference node is in the window with zero offset
     nodes = obs["nodes"][obs["node_mask"] > 0]
     assert (abs(nodes[:, 0]) + abs(nodes[:, 1])).min() == pytest.approx(0.0, abs=1e-6)
-    assert builder.space.contains(obs)
+    assert spec.observation_space().contains(obs)

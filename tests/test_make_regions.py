@@ -61,9 +61,12 @@ def _build_and_load(family: str, seeds, tmp_path: Path) -> None:
         cfg = gen.GenerateConfig(family=family, count=2, seed=seed, **SHORT)
         for k, region_id in enumerate(cfg.ids):
             values = gen.sample_values(cfg, k, [])
-            region = gen.write_region(tmp_path / region_id, region_id, family, values)
+            region = gen.write_region(
+                tmp_path / region_id, region_id, family, values, gen.pair_name(cfg)
+            )
             _ego_route_drivable(region)
-            assert region.pair == family and region.id == region_id
+            assert region.pair == f"{family}_s{seed}" and region.id == region_id
+            assert not region.study  # never a shipped pair, nor in the study
             assert b"generated on" not in region.net_file.read_bytes()[:400]
             folders.append(str(region.folder))
     DLESumoEnv(region=folders).close()
@@ -153,7 +156,7 @@ def test_the_ranking_is_written_and_reproducible(tmp_path):
     ranking = json.loads(runs[0]["ranking.json"])
     assert [r["region"] for r in ranking["results"]] == list(cfg.ids)
     for res in ranking["results"]:
-        assert res["winner"] in res["policies"]
+        assert res["winner"] in (None, *res["policies"]) and res["ahead"] in res["policies"]
         assert all(s["episodes"] == 2 for s in res["policies"].values())
     assert "best scripted policy" in report["ranking"]
 
@@ -167,7 +170,7 @@ def test_rerun_replaces_an_earlier_output_and_a_failure_keeps_it(generated, tmp_
     assert len(json.loads((out / gen.MARKER).read_text())["regions"]) == 2
     before = files_of(out)
 
-    def fail(region, cfg):
+    def fail(region, cfg, progress=False):
         raise DLEError("collection failed (test)")
 
     monkeypatch.setattr(gen, "collect_region", fail)

@@ -305,7 +305,7 @@ def test_make_regions_clears_its_own_killed_temporaries(tmp_path, monkeypatch):
     fd = os.open(live, os.O_RDONLY)
     assert claim(fd)
 
-    def fill(cfg, tmp, log):
+    def fill(cfg, tmp, log, progress=False):
         (tmp / make_regions.MARKER).write_text(json.dumps({"files": [make_regions.MARKER]}))
         return {}
 

@@ -150,8 +150,11 @@ def test_benchmark_reports_speeds():
 def test_evaluation_file_named_after_region_folders(tmp_path):
     run = train(config(tmp_path, "lm", "lm", steps=50), env=FakeDLEEnv(list(REGIONS)))
     evaluate(run, ["some/dir/fake_1"], episodes=1, env=FakeDLEEnv("fake_1"))
-    # 50 steps: no evaluation in the second half of the run, so no best.pt; the final
-    # weights are tested and the file says so
+    # 50 steps, shorter than eval_every: the run ends with an evaluation, which best.pt
+    # holds; the file names the weights tested
+    assert (run / "evaluation_best_nolocal_fake_1.json").is_file()
+    (run / "best.pt").unlink()  # a run of an older version: its final weights are tested
+    evaluate(run, ["some/dir/fake_1"], episodes=1, env=FakeDLEEnv("fake_1"))
     assert (run / "evaluation_final_nolocal_fake_1.json").is_file()
 
 
@@ -238,7 +241,7 @@ def test_a_fresh_run_drops_a_stale_best_model(tmp_path):
     out.mkdir()
     ckpt.save_atomic({"stale": True}, out / "best.pt")  # left by a run killed early
     train(config(tmp_path, "lm", "lm", steps=50), env=FakeDLEEnv(list(REGIONS)))
-    assert not (out / "best.pt").exists()  # 50 steps: no evaluation could select one
+    assert ckpt.load(out / "best.pt")["step"] == 50  # the run's own final evaluation's
 
 
 def test_an_env_with_other_settings_is_refused(tmp_path, road_region):

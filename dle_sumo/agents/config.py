@@ -10,10 +10,10 @@ paper's [0, 1] reward: docs/learner.md has the measurements behind each.
 
 from __future__ import annotations
 
-from dataclasses import asdict, dataclass, field
+from dataclasses import dataclass, field
 from typing import ClassVar
 
-from dle_sumo.errors import check_fields
+from dle_sumo.errors import Config
 from dle_sumo.models.encoders import NetSize
 
 LOSSES = ("mse", "huber")
@@ -23,7 +23,7 @@ MAX_N_STEP = 100  # n_step and window: steps each sampled transition walks, per 
 
 
 @dataclass(frozen=True)
-class AgentConfig:
+class AgentConfig(Config):
     # DQN
     gamma: float = 0.95  # the paper's discount
     lr: float = 5e-4  # Adam
@@ -91,8 +91,10 @@ class AgentConfig:
         ("learning_starts",): ("buffer_size", "the buffer holds the steps before learning"),
     }
 
-    def __post_init__(self):
-        check_fields(self, "agent config")
+    WHERE: ClassVar[str] = "agent config"
+    # the fields added after the first saved runs, at the values that replay the code
+    # before them: uniform replay (30d2e46); its importance exponent is then unused
+    OLD_VALUES: ClassVar[dict] = {"priority_alpha": 0.0, "priority_beta": 0.4}
 
     def epsilon(self, step: int, total: int) -> float:
         span = max(1, int(self.eps_fraction * total))
@@ -107,14 +109,3 @@ class AgentConfig:
     def beta(self, step: int, total: int) -> float:
         span = max(1, int(self.beta_fraction * total))
         return self.beta_start * max(0.0, 1.0 - step / span)
-
-    def to_dict(self) -> dict:
-        return asdict(self)
-
-    @classmethod
-    def from_dict(cls, data: dict, where: str = "agent config") -> AgentConfig:
-        """Every field must be there: a config of an older version (without, say,
-        ``n_step``) would otherwise run today's defaults under yesterday's name."""
-        from dle_sumo.env.config import from_plain
-
-        return from_plain(cls, data, where)

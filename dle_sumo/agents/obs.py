@@ -2,13 +2,16 @@
 
 from __future__ import annotations
 
+from collections.abc import Mapping
+from typing import Any
+
 import numpy as np
 import torch
 
 from dle_sumo.spec import INDEX_KEYS
 
 
-def to_torch(obs: dict[str, np.ndarray], device: torch.device, single: bool = False):
+def to_torch(obs: Mapping[str, Any], device: torch.device, single: bool = False):
     out = {}
     for key, value in obs.items():
         dtype = np.int64 if key in INDEX_KEYS else np.float32

@@ -10,6 +10,7 @@ gives DLE the trajectory window y ending at s_k without a second copy of the sta
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from typing import Any, TypedDict, cast
 
 import numpy as np
@@ -26,8 +27,8 @@ PRIORITY_EPS = 1e-3  # added to |TD error|: no stored transition's priority is e
 class Batch(TypedDict):
     """Sampled transitions with n-step returns (``ReplayBuffer.batch``)."""
 
-    obs: spec.Observation  # s_k, batched
-    next_obs: spec.Observation  # the state to bootstrap from, s_{k+m}
+    obs: dict[str, np.ndarray]  # s_k, batched: the keys asked for (spec.Observation's)
+    next_obs: dict[str, np.ndarray]  # the state to bootstrap from, s_{k+m}
     action: np.ndarray  # (n,) int64, a_k
     reward: np.ndarray  # (n,) float32, sum_i gamma^i r_{k+i} over the m steps summed
     discount: np.ndarray  # (n,) float32, gamma^m; 0 after a termination
@@ -59,7 +60,7 @@ class ReplayBuffer:
         self.written = 0  # observations ever written
         self.started = False
 
-    def _write_obs(self, obs: dict, ep_step: int) -> None:
+    def _write_obs(self, obs: Mapping[str, Any], ep_step: int) -> None:
         if self.started:
             self.head = (self.head + 1) % self.capacity
         self.started = True
@@ -70,10 +71,10 @@ class ReplayBuffer:
         self.ep_step[self.head] = ep_step
         self.written += 1
 
-    def start_episode(self, obs: dict) -> None:
+    def start_episode(self, obs: spec.Observation) -> None:
         self._write_obs(obs, 0)
 
-    def add(self, action: int, reward: float, terminated: bool, next_obs: dict) -> None:
+    def add(self, action: int, reward: float, terminated: bool, next_obs: spec.Observation) -> None:
         """Completes the pending slot with the step taken from it, then stores next_obs."""
         k = self.head
         self.action[k], self.reward[k], self.terminated[k] = action, reward, terminated

@@ -10,11 +10,12 @@ from __future__ import annotations
 
 import dataclasses
 import types
-from dataclasses import asdict, dataclass, field
+from dataclasses import dataclass, field
 from typing import ClassVar
 
 from dle_sumo.env.reward import RewardConfig
-from dle_sumo.errors import DLEError, check_fields, check_limits
+from dle_sumo.env.stall import StallConfig
+from dle_sumo.errors import OLD_VALUES, Config, check_limits
 from dle_sumo.regions import MANIFEST, Region
 from dle_sumo.sim.session import SimConfig
 
@@ -29,12 +30,13 @@ MAX_INSERT_ATTEMPTS = 1_000  # SUMO steps per insertion try of the ego (20 tries
 
 
 @dataclass(frozen=True)
-class EnvConfig:
+class EnvConfig(Config):
     reward: RewardConfig = field(default_factory=RewardConfig)
     sim: SimConfig = field(default_factory=SimConfig)
     speed_levels: int = 7  # target speeds 0 .. speed limit, evenly spaced (at most 100)
     window_ahead: float = 40.0  # m: the lane-node window is centred this far ahead of the ego
     junction_foe_range: float = 60.0  # m: junction foes this close may be held up by the ego
+    stall: StallConfig = field(default_factory=StallConfig)  # standing on a free road ends it
 
     RANGES: ClassVar[dict] = {
         "speed_levels": (2, 100),
@@ -58,9 +60,9 @@ class EnvConfig:
             MAX_EXTRA_WARMUP_STEPS, "SUMO steps of extra warm-up before each episode"
         ),
     }  # fmt: skip
-
-    def __post_init__(self):
-        check_fields(self, "env config")
+    WHERE: ClassVar[str] = "env config"
+    # fields added after the first saved runs, with the value that behaves as before them
+    OLD_VALUES: ClassVar[dict] = {"stall": StallConfig()}  # off: standing never ended it
 
     def check_region(self, region: Region) -> None:
         """Refuses a region whose timing, under these settings, would make one decision
@@ -69,44 +71,19 @@ class EnvConfig:
         where = f"{region.folder / MANIFEST} under the env config"
         check_limits(both, where, self.REGION_LIMITS)
 
-    def to_dict(self) -> dict:
-        return asdict(self)
-
-    @classmethod
-    def from_dict(cls, data: dict, where: str = "env config") -> EnvConfig:
-        return from_plain(cls, data, where)
-
-
-def from_plain(cls, data, where: str):
-    """A (nested) frozen dataclass from its asdict() form; unknown or missing fields are
-    a one-line error naming them (a config from another version of the code)."""
-    if not isinstance(data, dict):
-        raise DLEError(f"{where}: expected a table of settings, got {type(data).__name__}")
-    known = {f.name: f for f in dataclasses.fields(cls)}
-    unknown = sorted(set(data) - set(known))
-    missing = sorted(set(known) - set(data))
-    if unknown or missing:
-        parts = [f"unknown field(s) {', '.join(unknown)}"] if unknown else []
-        parts += [f"missing field(s) {', '.join(missing)}"] if missing else []
-        raise DLEError(f"{where}: {'; '.join(parts)} (saved by another version of dle-sumo?)")
-    values = {}
-    for name, f in known.items():
-        value = data[name]
-        default = f.default_factory() if f.default_factory is not dataclasses.MISSING else None
-        if dataclasses.is_dataclass(default):
-            value = from_plain(type(default), value, f"{where}: {name}")
-        elif isinstance(value, list):
-            value = tuple(value)
-        values[name] = value
-    return cls(**values)
-
 
 def differences(saved: dict, current: dict, prefix: str = "") -> list[str]:
     """The dotted names of the settings in which two asdict() forms differ (tuples and
-    lists compare equal, as a JSON round trip makes one of the other)."""
+    lists compare equal, as a JSON round trip makes one of the other). A field one side
+    lacks compares equal to its old value (``Config.OLD_VALUES``): a run saved before the
+    field existed is the same run as one saved after with the field at that value."""
     out = []
     for key in sorted(set(saved) | set(current)):
         a, b = saved.get(key), current.get(key)
+        if (key in saved) != (key in current) and key in OLD_VALUES:
+            present = a if key in saved else b
+            if _plain(present) == _plain(OLD_VALUES[key]):
+                continue
         if isinstance(a, dict) and isinstance(b, dict):
             out += differences(a, b, f"{prefix}{key}.")
         elif _plain(a) != _plain(b):
@@ -115,4 +92,9 @@ def differences(saved: dict, current: dict, prefix: str = "") -> list[str]:
 
 
 def _plain(value):
+    """``value`` as JSON holds it: tuples as lists, configs (an old value) as tables."""
+    if dataclasses.is_dataclass(value) and not isinstance(value, type):
+        value = dataclasses.asdict(value)
+    if isinstance(value, dict):
+        return {k: _plain(v) for k, v in value.items()}
     return [_plain(v) for v in value] if isinstance(value, tuple | list) else value

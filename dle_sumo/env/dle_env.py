@@ -7,7 +7,8 @@ unless ``reset(options={"region": ...})`` names one. A second env in the same pr
 refused until the first is closed; several envs run in subprocesses
 (``gymnasium.vector.AsyncVectorEnv``).
 
-An episode ends (``terminated``) on the ego's collision or arrival, is ``truncated`` at the
+An episode ends (``terminated``) on the ego's collision or arrival, or when it stood on a
+free road too long (``EnvConfig.stall``, off by default), is ``truncated`` at the
 region's horizon, and is truncated too when SUMO takes the ego away: teleported (stuck for
 ``--time-to-teleport`` s, or its route position jumped further than its speed allows) or
 removed; ``info["ego_lost"]`` then says which ("teleported" / "removed"), and the
@@ -20,7 +21,7 @@ from __future__ import annotations
 
 import heapq
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from operator import itemgetter
 from pathlib import Path
 
@@ -33,8 +34,11 @@ from dle_sumo.env import crashes, reward
 from dle_sumo.env.config import EnvConfig
 from dle_sumo.env.observation import ObservationBuilder, VehicleState
 from dle_sumo.env.scene import Scene, SceneVehicle
+from dle_sumo.env.stall import StallWatch
 from dle_sumo.errors import DLEError
 from dle_sumo.regions import Region, load_region, shipped_region_folders
+from dle_sumo.regions.ego_route import ego_route_on_net
+from dle_sumo.regions.routes import check_routes_on_net
 from dle_sumo.road.lane_graph import LaneGraph, build_lane_graph
 from dle_sumo.road.route_line import RouteLine
 from dle_sumo.sim.routing import routed
@@ -53,6 +57,45 @@ class _RegionData:
     route_length: float
     route_line: RouteLine
     local: tuple[np.ndarray, np.ndarray] | None = None
+
+
+@dataclass
+class _Episode:
+    """One episode's state, made whole by ``reset``: nothing in it outlives the episode."""
+
+    data: _RegionData
+    local: tuple[np.ndarray, np.ndarray] | None  # the local data given (None: withheld)
+    builder: ObservationBuilder
+    levels: np.ndarray  # the target speeds, 0 .. the speed limit
+    level: int  # the chosen one's index
+    depart: float  # m: the route position at which the ego's odometer read 0
+    ego: VehicleState  # as last observed
+    obs: spec.Observation  # the last observation
+    route_pos: float  # m along the ego's route, as last observed (a jump is a teleport)
+    stall: StallWatch
+    steps: int = 0
+    origins: dict[str, str] = field(default_factory=dict)  # vehicle id -> crashes.origin
+    leader: str = ""  # the ego's current leader (crash taxonomy), for how many decisions,
+    leader_decisions: int = 0
+    leader_by_ego: bool = False  # and whether the ego's own lane change made it the leader
+    action: str | None = None  # the last decision and crash record, for the scene
+    crash: dict | None = None
+
+
+def nearest_others(
+    vehicle, ego_xy: tuple[float, float], n: int = spec.N_VEHICLES - 1
+) -> list[tuple[str, tuple[float, float]]]:
+    """The ``n`` vehicles nearest the ego (id, position), nearest first by squared
+    distance, ties in SUMO's id order (nsmallest is stable); plain Python: for a few
+    dozen vehicles numpy's per-call cost dominates."""
+    ex, ey = ego_xy
+    position = vehicle.getPosition
+    candidates = []
+    for vid in vehicle.getIDList():
+        if vid != EGO:
+            x, y = xy = position(vid)
+            candidates.append(((x - ex) * (x - ex) + (y - ey) * (y - ey), vid, xy))
+    return [(vid, xy) for _, vid, xy in heapq.nsmallest(n, candidates, key=itemgetter(0))]
 
 
 class DLESumoEnv(gym.Env):
@@ -98,7 +141,7 @@ class DLESumoEnv(gym.Env):
         self.observation_space = spec.observation_space()
         self.action_space = gym.spaces.Discrete(len(spec.ACTIONS))
         self._session = SumoSession(self.config.sim)
-        self._current: _RegionData | None = None
+        self._episode: _Episode | None = None  # made by reset
         self._ended = True  # no episode running: step() is refused until reset()
         self._builders: dict[str, ObservationBuilder] = {}
         self._transferred: dict[tuple[str, str], tuple[np.ndarray, np.ndarray]] = {}
@@ -112,51 +155,11 @@ class DLESumoEnv(gym.Env):
             raise DLEError(f"region id '{region.id}' is used by both {first} and {region.folder}")
         graph = build_lane_graph(region.net_file)
         net = sumolib.net.readNet(str(region.net_file))
-        manifest = region.folder / "region.toml"
+        check_routes_on_net(region.route_file, net)  # as `dle-sumo regions` does
         if not region.ego.route:  # given by origin and destination: routed on this net
             region = routed(region, net)
+        allowed, length = ego_route_on_net(region, net)
         route = region.ego.route
-        allowed: dict[str, tuple[int, ...]] = {}
-        length = 0.0
-        for i, edge_id in enumerate(route):
-            if not net.hasEdge(edge_id):
-                raise DLEError(
-                    f"{manifest}: ego route edge '{edge_id}' is not in {region.net_file}"
-                )
-            edge = net.getEdge(edge_id)
-            length += edge.getLength()
-            if i + 1 == len(route):
-                allowed[edge_id] = tuple(lane.getIndex() for lane in edge.getLanes())
-                continue
-            if not net.hasEdge(route[i + 1]):
-                raise DLEError(
-                    f"{manifest}: ego route edge '{route[i + 1]}' is not in {region.net_file}"
-                )
-            nxt = net.getEdge(route[i + 1])
-            lanes = tuple(
-                lane.getIndex()
-                for lane in edge.getLanes()
-                if any(c.getTo() == nxt for c in lane.getOutgoing())
-            )
-            if not lanes:
-                raise DLEError(
-                    f"{manifest}: ego route is not connected: no lane of '{edge_id}' "
-                    f"leads to '{route[i + 1]}'"
-                )
-            allowed[edge_id] = lanes
-        for lane in region.ego.depart_lanes:
-            if lane >= net.getEdge(route[0]).getLaneNumber():
-                raise DLEError(f"{manifest}: ego depart lane {lane} does not exist on {route[0]}")
-        first = net.getEdge(route[0]).getLength()
-        for key, (lo, hi), limit, where in (
-            ("depart_pos", region.ego.depart_pos, first, f"the length of edge '{route[0]}'"),
-            ("conflict_zone", region.ego.conflict_zone, length, "the ego route's length"),
-        ):
-            if hi > limit:  # load_region checked finite, >= 0 and ordered
-                raise DLEError(
-                    f"{manifest}: field 'ego.{key}' = {[lo, hi]} must lie in [0, {limit:.2f}] "
-                    f"({where})"
-                )
         return _RegionData(region, graph, allowed, length, RouteLine.from_net(net, route))
 
     def load_local_data(self) -> None:
@@ -204,7 +207,9 @@ class DLESumoEnv(gym.Env):
         return [d.region for d in self._regions]
 
     # -- gymnasium API ---------------------------------------------------------------
-    def reset(self, *, seed: int | None = None, options: dict | None = None):
+    def reset(  # type: ignore[override]  # a TypedDict is no dict[str, Any] to mypy
+        self, *, seed: int | None = None, options: dict | None = None
+    ) -> tuple[spec.Observation, spec.StepInfo]:
         """Starts an episode from a warmed-up traffic state of a region.
 
         :param seed: seeds the episode (its region draw, warm state and SUMO's own seed):
@@ -222,32 +227,24 @@ class DLESumoEnv(gym.Env):
             data = self._data_of(options["region"])
         else:
             data = self._regions[int(self.np_random.integers(len(self._regions)))]
-        self._current = data
-        self._episode_local = bool(options.get("local_data", self.local_data))
-        local = self._local(data) if self._episode_local else None
-        source = options.get("local_data_from")
-        if local is not None and source is not None:
-            source_data = self._data_of(source)
-            if source_data is not data:
-                local = self._local_from(source_data, data)
-        self._episode_local_data = local
+        local = self._episode_local(data, options)
         self._session.reset(data.region, self.np_random)
-        region = data.region
-        self._levels = np.linspace(0.0, region.speed_limit, self.config.speed_levels)
+        levels = np.linspace(0.0, data.region.speed_limit, self.config.speed_levels)
         vehicle = self._session.sumo.vehicle
-        speed = vehicle.getSpeed(EGO)
+        level = int(np.argmin(np.abs(levels - vehicle.getSpeed(EGO))))
+        vehicle.setSpeed(EGO, float(levels[level]))
+        if data.region.id not in self._builders:
+            self._builders[data.region.id] = ObservationBuilder(
+                data.graph, self.config.window_ahead
+            )
+        builder = self._builders[data.region.id]
+        ego, obs = self._observe(builder, local)
         # where the ego entered its first edge: the route position is this plus its odometer
-        self._depart = vehicle.getLanePosition(EGO) - vehicle.getDistance(EGO)
-        self._level = int(np.argmin(np.abs(self._levels - speed)))
-        self._session.sumo.vehicle.setSpeed(EGO, float(self._levels[self._level]))
-        self._steps = 0
-        self._origins: dict[str, str] = {}  # vehicle id -> crashes.origin, per episode
-        self._action, self._crash_record = None, None  # what the last scene shows
-        if region.id not in self._builders:
-            self._builders[region.id] = ObservationBuilder(data.graph, self.config.window_ahead)
-        self._builder = self._builders[region.id]
-        self._obs = self._observe()
-        self._leader, self._leader_decisions, self._leader_by_ego = "", 0, False
+        depart = vehicle.getLanePosition(EGO) - vehicle.getDistance(EGO)
+        self._episode = _Episode(
+            data, local, builder, levels, level, depart, ego, obs,
+            route_pos=vehicle.getDistance(EGO) + depart, stall=StallWatch(self.config.stall),
+        )  # fmt: skip
         self._track_leader(lane_changed=False)
         info = self._info(
             dict.fromkeys(reward.TERMS, 0.0),
@@ -256,17 +253,36 @@ class DLESumoEnv(gym.Env):
             lane_changed=False,
         )
         self._ended = False
-        return self._obs, info
+        return obs, info
+
+    def _episode_local(self, data: _RegionData, options: dict):
+        """The local data this episode gets: none, its region's, or another region's laid
+        onto its lane nodes (``options``: local_data, local_data_from)."""
+        if not bool(options.get("local_data", self.local_data)):
+            return None
+        source = options.get("local_data_from")
+        if source is not None:
+            source_data = self._data_of(source)
+            if source_data is not data:
+                return self._local_from(source_data, data)
+        return self._local(data)
+
+    @property
+    def _ep(self) -> _Episode:
+        """The current episode (made by ``reset``; ``step`` checks it first)."""
+        if self._episode is None:
+            raise DLEError("the env has no episode yet: call reset() first")
+        return self._episode
 
     @property
     def _now(self) -> _RegionData:
-        """The current episode's region (set by ``reset``; ``step`` checks it first)."""
-        if self._current is None:
-            raise DLEError("the env has no episode yet: call reset() first")
-        return self._current
+        """The current episode's region."""
+        return self._ep.data
 
-    def step(self, action):
-        if self._current is None:
+    def step(  # type: ignore[override]  # a TypedDict is no dict[str, Any] to mypy
+        self, action: int | np.integer
+    ) -> tuple[spec.Observation, float, bool, bool, spec.StepInfo]:
+        if self._episode is None:
             raise DLEError("step() called before reset()")
         self._session.check_open()
         if self._ended:
@@ -276,15 +292,17 @@ class DLESumoEnv(gym.Env):
             )
         action = self._action_index(action)
         region = self._now.region
+        ep = self._ep
         lane_changed, crashed, passed, lost = self._drive(action)
-        self._steps += 1
+        ep.steps += 1
         crash = self._crash(lane_changed, lost) if crashed else None
         seen = not (passed or lost)  # the ego drove to where SUMO has it: observe it
         if seen:
-            self._obs = self._observe()
+            ep.ego, ep.obs = self._observe(ep.builder, ep.local)
+            ep.route_pos = self._session.sumo.vehicle.getDistance(EGO) + ep.depart
         if seen and not crashed:
             self._track_leader(lane_changed)
-        speed = self._ego.speed  # on arrival or loss: the last state observed before it
+        speed = ep.ego.speed  # on arrival or loss: the last state observed before it
         outcome = reward.StepOutcome(
             crashed=crashed,
             speed=speed,
@@ -294,19 +312,29 @@ class DLESumoEnv(gym.Env):
         )
         terms = reward.terms(outcome, self.config.reward)
         value = reward.scalar(terms, self.config.reward)
-        terminated = crashed or passed
-        truncated = not terminated and (lost is not None or self._steps >= region.horizon)
-        info = self._info(terms, crashed, passed, lane_changed, seen)
+        stalled = seen and not crashed and ep.stall.update(self._standing_free(speed))
+        terminated = crashed or passed or stalled
+        truncated = not terminated and (lost is not None or ep.steps >= region.horizon)
+        info = self._info(terms, crashed, passed, lane_changed, stalled)
         # present only on the step they happen, so every key keeps one type for the env's
         # life (Gymnasium's vector envs stack info values by key)
         if crash is not None:
             info["crash"] = crash
         if lost is not None:
             info["ego_lost"] = lost
-        self._action, self._crash_record = spec.ACTIONS[action], crash
+        ep.action, ep.crash = spec.ACTIONS[action], crash
         self._ended = terminated or truncated
-        obs = self._obs if seen else {k: v.copy() for k, v in self._obs.items()}  # new data
+        obs = ep.obs if seen else spec.copy_observation(ep.obs)  # new arrays each step
         return obs, float(value), terminated, truncated, info
+
+    def _standing_free(self, speed: float) -> bool:
+        """Standing (``env/stall.py``) with no leader on the ego's lanes close enough to
+        excuse it; SUMO's leader may lie beyond the distance asked for, hence the check."""
+        if not self._ep.stall.standing(speed, self._now.region.speed_limit):
+            return False
+        gap = self.config.stall.gap
+        found = self._session.sumo.vehicle.getLeader(EGO, gap)
+        return not (found and found[0] and found[1] < gap)
 
     def _action_index(self, action) -> int:
         """The action as an index; anything the action space does not contain (a float,
@@ -323,7 +351,7 @@ class DLESumoEnv(gym.Env):
         """Metres the ego can cover in one decision, with a wide margin: a move further
         than this is no drive."""
         region = self._now.region
-        return 2.0 * max(region.speed_limit, self._ego.speed) * region.decision_period + 10.0
+        return 2.0 * max(region.speed_limit, self._ep.ego.speed) * region.decision_period + 10.0
 
     def _drive(self, action: int) -> tuple[bool, bool, bool, str | None]:
         """Applies the action and runs the decision: (lane changed, crashed, arrived, lost)."""
@@ -340,18 +368,20 @@ class DLESumoEnv(gym.Env):
         or a move further than it can drive (a teleport by other means)."""
         if self._session.lost:
             return self._session.lost
+        ep = self._ep
         if arrived:
-            short = self._now.route_length - self._route_pos > self._reach()
+            short = self._now.route_length - ep.route_pos > self._reach()
             return "removed" if short else None
         if not self._session.ego_present():
             return "removed"
-        moved = self._session.sumo.vehicle.getDistance(EGO) + self._depart - self._route_pos
+        moved = self._session.sumo.vehicle.getDistance(EGO) + ep.depart - ep.route_pos
         return "teleported" if abs(moved) > self._reach() else None
 
     def _apply(self, action: int, vehicle) -> bool:
         """Sends the meta-action to SUMO; a lane change off the route is a no-op."""
+        ep = self._ep
         if action in (spec.LANE_LEFT, spec.LANE_RIGHT):
-            lane_id = self._ego.lane_id
+            lane_id = ep.ego.lane_id
             edge_id, _, index = lane_id.rpartition("_")
             target = int(index) + (1 if action == spec.LANE_LEFT else -1)
             if target in self._now.allowed_lanes.get(edge_id, ()):
@@ -359,10 +389,10 @@ class DLESumoEnv(gym.Env):
                 return True
             return False
         if action == spec.FASTER:
-            self._level = min(self._level + 1, len(self._levels) - 1)
+            ep.level = min(ep.level + 1, len(ep.levels) - 1)
         elif action == spec.SLOWER:
-            self._level = max(self._level - 1, 0)
-        vehicle.setSpeed(EGO, float(self._levels[self._level]))
+            ep.level = max(ep.level - 1, 0)
+        vehicle.setSpeed(EGO, float(ep.levels[ep.level]))
         return False
 
     # -- reading SUMO ----------------------------------------------------------------
@@ -377,41 +407,37 @@ class DLESumoEnv(gym.Env):
             heading=heading_from_sumo_angle(vehicle.getAngle(vid)),
         )
 
-    def _observe(self) -> dict[str, np.ndarray]:
+    def _observe(
+        self, builder: ObservationBuilder, local: tuple[np.ndarray, np.ndarray] | None
+    ) -> tuple[VehicleState, spec.Observation]:
+        """The ego as SUMO has it now, and the observation around it."""
         vehicle = self._session.sumo.vehicle
-        self._ego = ego = self._read(vehicle, EGO)
-        # the nearest others by squared distance, ties in SUMO's id order (nsmallest is
-        # stable); plain Python: for a few dozen vehicles numpy's per-call cost dominates
-        ex, ey = ego.position
-        position = vehicle.getPosition
-        candidates = []
-        for vid in vehicle.getIDList():
-            if vid != EGO:
-                x, y = xy = position(vid)
-                candidates.append(((x - ex) * (x - ex) + (y - ey) * (y - ey), vid, xy))
-        nearest = heapq.nsmallest(spec.N_VEHICLES - 1, candidates, key=itemgetter(0))
-        self._others = others = [self._read(vehicle, vid, xy) for _, vid, xy in nearest]
-        obs, self._ref = self._builder.build(ego, others, self._episode_local_data)
-        return obs
+        ego = self._read(vehicle, EGO)
+        nearest = nearest_others(vehicle, ego.position)
+        others = [self._read(vehicle, vid, xy) for vid, xy in nearest]
+        obs, _ref = builder.build(ego, others, local)
+        return ego, obs
 
     def _track_leader(self, lane_changed: bool) -> None:
         """For how many decisions the ego's current leader has led it, and whether it
         became the leader through the ego's own lane change."""
+        ep = self._ep
         found = self._session.sumo.vehicle.getLeader(EGO, LEADER_RANGE)
         leader = found[0] if found else ""
-        if leader and leader == self._leader:
-            self._leader_decisions += 1
+        if leader and leader == ep.leader:
+            ep.leader_decisions += 1
         else:
-            self._leader, self._leader_decisions = leader, 1 if leader else 0
-            self._leader_by_ego = lane_changed
+            ep.leader, ep.leader_decisions = leader, 1 if leader else 0
+            ep.leader_by_ego = lane_changed
 
     def _crash(self, lane_changed: bool, lost: str | None) -> dict:
         """The ego's collision classified (``crashes.py``) from SUMO's record."""
         record = self._session.collision
         vehicle = self._session.sumo.vehicle
-        route = list(self._now.region.ego.route)
+        ep = self._ep
+        route = list(ep.data.region.ego.route)
         if record is None:
-            speed = self._ego.speed if lost else vehicle.getSpeed(EGO)
+            speed = ep.ego.speed if lost else vehicle.getSpeed(EGO)
             return crashes.Crash("unrecorded", "", "", "", "", "", speed, 0.0).to_dict()
         ego_is_collider = record.collider == EGO
         other = record.victim if ego_is_collider else record.collider
@@ -419,14 +445,14 @@ class DLESumoEnv(gym.Env):
             other_route = list(vehicle.getRoute(other))
         except self._session.sumo.TraCIException:  # a person, or already removed
             other_route = []
-        led = self._leader_decisions if other == self._leader else 0
+        led = ep.leader_decisions if other == ep.leader else 0
         kind = crashes.classify(
             ego=EGO,
             collider=record.collider,
             victim=record.victim,
             sumo_type=record.type,
             ego_changed_lane=lane_changed
-            or (other == self._leader and self._leader_by_ego and led < crashes.CUT_IN_DECISIONS),
+            or (other == ep.leader and ep.leader_by_ego and led < crashes.CUT_IN_DECISIONS),
             leader_decisions=led,
         )
         return crashes.Crash(
@@ -475,14 +501,15 @@ class DLESumoEnv(gym.Env):
         return tuple((vehicle.getSpeed(v), vehicle.getAllowedSpeed(v)) for v in sorted(held))
 
     def _info(
-        self, terms, crashed: bool, passed: bool, lane_changed: bool, seen: bool = True
+        self,
+        terms,
+        crashed: bool,
+        passed: bool,
+        lane_changed: bool,
+        stalled: bool = False,
     ) -> spec.StepInfo:
-        region = self._now.region
-        vehicle = self._session.sumo.vehicle
-        ego = self._ego
-        if seen:
-            self._route_pos = vehicle.getDistance(EGO) + self._depart
-        route_pos = self._route_pos
+        ep = self._ep
+        region, ego = ep.data.region, ep.ego
         edge_id, _, index = ego.lane_id.rpartition("_")
         return {
             "region": region.id,
@@ -490,16 +517,17 @@ class DLESumoEnv(gym.Env):
             "rewards": dict(terms),
             "crashed": bool(crashed),
             "passed": bool(passed),
+            "stalled": bool(stalled),
             "lane_changed": bool(lane_changed),
             "speed": float(ego.speed),
-            "target_speed": float(self._levels[self._level]),
+            "target_speed": float(ep.levels[ep.level]),
             "ego_lane": int(index) if not edge_id.startswith(":") else -1,
             "ego_lane_id": ego.lane_id,
-            "ego_route_pos": float(route_pos),
+            "ego_route_pos": float(ep.route_pos),
             "ego_position": (float(ego.position[0]), float(ego.position[1])),
             "ego_heading": float(ego.heading),
-            "local_data": self._episode_local,
-            "step": self._steps,
+            "local_data": ep.local is not None,
+            "step": ep.steps,
         }
 
     # -- rendering, closing ----------------------------------------------------------
@@ -512,11 +540,11 @@ class DLESumoEnv(gym.Env):
     def scene(self, radius: float = SCENE_RADIUS) -> Scene:
         """The ego and every vehicle within ``radius`` m of it, with their origins and
         positions along the ego's route, after the last reset or step."""
-        if self._current is None:
+        if self._episode is None:
             raise DLEError("scene() called before reset()")
-        data, vehicle = self._current, self._session.sumo.vehicle
+        ep, vehicle = self._episode, self._session.sumo.vehicle
+        data, ego = ep.data, ep.ego
         route = list(data.region.ego.route)
-        ego = self._ego
         found = []
         for vid in vehicle.getIDList():
             if vid == EGO:
@@ -524,10 +552,10 @@ class DLESumoEnv(gym.Env):
             x, y = vehicle.getPosition(vid)
             if abs(x - ego.position[0]) > radius or abs(y - ego.position[1]) > radius:
                 continue
-            if vid not in self._origins:
-                self._origins[vid] = crashes.origin(list(vehicle.getRoute(vid)), route)
+            if vid not in ep.origins:
+                ep.origins[vid] = crashes.origin(list(vehicle.getRoute(vid)), route)
             heading = heading_from_sumo_angle(vehicle.getAngle(vid))
-            found.append((vid, x, y, heading, vehicle.getSpeed(vid), self._origins[vid]))
+            found.append((vid, x, y, heading, vehicle.getSpeed(vid), ep.origins[vid]))
         xy = np.array([ego.position, *((f[1], f[2]) for f in found)])
         s, d = data.route_line.project(xy)
         ego_v = SceneVehicle(
@@ -539,12 +567,12 @@ class DLESumoEnv(gym.Env):
         )
         return Scene(
             region=data.region.id,
-            step=self._steps,
+            step=ep.steps,
             ego=ego_v,
             others=others,
-            action=self._action,
-            target_speed=float(self._levels[self._level]),
-            crash=self._crash_record,
+            action=ep.action,
+            target_speed=float(ep.levels[ep.level]),
+            crash=ep.crash,
             conflict_zone=(data.region.ego.conflict_zone[0], data.region.ego.conflict_zone[1]),
         )
 

@@ -49,7 +49,6 @@ class ObservationBuilder:
         self.window_ahead = window_ahead
         self._windows: OrderedDict[int, _Window] = OrderedDict()  # least recently used out
         self._scratch = np.full(graph.n_nodes, -1, dtype=np.int64)
-        self.space = spec.observation_space()
 
     def straight_lcs(self, ref: int, xy: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Offsets along and across the reference node's heading (where the graph has none)."""
@@ -118,31 +117,23 @@ class ObservationBuilder:
             self._windows.popitem(last=False)
         return cached
 
-    def build(
-        self,
-        ego: VehicleState,
-        others: list[VehicleState],
-        local: tuple[np.ndarray, np.ndarray] | None,
-    ) -> tuple[dict[str, np.ndarray], int]:
-        """The observation, and the ego's reference node n^r_0."""
+    def vehicle_values(
+        self, ref: int, vehicles: list[VehicleState], v_nodes: np.ndarray
+    ) -> np.ndarray:
+        """Each vehicle's ``spec.VEHICLE_COLUMNS`` (ego first), unscaled and absolute but
+        for the heading (the ego's against its lane, the others' against the ego's), in
+        float64 until ``vehicle_rows``' one cast to float32 (the rounding the stored
+        features always had)."""
         g = self.graph
-        ref = g.node_at(ego.lane_id, ego.lane_pos)
-        win = self.window(ref)
-        vehicles = [ego, *others[: spec.N_VEHICLES - 1]]
-        n_v = len(vehicles)
-        v_nodes = np.array([g.node_at(v.lane_id, v.lane_pos) for v in vehicles])
         # per vehicle: lane_pos, lateral_pos, x, y, speed, lateral_speed, heading
         values = np.array(
             [(v.lane_pos, v.lateral_pos, *v.position, v.speed, v.lateral_speed, v.heading)
              for v in vehicles]
         )  # fmt: skip
         lane_pos, lateral_pos, xy = values[:, 0], values[:, 1], values[:, 2:4]
-        speed, lateral_speed, heading = values[:, 4], values[:, 5], values[:, 6]
+        heading = values[:, 6]
         s_graph, l_graph = g.lcs_at(ref, v_nodes)
-        # the vehicle columns before V_IS_EGO, in float64 until the one cast to float32
-        # below (the rounding the stored features always had): s, l, speed, lateral speed,
-        # heading
-        cols = np.empty((n_v, spec.V_IS_EGO))
+        cols = np.empty((len(vehicles), spec.VEHICLE_FEATURES))
         cols[:, spec.V_S] = s_graph + lane_pos - g.offset[v_nodes]
         cols[:, spec.V_L] = l_graph + lateral_pos
         unlinked = np.isnan(s_graph)
@@ -150,24 +141,31 @@ class ObservationBuilder:
             straight_s, straight_l = self.straight_lcs(ref, xy[unlinked])
             cols[unlinked, spec.V_S] = straight_s
             cols[unlinked, spec.V_L] = straight_l
-        cols[:, spec.V_SPEED] = speed
-        cols[:, spec.V_LAT_SPEED] = lateral_speed
+        cols[:, spec.V_SPEED] = values[:, 4]
+        cols[:, spec.V_LAT_SPEED] = values[:, 5]
         # heading: the ego's relative to its lane; the others' relative to the ego's own,
         # so a car crossing the ego's path (a left-turner) shows as one
         cols[0, spec.V_HEADING] = heading[0] - g.heading[v_nodes[0]]
         cols[1:, spec.V_HEADING] = heading[1:] - heading[0]
-        rows = cols.astype(np.float32)
-        h = rows[:, spec.V_HEADING]  # wrapped to [-pi, pi) in float32
-        h += np.pi
-        h %= 2 * np.pi
-        h -= np.pi
-        # the others' s, l and speed relative to the ego's (highway-env's way)
-        rows[1:, : spec.V_LAT_SPEED] -= rows[0, : spec.V_LAT_SPEED]
-        rows /= _VEHICLE_SCALES
-        rows[0, spec.V_SPEED] *= spec.DV_SCALE / spec.V_SCALE  # the ego's speed on its own scale
+        cols[:, spec.V_IS_EGO] = 0.0
+        cols[0, spec.V_IS_EGO] = 1.0
+        return cols
+
+    def build(
+        self,
+        ego: VehicleState,
+        others: list[VehicleState],
+        local: tuple[np.ndarray, np.ndarray] | None,
+    ) -> tuple[spec.Observation, int]:
+        """The observation, and the ego's reference node n^r_0."""
+        g = self.graph
+        ref = g.node_at(ego.lane_id, ego.lane_pos)
+        win = self.window(ref)
+        vehicles = [ego, *others[: spec.N_VEHICLES - 1]]
+        n_v = len(vehicles)
+        v_nodes = np.array([g.node_at(v.lane_id, v.lane_pos) for v in vehicles])
         veh = np.zeros((spec.N_VEHICLES, spec.VEHICLE_FEATURES), dtype=np.float32)
-        veh[:n_v, : spec.V_IS_EGO] = rows
-        veh[0, spec.V_IS_EGO] = 1.0
+        veh[:n_v] = vehicle_rows(self.vehicle_values(ref, vehicles, v_nodes))
         # np.clip's values, without its wrapper's per-call cost on this small array
         np.minimum(veh, spec.BOUND, out=veh)
         np.maximum(veh, -spec.BOUND, out=veh)
@@ -191,7 +189,7 @@ class ObservationBuilder:
             k = len(win.nodes)
             nodes[:k, spec.NODE_GEOMETRY : spec.NODE_FEATURES - 1] = stats[win.nodes]
             nodes[:k, -1] = valid[win.nodes]
-        obs = {
+        obs: spec.Observation = {
             "vehicles": veh,
             "vehicle_mask": v_mask,
             "nodes": nodes,
@@ -205,7 +203,19 @@ class ObservationBuilder:
         return obs, ref
 
 
-# the scales of the vehicle columns before V_IS_EGO
-_VEHICLE_SCALES = np.array(
-    [spec.S_SCALE, spec.L_SCALE, spec.DV_SCALE, spec.VLAT_SCALE, math.pi], dtype=np.float32
-)
+def vehicle_rows(values: np.ndarray, layout: spec.VehicleLayout = spec.VEHICLE) -> np.ndarray:
+    """``vehicle_values`` as the observation's rows: float32, angles wrapped to
+    [-pi, pi), the others' relative columns less the ego's (highway-env's way; relative
+    angles ``vehicle_values`` takes itself), each column over its scale (the ego's over
+    its own where the column table gives one)."""
+    rows = values.astype(np.float32)
+    angles = rows[:, layout.angles]
+    angles += np.pi
+    angles %= 2 * np.pi
+    angles -= np.pi
+    rows[:, layout.angles] = angles
+    against = layout.against_ego_row
+    rows[1:, against] -= rows[0, against]
+    rows[0] /= layout.ego_scales
+    rows[1:] /= layout.scales
+    return rows

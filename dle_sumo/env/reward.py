@@ -1,4 +1,4 @@
-"""The paper's reward (method.md §2): r = w_c r_c + w_v r_v + w_l r_l + w_p r_p.
+"""The paper's reward (docs/method.md §2): r = w_c r_c + w_v r_v + w_l r_l + w_p r_p.
 
 The terms are reported unweighted in ``info["rewards"]`` (as highway-env does). By
 default the env returns the weighted sum mapped to [0, 1] as the paper's simulator does
@@ -15,13 +15,13 @@ from collections.abc import Callable
 from dataclasses import dataclass, fields
 from typing import ClassVar
 
-from dle_sumo.errors import DLEError, check_fields
+from dle_sumo.errors import Config, DLEError
 
 REWARD_MODES = ("mapped", "raw")
 
 
 @dataclass(frozen=True)
-class RewardConfig:
+class RewardConfig(Config):
     collision: float = -1.0  # w_c
     speed: float = 0.2  # w_v
     lane_change: float = -0.05  # w_l
@@ -37,9 +37,10 @@ class RewardConfig:
         "politeness_gap": (0.0, None, True),
     }
     CHOICES: ClassVar[dict] = {"mode": REWARD_MODES}
+    WHERE: ClassVar[str] = "reward config"
 
     def __post_init__(self):
-        check_fields(self, "reward config")
+        super().__post_init__()  # RANGES and CHOICES
         low, high = self.speed_range
         if not low < high:
             raise DLEError(f"reward config: speed_range must rise, got {self.speed_range}")

@@ -1,17 +1,23 @@
 """``dle-sumo evaluate RUN_DIR``: a trained policy's greedy episodes on fixed seeds.
 
-Per region: mean episode reward with a 95% confidence interval (Student t), collision
-rate, rear-end rate and the crashes by kind with the other vehicle's origin
-(``env/crashes.py``), mean speed, lane changes per episode; plus the policy's parameter
-count and its decision latency (median and p99 of one greedy decision, observation to
-action, on this machine). ``--model best`` (default) tests the best validation
-evaluation's weights, ``--model final`` the last ones. Training's periodic evaluation uses
-the same ``evaluate_agent``, on the validation seeds.
+Per region: mean episode reward with a 90 % confidence interval (Student t,
+``metrics.CI_LEVEL``), collision rate, rear-end rate and the crashes by kind with the
+other vehicle's origin (``env/crashes.py``), the driving metrics (``metrics.driving``:
+mean speed, distance along the route, the share of episodes that pass the region), lane
+changes per episode; plus the policy's parameter count and its decision latency (median
+and p99 of one greedy decision, observation to action, on this machine). The command also
+drives the region's scripted rules and a parked car on the same test seeds
+(``region_check``), for scale: the driving score D (0 the parked car, 1 the better rule).
+``--model best`` (default) tests the best validation evaluation's weights, ``--model
+final`` the last ones. The JSON goes to stdout and into the run folder, a short summary
+to stderr. Training's periodic evaluation uses the same ``evaluate_agent``, on the
+validation seeds.
 """
 
 from __future__ import annotations
 
 import json
+import math
 import sys
 from pathlib import Path
 
@@ -24,7 +30,7 @@ from dle_sumo.agents.factory import AGENTS, make_agent
 from dle_sumo.env import crashes
 from dle_sumo.env.config import EnvConfig, differences
 from dle_sumo.errors import DLEError, positive_int, region_list, writable_dir
-from dle_sumo.experiments.metrics import CI_LEVEL, mean_ci
+from dle_sumo.experiments.metrics import CI_LEVEL, driving, driving_scores, mean_ci, pass_line
 from dle_sumo.experiments.runner import run_episode
 from dle_sumo.experiments.setup import check_device, check_env_config, make_env, set_threads
 from dle_sumo.files.atomic import write_text_atomic
@@ -35,52 +41,107 @@ CURVE_SEED_BASE = 2_000_000  # training-curve evaluations: 2_000_000 + i
 
 
 def evaluate_agent(
-    env, agent, regions, episodes, local, seed_base, level=CI_LEVEL, local_from=None
+    env,
+    agent,
+    regions,
+    episodes,
+    local,
+    seed_base,
+    level=CI_LEVEL,
+    local_from=None,
+    progress: bool = False,
 ) -> dict:
     """Greedy episodes on seeds seed_base + i in each region; per-region summaries.
-    ``local_from`` (region -> region) gives a region another region's local data."""
+    ``local_from`` (region -> region) gives a region another region's local data;
+    ``progress`` shows a bar (the region and episode it is on) that goes when done."""
+    from tqdm import tqdm
+
     out, latencies = {}, []
 
     def policy(obs, info):
         return agent.act(obs, info, 0.0, None)
 
+    bar = tqdm(total=episodes * len(regions), unit="episode", disable=not progress, leave=False)
     for region in regions:
-        runs = [
-            run_episode(
-                env,
-                policy,
-                seed=seed_base + i,
-                options={
-                    "region": region,
-                    "local_data": bool(local),
-                    "local_data_from": (local_from or {}).get(region),
-                },
-                time_policy=True,
+        bar.set_description(f"evaluate {Path(region).name}")
+        runs = []
+        for i in range(episodes):
+            bar.set_postfix_str(f"episode {i + 1}/{episodes}")
+            runs.append(
+                run_episode(
+                    env,
+                    policy,
+                    seed=seed_base + i,
+                    options={
+                        "region": region,
+                        "local_data": bool(local),
+                        "local_data_from": (local_from or {}).get(region),
+                    },
+                    time_policy=True,
+                )
             )
-            for i in range(episodes)
-        ]
+            bar.update()
         for r in runs:
             latencies.extend(r.policy_seconds)
-        mean, half = mean_ci([r.reward for r in runs], level)
-        out[region] = {
-            "episodes": episodes,
-            "mean_reward": mean,
-            "ci_level": level,
-            "ci_half_width": half,
-            "collision_rate": float(np.mean([r.crashed for r in runs])),
-            "crashes": crashes.tally([r.crash for r in runs]),
-            "rear_end_rate": crashes.share([r.crash for r in runs], "rear_end"),
-            "mean_speed": float(np.mean([r.mean_speed for r in runs])),
-            "lane_changes_per_episode": float(np.mean([r.lane_changes for r in runs])),
-            "mean_steps": float(np.mean([r.steps for r in runs])),
-            "rewards": [r.reward for r in runs],
-        }
+        out[region] = region_summary(env, runs, level)
+    bar.close()
     ms = np.asarray(latencies) * 1000.0
     latency = {
         "decision_latency_ms_median": float(np.median(ms)) if ms.size else float("nan"),
         "decision_latency_ms_p99": float(np.percentile(ms, 99)) if ms.size else float("nan"),
     }
     return {"regions": out, **latency}
+
+
+def region_summary(env, runs: list, level: float) -> dict:
+    """One region's summary of its test episodes (``runner.EpisodeStats``)."""
+    mean, half = mean_ci([r.reward for r in runs], level)
+    return {
+        "region_id": runs[0].region,
+        "episodes": len(runs),
+        "mean_reward": mean,
+        "ci_level": level,
+        "ci_half_width": half,
+        "collision_rate": float(np.mean([r.crashed for r in runs])),
+        "crashes": crashes.tally([r.crash for r in runs]),
+        "rear_end_rate": crashes.share([r.crash for r in runs], "rear_end"),
+        **driving(runs, conflict_end(env, runs[0].region)),
+        "lane_changes_per_episode": float(np.mean([r.lane_changes for r in runs])),
+        "mean_steps": float(np.mean([r.steps for r in runs])),
+        "rewards": [r.reward for r in runs],
+    }
+
+
+def conflict_end(env, region_id: str) -> float | None:
+    """The end of the env's region's conflict zone, where an episode passes the region
+    (None in a stand-in env without Region objects: no pass rate)."""
+    from dle_sumo.regions import Region
+
+    found = [r for r in getattr(env.unwrapped, "regions", ()) if isinstance(r, Region)]
+    return next((pass_line(r) for r in found if r.id == region_id), None)
+
+
+def scripted_scale(env, result: dict, regions, episodes, seed_base, progress=False) -> None:
+    """The region check's rules and the parked car on the same test seeds, into each
+    region's summary as ``scripted`` (their returns, collisions, passes, D), and the
+    policy's own driving score ``D`` beside them."""
+    from dle_sumo.experiments.region_check import PARK, POLICIES, compare_policies
+    from dle_sumo.regions import Region
+
+    if not regions:
+        return
+    known = {r.id: r for r in getattr(env.unwrapped, "regions", ()) if isinstance(r, Region)}
+    keep = ("mean_return", "collision_rate", "pass_rate", "mean_speed", "distance", "D")
+    for name in regions:
+        summary = result["regions"][name]
+        region = known.get(summary["region_id"])
+        if region is None:
+            raise DLEError(f"{name}: the env has no region of that id to drive scripted in")
+        found = compare_policies(region, episodes, seed_base, env=env, progress=progress)
+        scripted = {**found["policies"], PARK: found["park"]}
+        summary["scripted"] = {p: {k: s[k] for k in keep} for p, s in scripted.items()}
+        returns = {p: s["mean_return"] for p, s in scripted.items()}
+        summary["D"] = driving_scores({**returns, "": summary["mean_reward"]}, POLICIES, PARK)[""]
 
 
 MODELS = {"best": "best.pt", "final": "model.pt"}  # which saved policy of a run
@@ -152,10 +213,12 @@ def evaluate(
     write: bool = True,
     which: str = "best",
     local_from: dict[str, str] | None = None,
+    scripted: bool = False,
+    progress: bool = False,
 ) -> dict:
     """Evaluates a run's policy greedily on fixed test seeds; writes
     ``evaluation_<which>_<local>_<regions>.json`` into the run directory (unless ``write``
-    is False) and returns the same summary.
+    is False; ``evaluation_path``) and returns the same summary.
 
     :param run_dir: a training run directory.
     :param regions: region names or folders to test in.
@@ -167,6 +230,9 @@ def evaluate(
     :param write: write the JSON file.
     :param which: ``"best"`` (the best validation evaluation's weights) or ``"final"``.
     :param local_from: region -> the region whose local data it gets (a control).
+    :param scripted: also drive the scripted rules and a parked car on the same seeds
+        (the driving score D; a real env only); else D is None.
+    :param progress: progress bars (the region and episode they are on).
     """
     set_threads(1)
     run_dir = Path(run_dir)
@@ -177,28 +243,103 @@ def evaluate(
     check_env_config(env, saved["env_config"], f"the model of {run_dir}")
     try:
         result = evaluate_agent(
-            env, agent, regions, episodes, local, seed_base, local_from=local_from
-        )
+            env, agent, regions, episodes, local, seed_base, local_from=local_from,
+            progress=progress,
+        )  # fmt: skip
+        for summary in result["regions"].values():
+            summary["D"] = None  # without the scripted policies: no scale
+        scripted_scale(env, result, regions if scripted else [], episodes, seed_base, progress)
     finally:
         if own_env:
             env.close()
-    result = {
+    seeds = [seed_base, seed_base + episodes - 1]
+    result = {**header(run_dir, saved, seeds, local, local_from), "params": agent.n_params(),
+              **result}  # fmt: skip
+    if write:
+        write_text_atomic(evaluation_path(result, regions), json.dumps(result, indent=2))
+    return result
+
+
+def header(run_dir: Path, saved: dict, seeds: list[int], local: bool, local_from) -> dict:
+    """What an evaluation tested: the run, the weights (the step they were kept at, of
+    the run's steps), the test seeds and the local data."""
+    return {
         "run": str(run_dir),
         "agent": saved["agent"],
         "trained_regions": saved["regions"],
         "trained_steps": saved["step"],
+        "run_steps": run_steps(run_dir),
         "model": saved["model"],
+        "model_file": MODELS[saved["model"]],
+        "seeds": seeds,
         "local_data": local,
         "local_data_from": local_from or {},
-        "params": agent.n_params(),
-        **result,
     }
-    if write:
-        tags = "+".join(Path(r).name for r in regions)  # a region may be given as a folder
-        data = ("local" if local else "nolocal") + ("-swapped" if local_from else "")
-        name = f"evaluation_{saved['model']}_{data}_{tags}.json"
-        write_text_atomic(run_dir / name, json.dumps(result, indent=2))
-    return result
+
+
+def evaluation_path(result: dict, regions: list[str]) -> Path:
+    """Where ``evaluate`` writes a result: named by its model, local data and regions."""
+    tags = "+".join(Path(r).name for r in regions)  # a region may be given as a folder
+    data = ("local" if result["local_data"] else "nolocal") + (
+        "-swapped" if result["local_data_from"] else ""
+    )
+    return Path(result["run"]) / f"evaluation_{result['model']}_{data}_{tags}.json"
+
+
+def run_steps(run_dir: Path) -> int | None:
+    """The training steps of a run (its config.json), for "kept at step S of N"."""
+    try:
+        steps = json.loads((Path(run_dir) / "config.json").read_text()).get("steps")
+    except (OSError, ValueError, AttributeError):
+        return None
+    return steps if isinstance(steps, int) and not isinstance(steps, bool) else None
+
+
+def model_label(result: dict) -> str:
+    """Which weights were tested: "best.pt, kept at step 2,545 of 5,000"."""
+    of = f" of {result['run_steps']:,}" if result.get("run_steps") else ""
+    if result["model"] == "best":
+        return f"best.pt, kept at step {result['trained_steps']:,}{of}"
+    return f"model.pt, the final weights at step {result['trained_steps']:,}{of}"
+
+
+def _interval(s: dict) -> str:
+    half, n = s["ci_half_width"], s["episodes"]
+    if not math.isfinite(half):
+        return f" ({n} episode: no interval)"
+    return f" ± {half:.3f} ({int(100 * s['ci_level'])} % interval, {n} episodes)"
+
+
+def _pct(value) -> str:
+    return "n/a" if value is None else f"{value:.0%}"
+
+
+def summary_lines(result: dict) -> list[str]:
+    """The human summary of an evaluation (stderr, beside the JSON on stdout)."""
+    first, last = result["seeds"]
+    local = "with local data" if result["local_data"] else "without local data"
+    lines = [
+        f"{result['agent']} run {result['run']}: {model_label(result)}; "
+        f"{local}, test seeds {first:,}..{last:,}"
+    ]
+    for name, s in result["regions"].items():
+        d = "" if s["D"] is None else f", D {s['D']:.2f}"
+        lines.append(
+            f"  {Path(name).name}: return {s['mean_reward']:.3f}{_interval(s)}, "
+            f"collisions {_pct(s['collision_rate'])}, passes {_pct(s['pass_rate'])}, "
+            f"{s['mean_speed']:.1f} m/s{d}"
+        )
+        scripted = s.get("scripted")
+        if scripted:
+            from dle_sumo.experiments.region_check import PARK, POLICIES
+
+            rule = max(POLICIES, key=lambda p: scripted[p]["mean_return"])
+            lines.append(
+                f"    for scale, same seeds: scripted rule {rule} "
+                f"{scripted[rule]['mean_return']:.3f} (D 1), parked car "
+                f"{scripted[PARK]['mean_return']:.3f} (D 0)"
+            )
+    return lines
 
 
 def add_arguments(parser) -> None:
@@ -222,6 +363,19 @@ def add_arguments(parser) -> None:
         default="best",
         help="the weights of the best validation evaluation (default) or the final ones",
     )
+    parser.add_argument(
+        "--scripted",
+        action=argparse.BooleanOptionalAction,
+        default=True,
+        help="also drive the region's scripted rules and a parked car on the same test "
+        "seeds, for scale (the driving score D; default on, about 3x the episodes)",
+    )
+    parser.add_argument(
+        "--progress",
+        action=argparse.BooleanOptionalAction,
+        default=True,
+        help="progress bars (default on); the summary on stderr is printed either way",
+    )
 
 
 def main(args) -> int:
@@ -237,6 +391,8 @@ def main(args) -> int:
         args.local,
         device=check_device(args.device),
         which=args.model,
+        scripted=args.scripted,
+        progress=args.progress,
     )
     shown = {
         k: v
@@ -245,6 +401,9 @@ def main(args) -> int:
         for k, v in result.items()
     }
     print(json.dumps(shown, indent=2))
+    for line in summary_lines(result):
+        print(line, file=sys.stderr)
+    print(f"wrote {evaluation_path(result, regions)}", file=sys.stderr)
     if args.model == "best" and result["model"] == "final":
         print(
             f"note: {args.run_dir} has no best.pt (no selection evaluation ran): these are "

@@ -49,7 +49,6 @@ FAMILY_CODES = {"merge": 1, "tjunction": 2}  # part of each region's seed
 # local data: collect's defaults, as the shipped regions (8 runs of 900 s, seeds 1..8)
 COLLECT_RUNS, COLLECT_SECONDS, COLLECT_SEED = 8, 900.0, 1
 CHECK_EPISODES, CHECK_SEED = 50, 0
-CLEAR = 2.0  # standard errors of the paired difference for a win to count as clear
 
 
 @dataclass(frozen=True)
@@ -99,14 +98,22 @@ def sample_values(cfg: GenerateConfig, k: int, taken: list[tuple[float, float]])
     )
 
 
-def manifest_text(region_id: str, family: str, values: dict, files: RegionFiles) -> str:
+def pair_name(cfg: GenerateConfig) -> str:
+    """The generated regions' own pair, ``<family>_s<seed>``: never a shipped pair's name,
+    so a generated folder copied into networks/ does not join a shipped pair (it is also
+    marked ``study = false``: kept out of ``reproduce`` and ``check-regions --pair all``)."""
+    return f"{cfg.family}_s{cfg.seed}"
+
+
+def manifest_text(region_id: str, family: str, pair: str, values: dict, files: RegionFiles) -> str:
     limit = values["speed_limit"]
     speeds = [round(0.72 * limit, 2), round(0.9 * limit, 2)]  # shipped: 12-15 of 16.67
     return "\n".join(
         [
             f'id = "{region_id}"',
             f'name = "Generated {family} region {region_id}"',
-            f'pair = "{family}"',
+            f'pair = "{pair}"',
+            "study = false",
             f"global_position = [{float(values['global_x'])!r}, {float(values['global_y'])!r}]",
             'net = "net.net.xml"',
             'routes = "routes.rou.xml"',
@@ -129,13 +136,13 @@ def manifest_text(region_id: str, family: str, values: dict, files: RegionFiles)
     )
 
 
-def write_region(folder: Path, region_id: str, family: str, values: dict) -> Region:
+def write_region(folder: Path, region_id: str, family: str, values: dict, pair: str) -> Region:
     """A region folder without local data: files, manifest, the net (reproducible)."""
     files = WRITERS[family](region_id, values)
     folder.mkdir()
     for name, text in files.files.items():
         (folder / name).write_text(text)
-    (folder / MANIFEST).write_text(manifest_text(region_id, family, files.values, files))
+    (folder / MANIFEST).write_text(manifest_text(region_id, family, pair, files.values, files))
     (folder / "sampled.json").write_text(json.dumps(files.values, indent=1, sort_keys=True) + "\n")
     run_netconvert(folder, NETCONVERT, folder / MANIFEST)
     net = folder / "net.net.xml"
@@ -143,46 +150,34 @@ def write_region(folder: Path, region_id: str, family: str, values: dict) -> Reg
     return load_region(folder)
 
 
-def collect_region(region: Region, cfg: GenerateConfig) -> None:
+def collect_region(region: Region, cfg: GenerateConfig, progress: bool = False) -> None:
     from dle_sumo.local.collect import collect_sumo
     from dle_sumo.local.container import save_container
 
     container, _ = collect_sumo(
         region, runs=cfg.collect_runs, seconds=cfg.collect_seconds, seed=COLLECT_SEED,
-        progress=False,
+        progress=progress,
     )  # fmt: skip
     save_container(container, region.local_data_file)
 
 
 # -- the ranking ----------------------------------------------------------------------------
-def rank_regions(regions: list[Region], episodes: int) -> list[dict]:
-    """check-regions' two scripted policies on every region (one env, paired seeds)."""
-    import gymnasium
+def rank_regions(regions: list[Region], episodes: int, progress: bool = False) -> list[dict]:
+    """check-regions' scripted policies on every region (one env, paired seeds)."""
+    from dle_sumo.experiments.region_check import check_regions
 
-    import dle_sumo.env  # noqa: F401  (registers the env)
-    from dle_sumo.experiments.region_check import compare_policies
-
-    env = gymnasium.make("DLESumo-v0", region=[str(r.folder) for r in regions])
-    try:
-        return [compare_policies(r, episodes, CHECK_SEED, env=env) for r in regions]
-    finally:
-        env.close()
+    return check_regions(regions, episodes, CHECK_SEED, progress=progress)
 
 
 def ranking_summary(results: list[dict]) -> str:
-    """Which policy wins where, and how many of those wins are clear (the paired
-    difference beyond CLEAR standard errors; the others are within noise)."""
+    """Which rule wins where: a region's winner only where the paired difference lies
+    outside its interval (check-regions' rule); the others have no clear winner."""
     wins: dict[str, list[str]] = {}
-    clear: dict[str, int] = {}
     for res in results:
-        wins.setdefault(res["winner"], []).append(res["region"])
-        sure = abs(res["diff"]) > CLEAR * res["diff_se"]
-        clear[res["winner"]] = clear.get(res["winner"], 0) + int(sure)
-    parts = [
-        f"{name} in {len(ids)} ({', '.join(ids)}; {clear[name]} by > {CLEAR:g} s.e.)"
-        for name, ids in sorted(wins.items())
-    ]
-    verdict = "differs" if len(wins) > 1 else "does NOT differ"
+        wins.setdefault(res["winner"] or "no clear winner", []).append(res["region"])
+    parts = [f"{name} in {len(ids)} ({', '.join(ids)})" for name, ids in sorted(wins.items())]
+    clear = {name for name in wins if name != "no clear winner"}
+    verdict = "differs" if len(clear) > 1 else "does NOT clearly differ"
     return f"best scripted policy: {'; '.join(parts)}: it {verdict} between regions"
 
 
@@ -238,8 +233,10 @@ def _swap_in(tmp: Path, out: Path) -> None:
         os.rename(tmp, out)
 
 
-def generate(cfg: GenerateConfig, out: Path, log=print) -> dict:
+def generate(cfg: GenerateConfig, out: Path, log=None, progress: bool = False) -> dict:
     """Writes cfg.count regions (and the ranking) to ``out``; returns timings and ranking.
+    ``log`` gets a line per region (default: printed above the bars); ``progress`` shows
+    a bar over the regions with the phase each is in, and the phases' own bars.
     The folder is filled as ``.OUT.dle-<hex>.tmp`` beside ``out``, flocked while it
     fills, so a rerun clears what a killed run left (and no live run's, nor a user's)."""
     out = Path(out)
@@ -252,7 +249,7 @@ def generate(cfg: GenerateConfig, out: Path, log=print) -> dict:
     try:
         with contextlib.suppress(OSError):  # a file system without flock: unmarked
             claim(fd)
-        report = _fill(cfg, tmp, log)
+        report = _fill(cfg, tmp, log, progress)
         _swap_in(tmp, out)
     except BaseException:
         shutil.rmtree(tmp, ignore_errors=True)
@@ -262,26 +259,36 @@ def generate(cfg: GenerateConfig, out: Path, log=print) -> dict:
     return report
 
 
-def _fill(cfg: GenerateConfig, tmp: Path, log) -> dict:
+def _fill(cfg: GenerateConfig, tmp: Path, log, progress: bool) -> dict:
+    from tqdm import tqdm
+
+    log = log or tqdm.write
     regions: list[Region] = []
     taken: list[tuple[float, float]] = []
     timings: dict[str, dict] = {}
-    for k, region_id in enumerate(cfg.ids):
-        start = time.perf_counter()
-        values = sample_values(cfg, k, taken)
-        taken.append((values["global_x"], values["global_y"]))
-        region = write_region(tmp / region_id, region_id, cfg.family, values)
-        built = time.perf_counter()
-        collect_region(region, cfg)
-        done = time.perf_counter()
-        timings[region_id] = {"files_net_s": built - start, "local_data_s": done - built}
-        log(f"{region_id}: files and net {built - start:.1f} s, local data {done - built:.1f} s")
-        regions.append(region)
+    bar = tqdm(total=cfg.count, desc="make-regions", unit="region", disable=not progress)
+    with bar:
+        for k, region_id in enumerate(cfg.ids):
+            start = time.perf_counter()
+            bar.set_postfix_str(f"{region_id}: files and net (netconvert)")
+            values = sample_values(cfg, k, taken)
+            taken.append((values["global_x"], values["global_y"]))
+            region = write_region(tmp / region_id, region_id, cfg.family, values, pair_name(cfg))
+            built = time.perf_counter()
+            bar.set_postfix_str(f"{region_id}: local data ({cfg.collect_runs} SUMO runs)")
+            collect_region(region, cfg, progress)
+            done = time.perf_counter()
+            timings[region_id] = {"files_net_s": built - start, "local_data_s": done - built}
+            took = f"files and net {built - start:.1f} s, local data {done - built:.1f} s"
+            log(f"{region_id}: {took}")
+            regions.append(region)
+            bar.update()
     results, ranking = [], ""
     files = [*cfg.ids, MARKER]
     if cfg.check_episodes > 0:
         start = time.perf_counter()
-        results = rank_regions(regions, cfg.check_episodes)
+        log(f"ranking: the scripted policies, {cfg.check_episodes} episodes per region")
+        results = rank_regions(regions, cfg.check_episodes, progress)
         ranking = write_ranking(tmp, results, cfg.check_episodes)
         files += RANKING
         log(f"ranking: {cfg.check_episodes} episodes per policy and region, "
@@ -365,10 +372,13 @@ def main(args: argparse.Namespace) -> int:
         check_episodes=args.check_episodes,
     )  # fmt: skip
     start = time.perf_counter()
-    report = generate(cfg, args.out)
+    report = generate(cfg, args.out, progress=True)
     if report["ranking"]:
         print()
         print(report["ranking"])
     took = time.perf_counter() - start
-    print(f"wrote {cfg.count} {cfg.family} regions to {args.out} ({took:.0f} s)")
+    print(
+        f"wrote {cfg.count} {cfg.family} regions to {args.out} (pair {pair_name(cfg)}; "
+        f"check them with: dle-sumo check-regions {args.out}/{pair_name(cfg)}_*) ({took:.0f} s)"
+    )
     return 0

@@ -1,4 +1,6 @@
-"""The study's metrics (method.md §8): APR and the collision rate over seeds.
+"""The study's metrics (docs/method.md §8): APR and the collision rate over seeds; and the
+driving metrics that evaluate and check-regions both report (the driving score D, mean
+speed, distance along the route, the share of episodes that pass the region).
 
 APR = sum_i G^i_pi / sum_i G^i_ref over the test regions i, with G^i the mean episode
 reward in region i and G^i_ref that of a reference policy: the region's own optimal
@@ -49,3 +51,58 @@ def mean_ci(values, level: float = CI_LEVEL) -> tuple[float, float]:
         return float(x.mean()) if x.size else float("nan"), float("nan")
     half = t_quantile(0.5 + level / 2, x.size - 1) * x.std(ddof=1) / math.sqrt(x.size)
     return float(x.mean()), float(half)
+
+
+# -- driving: how far a policy is from a parked car and from the region's scripted rule ----
+def driving_score(g: float, g_park: float, g_rule: float) -> float | None:
+    """D = (G - G_park) / (G_rule - G_park) on the same seeds: 0 drives as well as a car
+    that only slows down (parks), 1 as well as the region's best scripted rule. A mean
+    return says little on its own (the mapped reward pays a parked car too); D puts it on
+    that scale. None where the rule does no better than parking (no scale to read)."""
+    span = g_rule - g_park
+    if not (math.isfinite(span) and span > 0 and math.isfinite(g)):
+        return None
+    return (g - g_park) / span
+
+
+def driving_scores(returns: dict[str, float], rules, park: str) -> dict[str, float | None]:
+    """D of every policy in ``returns`` (mean returns on the same seeds), against the
+    parked car ``park`` and the best of the scripted ``rules`` there (whose D is 1)."""
+    g_rule = max(returns[r] for r in rules)
+    return {name: driving_score(g, returns[park], g_rule) for name, g in returns.items()}
+
+
+def pass_line(region) -> float | None:
+    """Where an episode passes a region (a ``regions.Region``): the end of its conflict
+    zone along the ego's route; None where the manifest declares no zone (no pass rate)."""
+    end = float(region.ego.conflict_zone[1])
+    return end if end > 0 else None
+
+
+def driving(episodes, zone_end: float | None) -> dict[str, float | None]:
+    """The driving of episodes (``runner.EpisodeStats``): mean speed (m/s, over their
+    decisions), distance travelled along the route (m: the ego's route position at the
+    end minus at the start) and the share that pass the region. An episode passes when
+    the ego's route position at its end lies past the end of the region's conflict zone
+    (``pass_line``: the manifest's ``ego.conflict_zone[1]``) and it had no collision;
+    ``zone_end`` None (no zone declared, a stand-in env without regions) leaves it None."""
+    ends = [] if zone_end is None else [(e.crashed, e.route_end) for e in episodes]
+    passed = [not crashed and end > zone_end for crashed, end in ends]
+    return {
+        "mean_speed": float(np.mean([e.mean_speed for e in episodes])),
+        "distance": float(np.mean([e.route_end - e.route_start for e in episodes])),
+        "pass_rate": float(np.mean(passed)) if passed else None,
+    }
+
+
+def paired_winner(diff, names: tuple[str, str], level: float = CI_LEVEL) -> dict:
+    """The paired difference ``diff`` (return of names[0] minus names[1], per seed): its
+    mean, standard error and ``level`` interval, and the winner only where the interval
+    excludes 0 (None: no clear winner, one episode included: no interval)."""
+    d = np.asarray(diff, dtype=float)
+    mean, half = mean_ci(d, level)
+    if d.size < 2:  # no interval from one episode: JSON's null, not NaN
+        return {"diff": mean, "diff_se": None, "diff_ci": None, "ci_level": level, "winner": None}
+    se = float(d.std(ddof=1) / math.sqrt(d.size))
+    winner = (names[0] if mean > 0 else names[1]) if abs(mean) > half else None
+    return {"diff": mean, "diff_se": se, "diff_ci": half, "ci_level": level, "winner": winner}

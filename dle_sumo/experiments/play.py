@@ -1,7 +1,8 @@
 """``dle-sumo play``: watch a policy drive, greedily, in one region.
 
 A trained run's policy (``RUN_DIR``) or one of the region check's scripted policies
-(``--policy keep_lane|anticipate``, so a region's hazard can be shown without training).
+(``--policy keep_lane|anticipate|park``, so a region's hazard can be shown without
+training; park only slows down, the floor of the driving score D).
 ``--gui`` runs the episodes in sumo-gui through TraCI, the ego red and ringed and the view
 following it; ``--video FILE.gif|FILE.mp4`` writes the env's rendering, a frame per
 decision (vehicles coloured by origin, the decision and speed written on each, a collision
@@ -25,13 +26,13 @@ from pathlib import Path
 from dle_sumo.env.config import EnvConfig
 from dle_sumo.errors import DLEError, cli_number, nonneg_int, positive_int, writable_file
 from dle_sumo.experiments.evaluate import MODELS, load_policy
-from dle_sumo.experiments.region_check import anticipate, keep_lane
+from dle_sumo.experiments.region_check import anticipate, keep_lane, park
 from dle_sumo.experiments.runner import run_episode
 from dle_sumo.experiments.setup import check_device, make_env, set_threads
 from dle_sumo.experiments.video import VideoWriter, check_video_path
 from dle_sumo.regions import distinct_regions
 
-SCRIPTED = {"keep_lane": keep_lane, "anticipate": anticipate}
+SCRIPTED = {"keep_lane": keep_lane, "anticipate": anticipate, "park": park}
 VIDEO_FPS = 2.0  # frames (decisions of 1 s) per second: twice real time
 
 

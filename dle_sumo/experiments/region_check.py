@@ -1,11 +1,15 @@
 """``dle-sumo check-regions``: two scripted ego policies whose ranking flips within a pair.
 
 The study needs regions of one pair that call for different driving. This check runs two
-fixed, documented ego policies through the Gymnasium env on paired seeds (episode k of
-both policies starts from the same traffic state, seed and ego spawn) and reports, per
-region and policy, the mean episode return with its standard error, the collision rate
-and the cut-ins per episode: merging or turning vehicles (whose route starts off the
-ego's route) that newly become the ego's leader on its lane within ``CUTIN_RANGE`` m.
+fixed, documented ego policies (and a parked car, for scale) through the Gymnasium env on
+paired seeds (episode k of every policy starts from the same traffic state, seed and ego
+spawn) and reports, per region and policy, the mean episode return with its standard
+error, the driving score D (``metrics.driving_score``: 0 the parked car, 1 the better
+rule), the collision rate, the share of episodes that pass the region, the mean speed,
+the distance along the route (``metrics.driving``) and the cut-ins per episode: merging
+or turning vehicles (whose route starts off the ego's route) that newly become the ego's
+leader on its lane within ``CUTIN_RANGE`` m. A region's winner is named only where the
+paired difference of returns lies outside its ``metrics.CI_LEVEL`` interval.
 
 Policies (functions of ``(obs, info, sumo, region=None) -> action``):
 
@@ -13,8 +17,10 @@ Policies (functions of ``(obs, info, sumo, region=None) -> action``):
   current leader (gap rule below).
 - ``anticipate`` (policy B): before the end of the region's conflict zone move to the
   leftmost lane when the gaps there allow it, then drive as A.
+- ``park``: the action "slower" at every decision (down to a standstill and staying
+  there): what a learner that learned nothing but caution would score.
 
-Both read ``info["speed"]``, ``info["ego_lane"]``, ``info["ego_route_pos"]`` and the
+Both rules read ``info["speed"]``, ``info["ego_lane"]``, ``info["ego_route_pos"]`` and the
 region's manifest: ``region`` where the caller has it (a generated region's id names no
 shipped folder), else loaded by ``info["region"]``. The leader and the gaps in the left
 lane are not in ``info``; they are read from the env's simulation (libsumo, one per
@@ -28,6 +34,7 @@ from __future__ import annotations
 import argparse
 import math
 import time
+from collections.abc import Callable
 from dataclasses import dataclass
 from functools import cache
 
@@ -38,7 +45,21 @@ from dle_sumo.env.config import EnvConfig
 from dle_sumo.env.crashes import share, tally
 from dle_sumo.env.reward import REWARD_MODES, RewardConfig
 from dle_sumo.errors import DLEError, nonneg_int, positive_int
-from dle_sumo.regions import Region, load_region, regions_of_pair, shipped_pairs
+from dle_sumo.experiments.metrics import (
+    CI_LEVEL,
+    driving,
+    driving_scores,
+    paired_winner,
+    pass_line,
+)
+from dle_sumo.experiments.runner import EpisodeStats, run_episode
+from dle_sumo.regions import (
+    Region,
+    distinct_regions,
+    load_region,
+    regions_of_pair,
+    shipped_pairs,
+)
 from dle_sumo.sim.session import EGO
 from dle_sumo.spec import FASTER, IDLE, LANE_LEFT, SLOWER
 
@@ -103,7 +124,14 @@ def anticipate(obs, info: dict, sumo=libsumo, region: Region | None = None) -> i
     return action
 
 
-POLICIES = {"A keep_lane": keep_lane, "B anticipate": anticipate}
+def park(obs, info: dict, sumo=libsumo, region: Region | None = None) -> int:
+    """The parked car: "slower" at every decision; the floor of the driving score D."""
+    return SLOWER
+
+
+POLICIES = {"A keep_lane": keep_lane, "B anticipate": anticipate}  # the rules compared
+PARK = "park"
+SCRIPTED = {**POLICIES, PARK: park}  # what each region is driven by
 
 
 # -- cut-ins: merging / turning vehicles that become the ego's leader -------------------
@@ -139,59 +167,75 @@ class CutInCounter:
 # -- the comparison --------------------------------------------------------------------
 @dataclass
 class PolicyResult:
-    returns: np.ndarray
-    crashed: np.ndarray
+    episodes: list[EpisodeStats]
     cutins: np.ndarray
-    steps: np.ndarray
-    crashes: list  # the env's crash records (None where the episode had none)
+    zone_end: float | None  # metrics.pass_line: an episode past it passes the region
+
+    @property
+    def returns(self) -> np.ndarray:
+        return np.array([e.reward for e in self.episodes])
 
     def summary(self) -> dict:
-        n = len(self.returns)
+        n, returns = len(self.episodes), self.returns
+        records: list = [e.crash for e in self.episodes]
         return {
-            "mean_return": float(self.returns.mean()),
-            "se_return": float(self.returns.std(ddof=1) / math.sqrt(n)) if n > 1 else 0.0,
-            "collision_rate": float(self.crashed.mean()),
-            "rear_end_rate": share(self.crashes, "rear_end"),
-            "crashes": tally(self.crashes),
+            "mean_return": float(returns.mean()),
+            "se_return": float(returns.std(ddof=1) / math.sqrt(n)) if n > 1 else 0.0,
+            "collision_rate": float(np.mean([e.crashed for e in self.episodes])),
+            "rear_end_rate": share(records, "rear_end"),
+            "crashes": tally(records),
             "cutins_per_episode": float(self.cutins.mean()),
-            "mean_steps": float(self.steps.mean()),
+            "mean_steps": float(np.mean([e.steps for e in self.episodes])),
+            **driving(self.episodes, self.zone_end),
             "episodes": n,
         }
 
 
-def run_policy(env, region: Region, policy, episodes: int, seed: int) -> PolicyResult:
+def run_policy(
+    env, region: Region, policy, episodes: int, seed: int, on_episode: Callable | None = None
+) -> PolicyResult:
+    """``episodes`` episodes of a scripted policy on seeds seed + k; ``on_episode(k)``
+    after each (a progress bar)."""
     # the env's copy of the region: its ego route is filled in where the manifest routes it
     region = next((r for r in env.unwrapped.regions if r.id == region.id), region)
     counter = CutInCounter(region)
-    returns, crashed, cutins, steps, records = [], [], [], [], []
+    runs, cutins = [], []
+
+    def count(obs, action, reward, next_obs, terminated, truncated, info):
+        if not info["passed"] and not info["crashed"]:
+            counter.update(bool(info["lane_changed"]))
+
     for k in range(episodes):
-        obs, info = env.reset(seed=seed + k, options={"region": region.id})
         counter.reset()
-        total, done, n = 0.0, False, 0
-        while not done:
-            obs, reward, terminated, truncated, info = env.step(policy(obs, info, region=region))
-            total += reward
-            n += 1
-            done = terminated or truncated
-            if not info["passed"] and not info["crashed"]:
-                counter.update(bool(info["lane_changed"]))
-        returns.append(total)
-        crashed.append(bool(info["crashed"]))
-        records.append(info.get("crash"))
+        runs.append(
+            run_episode(
+                env,
+                lambda obs, info: policy(obs, info, region=region),
+                seed=seed + k,
+                options={"region": region.id},
+                on_step=count,
+            )
+        )
         cutins.append(counter.count)
-        steps.append(n)
-    return PolicyResult(
-        np.array(returns), np.array(crashed), np.array(cutins), np.array(steps), records
-    )
+        if on_episode is not None:
+            on_episode(k)
+    return PolicyResult(runs, np.array(cutins), pass_line(region))
 
 
-def compare_policies(region: str | Region, episodes: int = 100, seed: int = 0, env=None) -> dict:
-    """Both policies on the same seeds in one region.
+def compare_policies(
+    region: str | Region, episodes: int = 100, seed: int = 0, env=None, progress: bool = False
+) -> dict:
+    """Both rules and the parked car on the same seeds in one region.
 
-    Returns ``{"region", "policies": {name: summary}, "winner", "diff", "diff_se"}``, where
-    diff is the paired mean of return(A) - return(B) and diff_se its standard error.
+    Returns ``{"region", "policies": {rule: summary}, "park": summary, "winner", "ahead",
+    "diff", "diff_se", "diff_ci", "ci_level"}``: diff is the paired mean of return(A) -
+    return(B), diff_se its standard error and diff_ci the half-width of its ``ci_level``
+    interval; winner the better rule where that interval excludes 0, else None (no
+    clear winner); ahead the rule of the higher mean either way. Each summary has its
+    driving score ``D`` (the parked car's 0, the better rule's 1).
     """
     import gymnasium
+    from tqdm import tqdm
 
     import dle_sumo.env  # noqa: F401  (registers the env)
 
@@ -199,67 +243,135 @@ def compare_policies(region: str | Region, episodes: int = 100, seed: int = 0, e
     own = env is None
     if own:
         env = gymnasium.make("DLESumo-v0", region=str(region.folder))
+    bar = tqdm(
+        total=len(SCRIPTED) * episodes,
+        desc=f"scripted {region.id}",
+        unit="episode",
+        disable=not progress,
+        leave=None,
+    )
     try:
-        results = {
-            name: run_policy(env, region, policy, episodes, seed)
-            for name, policy in POLICIES.items()
-        }
+        results = {}
+        for name, policy in SCRIPTED.items():
+            bar.set_postfix_str(name)
+            results[name] = run_policy(env, region, policy, episodes, seed, lambda _: bar.update())
     finally:
+        bar.close()
         if own:
             env.close()
-    (name_a, res_a), (name_b, res_b) = results.items()
-    diff = res_a.returns - res_b.returns
     summaries = {name: res.summary() for name, res in results.items()}
-    winner = max(summaries, key=lambda name: summaries[name]["mean_return"])
+    scores = driving_scores(
+        {name: s["mean_return"] for name, s in summaries.items()}, POLICIES, PARK
+    )
+    for name, s in summaries.items():
+        s["D"] = scores[name]
+    (name_a, res_a), (name_b, res_b) = ((n, results[n]) for n in POLICIES)
+    paired = paired_winner(res_a.returns - res_b.returns, (name_a, name_b))
+    park_summary = summaries.pop(PARK)
+    ahead = max(POLICIES, key=lambda name: summaries[name]["mean_return"])
     return {
         "region": region.id,
         "policies": summaries,
-        "winner": winner,
-        "diff": float(diff.mean()),
-        "diff_se": float(diff.std(ddof=1) / math.sqrt(len(diff))) if len(diff) > 1 else 0.0,
+        "park": park_summary,
+        "ahead": ahead,
+        **paired,
     }
 
 
-def check_pair(pair: str, episodes: int, seed: int, config: EnvConfig | None = None) -> list[dict]:
-    """compare_policies for each region of a pair, sharing one env (one SUMO)."""
+def check_regions(
+    regions: list[Region],
+    episodes: int,
+    seed: int,
+    config: EnvConfig | None = None,
+    progress: bool = False,
+) -> list[dict]:
+    """compare_policies for each region, sharing one env (one SUMO)."""
     import gymnasium
 
     import dle_sumo.env  # noqa: F401
 
-    regions = regions_of_pair(pair)
     env = gymnasium.make(
         "DLESumo-v0", region=[str(r.folder) for r in regions], config=config or EnvConfig()
     )
     try:
-        return [compare_policies(r, episodes, seed, env=env) for r in regions]
+        return [compare_policies(r, episodes, seed, env=env, progress=progress) for r in regions]
     finally:
         env.close()
 
 
+def check_pair(pair: str, episodes: int, seed: int, config: EnvConfig | None = None) -> list[dict]:
+    """compare_policies for each region of a shipped pair."""
+    return check_regions(regions_of_pair(pair), episodes, seed, config)
+
+
+def _cell(value, fmt: str) -> str:
+    return "n/a" if value is None else format(value, fmt)
+
+
 def markdown_table(results: list[dict]) -> str:
     lines = [
-        "| region | policy | mean return ± s.e. | collision rate | cut-ins / episode | wins |",
-        "|---|---|---|---|---|---|",
+        "| region | policy | mean return ± s.e. | D | collision rate | passes | mean speed "
+        "| distance | cut-ins / episode | wins |",
+        "|---|---|---|---|---|---|---|---|---|---|",
     ]
     for res in results:
-        for name, s in res["policies"].items():
+        for name, s in [*res["policies"].items(), (PARK, res["park"])]:
             lines.append(
                 f"| {res['region']} | {name} | {s['mean_return']:.3f} ± {s['se_return']:.3f} "
-                f"| {s['collision_rate']:.1%} | {s['cutins_per_episode']:.2f} "
+                f"| {_cell(s['D'], '.2f')} | {s['collision_rate']:.1%} "
+                f"| {_cell(s['pass_rate'], '.0%')} | {s['mean_speed']:.1f} m/s "
+                f"| {s['distance']:.0f} m | {s['cutins_per_episode']:.2f} "
                 f"| {'yes' if name == res['winner'] else ''} |"
             )
     lines.append("")
-    for res in results:
-        lines.append(
-            f"- {res['region']}: A - B = {res['diff']:+.3f} ± {res['diff_se']:.3f} "
-            f"(paired, {res['policies'][next(iter(res['policies']))]['episodes']} episodes); "
-            f"winner {res['winner']}"
-        )
+    lines += [verdict_line(res) for res in results]
+    lines.append(
+        "\nD: (G - G_park) / (G_rule - G_park) on the same seeds (0 a parked car, 1 the "
+        "better rule); passes: episodes whose ego got past the end of the region's conflict "
+        "zone without a collision; distance: along the ego's route."
+    )
     return "\n".join(lines)
 
 
+def verdict_line(res: dict) -> str:
+    """A region's paired comparison: the winner only outside the interval."""
+    n = res["policies"][next(iter(res["policies"]))]["episodes"]
+    level = f"{int(100 * res['ci_level'])} %"
+    if res["diff_ci"] is None:
+        return (
+            f"- {res['region']}: A - B = {res['diff']:+.3f} (1 episode: no interval, "
+            f"no winner named; give --episodes 2 or more)"
+        )
+    found = f"winner {res['winner']}" if res["winner"] else "no clear winner"
+    return (
+        f"- {res['region']}: A - B = {res['diff']:+.3f} ± {res['diff_ci']:.3f} ({level} "
+        f"interval, paired, {n} episodes): {found}"
+    )
+
+
+def flip_verdict(found: list[dict]) -> str:
+    """Whether the rules' ranking differs between the regions, on clear winners only."""
+    names = ", ".join(r["region"] for r in found)
+    if len(found) == 1:
+        return f"one region ({names}), no ranking to flip"
+    winners = {r["winner"] for r in found if r["winner"]}
+    unclear = [r["region"] for r in found if not r["winner"]]
+    tail = f"; no clear winner in {', '.join(unclear)}" if unclear else ""
+    if len(winners) > 1:
+        return f"the ranking flips between {names}{tail}"
+    if not unclear:
+        return f"the ranking does NOT flip between {names} (the same rule wins in all)"
+    return f"the ranking is unclear between {names}{tail}"
+
+
 def add_arguments(p: argparse.ArgumentParser) -> None:
-    p.add_argument("--pair", default="all", help="a pair of shipped regions, or all (default)")
+    p.add_argument(
+        "regions",
+        nargs="*",
+        metavar="REGION",
+        help="region folders or names, any number (compared as one group); or --pair",
+    )
+    p.add_argument("--pair", help="a pair of shipped regions, or all (the default without REGION)")
     p.add_argument(
         "--episodes", type=positive_int, default=100, help="episodes per policy and region"
     )
@@ -270,30 +382,42 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
         default=RewardConfig.mode,
         help="the env's reward: the paper's [0, 1] mapping (default) or the raw weighted sum",
     )
+    p.add_argument(
+        "--progress",
+        action=argparse.BooleanOptionalAction,
+        default=True,
+        help="a progress bar per region (default on; --no-progress hides it)",
+    )
+
+
+def groups_of(args: argparse.Namespace) -> list[tuple[str, list[Region]]]:
+    """What to compare: the given regions as one group, or the shipped pairs."""
+    if args.regions and args.pair is not None:
+        raise DLEError("check-regions: give REGION folders or names, or --pair, not both")
+    if args.regions:
+        regions = distinct_regions(args.regions, "check-regions")
+        return [("regions", regions)]
+    pairs = shipped_pairs() if args.pair in (None, "all") else [args.pair]
+    return [(f"pair {pair}", regions_of_pair(pair)) for pair in pairs]
 
 
 def main(args: argparse.Namespace) -> int:
     if args.episodes <= 0:
         raise DLEError(f"--episodes must be positive, got {args.episodes}")
-    pairs = shipped_pairs() if args.pair == "all" else [args.pair]
+    groups = groups_of(args)  # unknown regions or pairs fail before any episode
     results = []
     start = time.perf_counter()
-    for pair in pairs:
-        config = EnvConfig(reward=RewardConfig(mode=args.reward))
-        found = check_pair(pair, args.episodes, args.seed, config)
+    config = EnvConfig(reward=RewardConfig(mode=args.reward))
+    for label, regions in groups:
+        found = check_regions(regions, args.episodes, args.seed, config, args.progress)
         results += found
-        winners = {r["winner"] for r in found}
-        names = ", ".join(r["region"] for r in found)
-        if len(found) == 1:
-            print(f"pair {pair}: one region ({names}), no ranking to flip")
-            continue
-        flip = "flips" if len(winners) == len(found) else "does NOT flip"
-        print(f"pair {pair}: the ranking {flip} between {names}")
+        print(f"{label}: {flip_verdict(found)}")
     print()
     print(markdown_table(results))
     print(
         f"\n({args.reward} reward, {args.episodes} episodes per policy and region, "
-        f"seeds {args.seed}.."
-        f"{args.seed + args.episodes - 1}, {time.perf_counter() - start:.0f} s)"
+        f"seeds {args.seed}..{args.seed + args.episodes - 1}; winners at the "
+        f"{int(100 * CI_LEVEL)} % level of the paired difference; "
+        f"{time.perf_counter() - start:.0f} s)"
     )
     return 0

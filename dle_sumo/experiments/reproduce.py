@@ -9,7 +9,8 @@ writes ``test.json``; an interrupted study reuses finished runs and resumes the 
 from their checkpoints.
 
 Output folder: ``<pair>/<policy>/seed_<k>/`` run directories, ``results.json``,
-``results.md`` (the table), ``params.json`` (parameter count against n_s).
+``results.md`` (the table), ``params.json`` (parameter count against n_s), and at the end
+``figures/`` drawn by ``python analysis/make_figures.py <out>`` (``draw_figures``).
 """
 
 from __future__ import annotations
@@ -17,6 +18,9 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import shlex
+import subprocess
+import sys
 import time
 from dataclasses import asdict, replace
 from pathlib import Path
@@ -147,8 +151,44 @@ def check_settings(out: Path, cfg) -> None:
         write(settings, json.dumps(mine, indent=2))
 
 
+# The figure scripts, in a clone of the repository (a wheel does not ship them)
+ANALYSIS = Path(__file__).resolve().parents[2] / "analysis"
+
+
+def draw_figures(out: str, script: str, draw: bool = True) -> str:
+    """Runs ``python analysis/SCRIPT OUT``, the very command a reader would, so the figures
+    a study draws and the ones redrawn by hand are the same code; returns the last line
+    to print: where the figures went, or why none were drawn, with the command either way."""
+    path = ANALYSIS / script
+    shown = path.relative_to(Path.cwd()) if path.is_relative_to(Path.cwd()) else path
+    command = f"python {shown} {shlex.quote(out)}"
+    if not draw or not path.is_file():
+        why = f"no {path}: it comes with a clone" if draw else "--no-figures"
+        return f"figures not drawn ({why}); draw them with: {command}"
+    print(f"drawing the figures: {command}", flush=True)
+    done = subprocess.run([sys.executable, str(path), out])  # its messages shown as they come
+    if done.returncode != 0:
+        raise DLEError(
+            f"{command} failed (exit {done.returncode}, its message above); the study's "
+            f"results are in {out}"
+        )
+    return f"figures in {Path(out) / 'figures'} (redraw: {command})"
+
+
+FIGURES_EPILOG = (
+    "At the end the figures are drawn into OUT/figures by 'python analysis/{script} OUT' "
+    "(the same script redraws them without training; --no-figures skips it)."
+)
+
+
+def add_figure_flag(p: argparse.ArgumentParser, script: str) -> None:
+    p.add_argument("--no-figures", action="store_true", help=f"do not run analysis/{script}")
+    p.epilog = FIGURES_EPILOG.format(script=script)
+
+
 def add_arguments(p: argparse.ArgumentParser) -> None:
     add_config_flags(p, StudyConfig)
+    add_figure_flag(p, "make_figures.py")
 
 
 def main(args: argparse.Namespace) -> int:
@@ -163,8 +203,10 @@ def main(args: argparse.Namespace) -> int:
         pair_regions(pair)  # unknown pairs fail before any work starts
     writable_dir(cfg.out)  # a file or an unwritable place fails now, not after the runs
     summary = reproduce(cfg)
-    print(markdown(summary))
+    # the quick preset's table is noise: its results only (under 60 lines), the rest in the file
+    print(markdown(summary, brief=str(Path(cfg.out) / "results.md") if cfg.quick else None))
     where = ran_on(cfg.executor, summary["workers"])
     print(f"wall time {summary['wall_s']:.0f} s on {where}; "
-          f"results in {cfg.out}")  # fmt: skip
+          f"results in {cfg.out}", flush=True)  # fmt: skip
+    print(draw_figures(cfg.out, "make_figures.py", not args.no_figures))
     return 0

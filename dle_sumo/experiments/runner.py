@@ -26,6 +26,8 @@ class EpisodeStats:
     crashed: bool = False
     crash: dict | None = None  # the env's crash record (kind, other vehicle, origin)
     mean_speed: float = 0.0  # m/s over the episode's decision steps
+    route_start: float = 0.0  # m along the ego's route after the reset (info's ego_route_pos)
+    route_end: float = 0.0  # ... and after the last step (metrics.driving: distance, pass)
     lane_changes: int = 0
     steps: int = 0
     complete: bool = False  # ended by the env (terminated / truncated), not by max_steps
@@ -58,6 +60,7 @@ def run_episode(
         region=str(info.get("region", "")), local_data=bool(info.get("local_data", False))
     )
     stats.seed = seed
+    stats.route_start = stats.route_end = float(info.get("ego_route_pos", 0.0))
     if on_reset is not None:
         on_reset(obs, info)
     speeds = []
@@ -78,6 +81,7 @@ def run_episode(
             stats.crash = info["crash"]
         stats.lane_changes += int(bool(info.get("lane_changed", False)))
         speeds.append(float(info.get("speed", 0.0)))
+        stats.route_end = float(info.get("ego_route_pos", stats.route_end))
         if on_step is not None:
             on_step(obs, action, reward, next_obs, terminated, truncated, info)
         obs = next_obs

@@ -12,7 +12,8 @@ The regions are written first by ``make-regions`` into ``<out>/regions`` (reused
 there). Runs go through the same executors as ``reproduce`` (process pool or Ray), each
 finished run writes ``test.json`` and an interrupted study resumes. Output: run
 directories ``n_s_<n>/<policy>/seed_<k>/`` and ``own/<region>/LM_own/seed_<k>/``,
-``results.json``, ``results.md``; figures: ``python analysis/plot_scale.py <out>``.
+``results.json``, ``results.md``; at the end ``figures/``, drawn by
+``python analysis/plot_scale.py <out>`` (``reproduce.draw_figures``).
 """
 
 from __future__ import annotations
@@ -26,7 +27,14 @@ from pathlib import Path
 from dle_sumo.errors import writable_dir
 from dle_sumo.experiments.executors import check_executor, ran_on
 from dle_sumo.experiments.flags import add_config_flags, config_from_args
-from dle_sumo.experiments.reproduce import check_settings, clear_stale_temps, execute, timing
+from dle_sumo.experiments.reproduce import (
+    add_figure_flag,
+    check_settings,
+    clear_stale_temps,
+    draw_figures,
+    execute,
+    timing,
+)
 from dle_sumo.experiments.study.plan import to_json, write
 from dle_sumo.experiments.study.scale_plan import (
     SCALE_QUICK,
@@ -94,6 +102,7 @@ def scale_study(cfg: ScaleConfig) -> dict:
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
     add_config_flags(p, ScaleConfig)
+    add_figure_flag(p, "plot_scale.py")
 
 
 def main(args: argparse.Namespace) -> int:
@@ -106,5 +115,6 @@ def main(args: argparse.Namespace) -> int:
     summary = scale_study(cfg)
     print(markdown_scale(summary))
     where = ran_on(cfg.executor, summary["workers"])
-    print(f"wall time {summary['wall_s']:.0f} s on {where}; results in {cfg.out}")
+    print(f"wall time {summary['wall_s']:.0f} s on {where}; results in {cfg.out}", flush=True)
+    print(draw_figures(cfg.out, "plot_scale.py", not args.no_figures))
     return 0

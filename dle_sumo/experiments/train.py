@@ -27,6 +27,7 @@ from __future__ import annotations
 import json
 import math
 import os
+import sys
 import time
 from collections import deque
 from dataclasses import asdict, dataclass, field, fields, replace
@@ -43,8 +44,9 @@ from dle_sumo.agents.config import AgentConfig
 from dle_sumo.agents.factory import AGENTS, make_agent
 from dle_sumo.env.config import EnvConfig, differences
 from dle_sumo.errors import (
+    Config,
     DLEError,
-    check_fields,
+    from_plain,
     region_list,
     writable_dir,
 )
@@ -66,7 +68,7 @@ from dle_sumo.regions import distinct_regions
 
 
 @dataclass(frozen=True)
-class TrainConfig:
+class TrainConfig(Config):
     agent: str  # dle | lm | gm
     regions: tuple[str, ...]  # comma-separated region names or folders, e.g. merge_1,merge_2
     steps: int  # env steps of training
@@ -98,7 +100,15 @@ class TrainConfig:
         "checkpoint_every": (1, None),
         "threads": (1, None),
     }
-    CHOICES: ClassVar[dict] = {"agent": tuple(AGENTS)}
+    CHOICES: ClassVar[dict] = {"agent": AGENTS}  # the registry itself: a new entry is a choice
+    WHERE: ClassVar[str] = "train config"
+    # added in 6e841ff; 0: the selecting evaluations run eval_episodes, as before it
+    OLD_VALUES: ClassVar[dict] = {"select_episodes": 0}
+
+    def __post_init__(self):
+        if not isinstance(self.regions, tuple) or not all(isinstance(r, str) for r in self.regions):
+            raise DLEError(f"{self.WHERE}: regions must be a list of names, got {self.regions!r}")
+        super().__post_init__()  # RANGES and CHOICES
 
     def to_dict(self) -> dict:
         d = asdict(self)
@@ -106,23 +116,10 @@ class TrainConfig:
         return d
 
     @classmethod
-    def from_dict(cls, data: dict) -> TrainConfig:
-        data = dict(data)
-        unknown = set(data) - {f.name for f in fields(cls)}
-        if unknown:
-            raise DLEError(f"config.json: unknown field(s) {', '.join(sorted(unknown))}")
-        data["regions"] = tuple(data["regions"])
-        if "agent_config" not in data:
-            raise DLEError("config.json: records no agent_config (a run of an older dle-sumo)")
-        data["agent_config"] = AgentConfig.from_dict(
-            data["agent_config"], "config.json: agent_config"
-        )
-        if "env_config" not in data:
-            raise DLEError(
-                "config.json: records no env_config (a run of an older dle-sumo); retrain it"
-            )
-        data["env_config"] = EnvConfig.from_dict(data["env_config"], "config.json: env_config")
-        return cls(**data)
+    def from_dict(cls, data: dict, where: str | None = None) -> TrainConfig:
+        """A run's config.json: fields added since it was written take their old values
+        (one line on stderr names them); unknown or other missing fields are refused."""
+        return from_plain(cls, data, where or "config.json")
 
 
 CHECKPOINT_KEYS = ("loop", "numpy_rng", "torch_rng", "metrics_bytes", "evals_bytes")
@@ -168,7 +165,7 @@ class RunFiles:
 
 
 def validate(cfg: TrainConfig) -> None:
-    check_fields(cfg, "train config")  # RANGES and CHOICES
+    """What TrainConfig's own checks (its ranges, on construction) leave: the regions."""
     if not cfg.regions:
         raise DLEError("--regions: at least one region is needed")
     twice = sorted({r for r in cfg.regions if cfg.regions.count(r) > 1})
@@ -366,15 +363,17 @@ def save_checkpoint(
 
 def evaluate_and_select(
     env, agent: Agent, cfg: TrainConfig, loop: LoopState, files: RunFiles
-) -> dict:
-    """A validation evaluation (its evals.jsonl line); best.pt follows the best one from
-    ``select_after`` of the run on. A driver first: the fewest collisions, then the highest
-    reward, on the validation seeds (disjoint from the test seeds)."""
+) -> tuple[dict, bool]:
+    """A validation evaluation (its evals.jsonl line) and whether best.pt now holds it:
+    best.pt follows the best one from ``select_after`` of the run on. A driver first: the
+    fewest collisions, then the highest reward, on the validation seeds (disjoint from
+    the test seeds)."""
     eligible = loop.step >= cfg.select_after * cfg.steps
     episodes = cfg.select_episodes if eligible and cfg.select_episodes else cfg.eval_episodes
     result = evaluate_agent(
-        env, agent, cfg.regions, episodes, agent.use_local, CURVE_SEED_BASE, level=CI_LEVEL
-    )
+        env, agent, cfg.regions, episodes, agent.use_local, CURVE_SEED_BASE, level=CI_LEVEL,
+        progress=cfg.progress,
+    )  # fmt: skip
     per_region = result["regions"]
     line = {
         "step": loop.step,
@@ -385,10 +384,11 @@ def evaluate_and_select(
     }
     append_line(files.evals, line)
     score = [-line["collision_rate"], line["mean_reward"]]
-    if eligible and score > (loop.best_score or [-math.inf, -math.inf]):
+    kept = eligible and score > (loop.best_score or [-math.inf, -math.inf])
+    if kept:
         loop.best_score, loop.best_step = score, loop.step
         save_atomic(model_record(agent, cfg, loop.step), files.best)
-    return line
+    return line, kept
 
 
 def learning_step(
@@ -512,6 +512,7 @@ def train(
         if resume:
             loop = resume_run(files, agent, rng, cfg, lock)
             if loop.done:
+                monitor.finished_already(files, loop)
                 return files.out
         own_env = env is None
         env = make_env(cfg.regions, cfg.env_config) if own_env else env
@@ -541,11 +542,13 @@ def run_loop(
     (or, in tests, the first checkpoint past ``stop_after_steps``)."""
     monitor.start(loop.step)
     while True:
-        if loop.step >= loop.next_eval:
-            line = evaluate_and_select(env, agent, cfg, loop, files)
-            loop.next_eval = past(loop.step, loop.next_eval, cfg.eval_every)
-            monitor.evaluated(line)
         finished = loop.step >= cfg.steps
+        # a run that ends with no evaluation from select_after on (one shorter than
+        # eval_every) is evaluated at its end, so that best.pt comes from an evaluation
+        if loop.step >= loop.next_eval or (finished and loop.best_step is None):
+            line, kept = evaluate_and_select(env, agent, cfg, loop, files)
+            loop.next_eval = past(loop.step, loop.next_eval, cfg.eval_every)
+            monitor.evaluated(line, kept)
         if finished or loop.step >= loop.next_ckpt:
             loop.next_ckpt = past(loop.step, loop.next_ckpt, cfg.checkpoint_every)
             save_checkpoint(files, agent, cfg, loop, rng, done=finished)
@@ -560,8 +563,9 @@ def run_loop(
 
 class Monitor:
     """What a person watching the run sees: the tqdm bar (steps, the mean reward of the
-    last 10 episodes, the collision rate of the last 100, epsilon; evaluations as lines)
-    and, optionally, TensorBoard scalars of every metrics line."""
+    last 10 episodes, the collision rate of the last 100, epsilon), hidden by
+    ``progress`` False; evaluations and each change of the kept model (best.pt) as lines
+    on stderr either way; optionally TensorBoard scalars of every metrics line."""
 
     def __init__(self, cfg: TrainConfig, tensorboard: Path | None):
         self.cfg, self.bar = cfg, None
@@ -589,12 +593,28 @@ class Monitor:
                 eps=f"{line['epsilon']:.2f}",
             )
 
-    def evaluated(self, line: dict) -> None:
-        if self.bar:
-            self.bar.write(
-                f"eval @ {line['step']}: reward {line['mean_reward']:.3f}, "
-                f"collisions {line['collision_rate']:.0%}"
-            )
+    def say(self, text: str) -> None:
+        """A line on stderr, above the bar where there is one."""
+        from tqdm import tqdm
+
+        tqdm.write(text, file=sys.stderr)
+
+    def evaluated(self, line: dict, kept: bool) -> None:
+        score = f"reward {line['mean_reward']:.3f}, collisions {line['collision_rate']:.0%}"
+        self.say(f"eval @ {line['step']:,}: {score}")
+        if kept:
+            self.say(f"kept best.pt: the evaluation at step {line['step']:,} ({score})")
+
+    def finished_already(self, files: RunFiles, loop: LoopState) -> None:
+        best = (
+            f"{files.best} (kept at step {loop.best_step:,})"
+            if loop.best_step is not None and files.best.is_file()
+            else "no best.pt (no evaluation selected one)"
+        )
+        self.say(
+            f"{files.out}: this run is finished ({loop.step:,} of {self.cfg.steps:,} steps), "
+            f"nothing to resume; its models: {best} and {files.model} (the final weights)"
+        )
 
     def close(self) -> None:
         if self.scalars:
@@ -628,7 +648,7 @@ def _resume(args) -> int:
         raise DLEError(f"{path}: not found (is {args.resume} a training run directory?)")
     writable_dir(args.resume, "--resume")
     try:
-        cfg = TrainConfig.from_dict(json.loads(path.read_text()))
+        cfg = TrainConfig.from_dict(json.loads(path.read_text()), str(path))
     except (ValueError, TypeError, KeyError) as exc:  # JSONDecodeError is a ValueError
         raise DLEError(f"{path}: malformed run config ({exc})") from None
     cfg = replace(cfg, out=str(args.resume))

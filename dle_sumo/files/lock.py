@@ -4,9 +4,9 @@ Two ``train`` in one run folder, or two ``reproduce`` on one ``--out``, would in
 their logs and record lengths that match neither. ``FolderLock`` holds ``fcntl.flock``
 on ``FOLDER/.dle-sumo.lock`` while a command writes there; the kernel drops the lock
 when its process ends, killed or not, so a stale lock never blocks a rerun (the file,
-holding the last holder's pid, stays). The temporaries of atomic writes are flocked by their writer too, so a
-cleaner can tell a live one (``in_use``) from what a kill left. Where ``fcntl`` is
-missing (not POSIX) nothing is locked.
+holding the last holder's pid, stays). The temporaries of atomic writes are flocked by
+their writer too, so a cleaner can tell a live one (``in_use``) from what a kill left.
+Where ``fcntl`` is missing (not POSIX) nothing is locked.
 """
 
 from __future__ import annotations

@@ -1,4 +1,4 @@
-"""One aggregator turns trajectory snapshots into per-lane-node sums (method.md §6).
+"""One aggregator turns trajectory snapshots into per-lane-node sums (docs/method.md §6).
 
 Both sources feed it the same snapshot (time step, vehicle ids, lane ids, lane positions,
 speeds, SUMO angles): a live libsumo run (``collect``) or SUMO FCD files (``fcd``). Every

@@ -1,4 +1,4 @@
-"""``dle-sumo collect``: build a region's local-data container (method.md §6).
+"""``dle-sumo collect``: build a region's local-data container (docs/method.md §6).
 
 Either runs the region's own traffic headlessly through libsumo (no ego, ``--runs``
 seeded runs of ``--seconds`` simulated seconds after the region's warm-up, with the SUMO
@@ -90,6 +90,61 @@ def collect_sumo(
 
     Returns the container and timing figures (vehicle-seconds per wall second).
     """
+    _check_collection(region, runs, seconds, seed, every)
+    graph = graph or build_lane_graph(region.net_file)
+    agg = Aggregator(region.net_file, graph)
+    warmup = region.warmup if warmup is None else float(warmup)
+    steps = int(round(seconds / region.step_length))
+    seeds = [seed + r for r in range(runs)]
+    wall = 0.0
+    # leave=None: the bar stays when it is the only one, goes when nested (make-regions)
+    bar = tqdm(
+        total=runs * steps, unit="step", desc=f"collect {region.id}", disable=not progress,
+        leave=None,
+    )  # fmt: skip
+    try:
+        for run, s in enumerate(seeds, 1):
+            bar.set_postfix_str(f"run {run}/{runs} (seed {s})")
+            with sumo_reported(region):
+                libsumo.start(["sumo", *sumo_args(region, s), *extra_sumo])
+            try:
+                if warmup > 0:
+                    libsumo.simulationStep(region.begin + warmup)
+                agg.new_run()
+                wall += _run(agg, steps, every, region.step_length * every, bar)
+            finally:
+                libsumo.close()
+    finally:
+        bar.close()
+    if agg.vehicle_seconds == 0:
+        raise DLEError(
+            f"{region.route_file}: no vehicle was on a lane of {region.net_file} in "
+            f"{runs} run(s) of {seconds:g} s; nothing to collect (the container is left as is)"
+        )
+    settings = {
+        "runs": runs, "seconds": seconds, "seed": seed, "every": every, "warmup": warmup,
+        "step_length": region.step_length, "sumo_args": _portable_args(region),
+        "extra_sumo": list(extra_sumo),
+    }  # fmt: skip
+    source = {
+        "source": "sumo", "routes_sha256": region.route_checksum(), "seeds": seeds,
+        "settings": settings,
+    }  # fmt: skip
+    return _container(region, graph, agg, source), _timing(agg, wall, runs * seconds)
+
+
+def _timing(agg: Aggregator, wall: float, sim_seconds: float) -> dict:
+    """How fast the collection ran: vehicle-seconds and simulated seconds per wall second."""
+    return {
+        "wall_s": wall,
+        "vehicle_seconds": agg.vehicle_seconds,
+        "vehicle_seconds_per_wall_s": agg.vehicle_seconds / wall if wall else 0.0,
+        "sim_seconds_per_wall_s": sim_seconds / wall if wall else 0.0,
+    }
+
+
+def _check_collection(region: Region, runs: int, seconds: float, seed: int, every: int) -> None:
+    """Settings that finish and make sense, and a process free for libsumo."""
     if runs < 1 or every < 1 or not in_range(seconds, 0.0, MAX_SECONDS, lo_open=True):
         raise DLEError(
             f"--runs ({runs}) and --every ({every}) must be >= 1, --seconds ({seconds}) "
@@ -115,73 +170,32 @@ def collect_sumo(
             "a libsumo simulation is already running in this process (an env?); libsumo holds "
             "one per process, so collect in a process of its own"
         )
-    graph = graph or build_lane_graph(region.net_file)
-    agg = Aggregator(region.net_file, graph)
-    warmup = region.warmup if warmup is None else float(warmup)
-    steps = int(round(seconds / region.step_length))
-    dt = region.step_length * every
-    seeds = [seed + r for r in range(runs)]
+
+
+def _run(agg: Aggregator, steps: int, every: int, dt: float, bar) -> float:
+    """One started simulation's ``steps``, every ``every``-th a snapshot of dt seconds;
+    its wall time."""
     veh = libsumo.vehicle
-    wall = 0.0
-    bar = tqdm(total=runs * steps, unit="step", desc=f"collect {region.id}", disable=not progress)
-    try:
-        for s in seeds:
-            with sumo_reported(region):
-                libsumo.start(["sumo", *sumo_args(region, s), *extra_sumo])
-            try:
-                if warmup > 0:
-                    libsumo.simulationStep(region.begin + warmup)
-                agg.new_run()
-                start = time.perf_counter()
-                for step in range(steps):
-                    libsumo.simulationStep()
-                    if step % every == 0:
-                        ids = veh.getIDList()
-                        agg.add(
-                            Snapshot(
-                                dt=dt,
-                                ids=list(ids),
-                                lanes=[veh.getLaneID(v) for v in ids],
-                                pos=np.array([veh.getLanePosition(v) for v in ids]),
-                                speed=np.array([veh.getSpeed(v) for v in ids]),
-                                angle=np.array([veh.getAngle(v) for v in ids]),
-                            )
-                        )
-                    if step % 100 == 99:
-                        bar.update(100)
-                wall += time.perf_counter() - start
-                bar.update(steps % 100)
-            finally:
-                libsumo.close()
-    finally:
-        bar.close()
-    if agg.vehicle_seconds == 0:
-        raise DLEError(
-            f"{region.route_file}: no vehicle was on a lane of {region.net_file} in "
-            f"{runs} run(s) of {seconds:g} s; nothing to collect (the container is left as is)"
-        )
-    source = {
-        "source": "sumo",
-        "routes_sha256": region.route_checksum(),
-        "seeds": seeds,
-        "settings": {
-            "runs": runs,
-            "seconds": seconds,
-            "seed": seed,
-            "every": every,
-            "warmup": warmup,
-            "step_length": region.step_length,
-            "sumo_args": _portable_args(region),
-            "extra_sumo": list(extra_sumo),
-        },
-    }
-    timing = {
-        "wall_s": wall,
-        "vehicle_seconds": agg.vehicle_seconds,
-        "vehicle_seconds_per_wall_s": agg.vehicle_seconds / wall if wall else 0.0,
-        "sim_seconds_per_wall_s": runs * seconds / wall if wall else 0.0,
-    }
-    return _container(region, graph, agg, source), timing
+    start = time.perf_counter()
+    for step in range(steps):
+        libsumo.simulationStep()
+        if step % every == 0:
+            ids = veh.getIDList()
+            agg.add(
+                Snapshot(
+                    dt=dt,
+                    ids=list(ids),
+                    lanes=[veh.getLaneID(v) for v in ids],
+                    pos=np.array([veh.getLanePosition(v) for v in ids]),
+                    speed=np.array([veh.getSpeed(v) for v in ids]),
+                    angle=np.array([veh.getAngle(v) for v in ids]),
+                )
+            )
+        if step % 100 == 99:
+            bar.update(100)
+    wall = time.perf_counter() - start
+    bar.update(steps % 100)
+    return wall
 
 
 TRAFFIC_TAGS = ("vehicle", "flow", "trip", "personFlow", "person", "container")

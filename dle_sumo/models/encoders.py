@@ -1,7 +1,7 @@
 """The decision-state encoder: vehicle MLP, road MLP + GraphSAGE, and the combiner g_phi.
 
 x_i = x^v_i W0 + sum_j relu(x^r_j) W1 for each vehicle i over the lane nodes it is linked
-to (method.md section 5). One pass yields both x_c (vehicle term only: the basic state)
+to (docs/method.md section 5). One pass yields both x_c (vehicle term only: the basic state)
 and x_l (with the road term): the road term is the only thing local data adds, so
 x_l - x_c is exactly what the regional statistics contribute, and MINE gets both at the
 cost of one forward pass.
@@ -17,7 +17,7 @@ import torch.nn.functional as F
 from torch import nn
 
 from dle_sumo import spec
-from dle_sumo.errors import check_fields
+from dle_sumo.errors import Config
 from dle_sumo.models.graphsage import GraphSAGE, mean_adjacency
 
 
@@ -42,7 +42,7 @@ def mlp(dims: list[int], last_relu: bool = True) -> MLP:
 
 
 @dataclass(frozen=True)
-class NetSize:
+class NetSize(Config):
     """The network's shape. ``hidden``: the encoders and GraphSAGE; ``state``: the
     per-vehicle decision state (the flat state is N_VEHICLES * state); ``head``: the
     Q-network's two hidden layers; ``dueling``: whether the head ends in value and
@@ -59,9 +59,8 @@ class NetSize:
     RANGES: ClassVar[dict] = {
         name: (1, None) for name in ("hidden", "state", "head", "sage_layers")
     }
-
-    def __post_init__(self):
-        check_fields(self, "network size")
+    WHERE: ClassVar[str] = "network size"
+    OLD_VALUES: ClassVar[dict] = {"dueling": False}  # added in 1b666b5: the plain head
 
 
 class DecisionEncoder(nn.Module):

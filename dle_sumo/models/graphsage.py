@@ -35,7 +35,7 @@ def mean_adjacency(edges: torch.Tensor, edge_mask: torch.Tensor, node_mask: torc
 
 
 class SAGELayer(nn.Module):
-    """h_N = relu(MEAN(h_u, u in N(n))); h' = relu(W [h, h_N]) (method.md section 5).
+    """h_N = relu(MEAN(h_u, u in N(n))); h' = relu(W [h, h_N]) (docs/method.md section 5).
 
     Masked nodes are not zeroed here: their columns of ``adj`` are 0, so they reach no
     neighbour, and ``GraphSAGE`` zeroes them once after the last layer.

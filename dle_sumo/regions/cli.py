@@ -1,12 +1,16 @@
-"""``dle-sumo regions``: the regions found, one line each with their manifest fields."""
+"""``dle-sumo regions``: the regions found, one line each with their manifest fields, after
+checking each one's route file against its net as the env will."""
 
 from __future__ import annotations
 
 import argparse
 import json
+import sys
 from dataclasses import asdict
 
-from dle_sumo.regions import check_unique_ids, load_region, shipped_region_folders
+from dle_sumo.errors import DLEError
+from dle_sumo.regions import Region, check_unique_ids, load_region, shipped_region_folders
+from dle_sumo.regions.routes import check_routes_on_net
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
@@ -14,10 +18,23 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--json", action="store_true", help="one JSON object per region")
 
 
+def check_routes(region: Region) -> None:
+    """The route file's edges and depart lanes against the net: the env's own check."""
+    import sumolib
+
+    try:
+        net = sumolib.net.readNet(str(region.net_file))
+    except Exception as exc:  # sumolib raises bare SAX/XML errors
+        raise DLEError(f"{region.net_file}: cannot read SUMO net ({exc})") from None
+    check_routes_on_net(region.route_file, net)
+
+
 def main(args: argparse.Namespace) -> int:
     folders = args.folders or shipped_region_folders()
-    regions = [load_region(folder) for folder in folders]
+    regions = [load_region(folder) for folder in folders]  # manifests, route files
     check_unique_ids(regions)
+    for r in regions:
+        check_routes(r)
     for r in regions:
         if args.json:
             print(json.dumps(asdict(r), default=str))
@@ -29,4 +46,9 @@ def main(args: argparse.Namespace) -> int:
             f"period={r.decision_period}s limit={r.speed_limit}m/s{extra} "
             f"ego_route={route}  {r.name}"
         )
+    print(
+        f"checked {len(regions)} region(s): manifest, and route file against the net (the "
+        f"ego's vType, the vehicles' vTypes, routes, edges and depart lanes)",
+        file=sys.stderr,
+    )
     return 0

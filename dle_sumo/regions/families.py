@@ -162,15 +162,7 @@ def tjunction(region_id: str, v: dict) -> RegionFiles:
         _edge("side1_in", "south1", "j1", 1, limit * v["side_speed"], 1),
         _edge("side2_in", "south2", "j2", 1, limit * v["side_speed"], 1),
     ]
-    straight = [("main_w", "main_m", n), ("main_m", "main_e", n)]
-    straight += [("opp_in", "opp_m", m), ("opp_m", "opp_out", m)]
-    cons = [_con(a, b, i, i) for a, b, lanes in straight for i in range(lanes)]
-    cons += [
-        _con("side1_in", "main_m", 0, 0),
-        _con("side1_in", "opp_out", 0, 0),
-        _con("side2_in", "main_e", 0, 0),
-        _con("side2_in", "opp_m", 0, 0),
-    ]
+    cons = _tj_connections(n, m)
     main = {"lcKeepRight": v["main_keep_right"], "lcSpeedGain": v["main_speed_gain"]}
     side_style = {
         "jmTimegapMinor": v["side_timegap"],
@@ -197,6 +189,19 @@ def tjunction(region_id: str, v: dict) -> RegionFiles:
         conflict_zone=(max(0.0, round(j1 - 60.0, 3)), round(j2 + 10.0, 3)),
         values=v,
     )
+
+
+def _tj_connections(n: int, m: int) -> list[str]:
+    """Lane by lane along both main directions; each side road turns right and left."""
+    straight = [("main_w", "main_m", n), ("main_m", "main_e", n)]
+    straight += [("opp_in", "opp_m", m), ("opp_m", "opp_out", m)]
+    cons = [_con(a, b, i, i) for a, b, lanes in straight for i in range(lanes)]
+    return cons + [
+        _con("side1_in", "main_m", 0, 0),
+        _con("side1_in", "opp_out", 0, 0),
+        _con("side2_in", "main_e", 0, 0),
+        _con("side2_in", "opp_m", 0, 0),
+    ]
 
 
 def _tj_flows(region_id: str, v: dict, n: int) -> str:

@@ -10,13 +10,13 @@ import difflib
 import hashlib
 import re
 import tomllib
-import xml.etree.ElementTree as ET
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
 from dle_sumo.errors import DLEError, number
 from dle_sumo.files.paths import has_control, leaves, sealed, sumo_expands
+from dle_sumo.regions.routes import check_route_file
 
 MANIFEST = "region.toml"
 _XML_COMMENT = re.compile(rb"<!--.*?-->", re.DOTALL)
@@ -314,38 +314,6 @@ def _sublane(options: tuple[str, ...], path: Path) -> bool:
     )
 
 
-SUBLANE_MODEL = "SL2015"  # the one lane-change model SUMO runs with --lateral-resolution
-
-# Route-file content that would make SUMO write files (a device's output, e.g. the ssm
-# device's device.ssm.file, or its default file in the working folder) or read another
-# file: refused, as options that do so are.
-_DEVICE_KEY = ("device.", "has.")
-
-
-def _check_route_file(route_file: Path, path: Path, sublane: bool = False) -> None:
-    """Refuses devices and includes; with the sublane model on (``sublane``), a vType of
-    another lane-change model than SL2015, which SUMO refuses mid-run (a FatalTraCIError
-    at the vehicle's insertion, after which libsumo is unusable)."""
-    try:
-        for _event, elem in ET.iterparse(route_file, events=("start",)):
-            key = elem.get("key", "") if elem.tag == "param" else ""
-            if elem.tag == "include" or key.startswith(_DEVICE_KEY):
-                what = f"<param key='{key}'>" if key else f"<{elem.tag}>"
-                raise DLEError(
-                    f"{route_file}: {what} is not allowed in a region's route file (SUMO "
-                    f"devices write files, includes read other files); referenced by {path}"
-                )
-            model = elem.get("laneChangeModel", SUBLANE_MODEL) if elem.tag == "vType" else ""
-            if sublane and model and model != SUBLANE_MODEL:
-                raise DLEError(
-                    f"{route_file}: vType '{elem.get('id')}' has laneChangeModel {model!r}, "
-                    f"which SUMO refuses with the sublane model that {path}'s sumo_options "
-                    f"turn on (--lateral-resolution): use {SUBLANE_MODEL} or drop the option"
-                )
-    except ET.ParseError as exc:
-        raise DLEError(f"{route_file}: malformed route file ({exc})") from None
-
-
 def _read_manifest(folder: Path) -> tuple[Path, dict]:
     """The manifest's path and its TOML, read only from inside the folder."""
     path = folder / MANIFEST
@@ -402,7 +370,7 @@ def load_region(name_or_path: str | Path) -> Region:
     for kind, file in (("net", region.net_file), ("routes", region.route_file)):
         if not file.is_file():
             raise DLEError(f"{path}: {kind} file {file} does not exist")
-    _check_route_file(region.route_file, path, _sublane(region.sumo_options, path))
+    check_route_file(region.route_file, path, region.ego.vtype, _sublane(region.sumo_options, path))
     check_timing(region, path)
     return region
 

@@ -1,12 +1,24 @@
-"""Route-file conventions shared by the shipped regions and make-regions: the Table I
-background vTypes, the ego's vType, the two families' routes, flow lines.
+"""Route files: the conventions they are written with, and the checks they are read with.
 
-``networks/generate_routes.py`` (the shipped regions' style tables) and the region
+Written: the Table I background vTypes, the ego's vType, the two families' routes, flow
+lines. ``networks/generate_routes.py`` (the shipped regions' style tables) and the region
 generator both write through these, so a generated region's traffic is built exactly as
 the shipped ones are (the shipped route files stay byte-identical).
+
+Read: ``check_route_file`` (by ``load_region``, so every command) and
+``check_routes_on_net`` (by ``dle-sumo regions`` and the env, against the net) refuse
+what SUMO would refuse only mid-run or at the ego's insertion, naming file and line.
 """
 
 from __future__ import annotations
+
+import difflib
+import re
+import xml.parsers.expat
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from dle_sumo.errors import DLEError
 
 # Paper Table I through SUMO: IDM, accel 3, decel 5, tau 1.5, minGap 5, delta 3.4-4.5,
 # desired speed about 50 km/h (speedFactor around 13.9 / 16.67 = 0.834 of the limit).
@@ -86,3 +98,209 @@ def routes_xml(comment: str, dists: list[str], body: str) -> str:
         "</routes>",
     ]
     return "\n".join(text) + "\n"
+
+
+# -- reading and checking a route file -------------------------------------------------------
+# vTypes SUMO defines itself (a vehicle without a type attribute is a DEFAULT_VEHTYPE)
+BUILTIN_VTYPES = frozenset(
+    f"DEFAULT_{kind}TYPE" for kind in ("VEH", "PED", "BIKE", "CONTAINER", "TAXI", "RAIL")
+)
+DEMAND_TAGS = ("vehicle", "flow", "trip")
+SUBLANE_MODEL = "SL2015"  # the one lane-change model SUMO runs with --lateral-resolution
+# Route-file content that would make SUMO write files (a device's output, e.g. the ssm
+# device's device.ssm.file, or its default file in the working folder) or read another
+# file: refused, as options that do so are.
+_DEVICE_KEY = ("device.", "has.")
+# a vType pasted inside a comment: SUMO ignores it, so it is named in the error
+_COMMENTED_VTYPE = re.compile(r"<vType(?:Distribution)?\b[^>]*?\bid\s*=\s*[\"']([^\"']*)[\"']")
+
+
+@dataclass
+class Demand:
+    """A vehicle, flow or trip: the vType and route it names, where it enters."""
+
+    tag: str
+    id: str
+    line: int
+    vtype: str
+    route: str  # the id of a route or routeDistribution; "" with an inline route or from/to
+    edges: tuple[str, ...]  # its inline route's edges, or from, via..., to
+    depart_lane: str
+
+
+@dataclass
+class RouteFile:
+    """What a route file defines and names, each with its line (expat's, 1-based)."""
+
+    path: Path
+    vtypes: dict[str, int] = field(default_factory=dict)  # vType, vTypeDistribution ids
+    routes: dict[str, tuple[tuple[str, ...], int]] = field(default_factory=dict)  # a
+    # routeDistribution is an id with no edges
+    demands: list[Demand] = field(default_factory=list)
+    refs: list[tuple[str, str, int, str]] = field(default_factory=list)  # (kind, id, line,
+    # who): a distribution's vTypes/routes, a route's refId
+    forbidden: list[tuple[str, int]] = field(default_factory=list)  # devices, includes
+    lane_changes: list[tuple[str, str, int]] = field(default_factory=list)  # vType, model
+    commented: dict[str, int] = field(default_factory=dict)  # vType ids in comments
+
+    def at(self, line: int) -> str:
+        return f"{self.path}:{line}"
+
+
+class _Reader:
+    """expat handlers filling a RouteFile: expat, unlike ElementTree, tells the line."""
+
+    def __init__(self, path: Path):
+        self.file = RouteFile(path)
+        self.stack: list[str] = []
+        self.parser = xml.parsers.expat.ParserCreate()
+        self.parser.StartElementHandler = self.start
+        self.parser.EndElementHandler = lambda _name: self.stack.pop()
+        self.parser.CommentHandler = self.comment
+
+    def comment(self, text: str) -> None:
+        for match in _COMMENTED_VTYPE.finditer(text):
+            line = self.parser.CurrentLineNumber + text.count("\n", 0, match.start())
+            self.file.commented.setdefault(match.group(1), line)
+
+    def start(self, name: str, attrs: dict[str, str]) -> None:
+        f, line = self.file, self.parser.CurrentLineNumber
+        parent = self.stack[-1] if self.stack else ""
+        self.stack.append(name)
+        key, own = attrs.get("key", ""), attrs.get("id", "")
+        if name == "include" or name == "param" and key.startswith(_DEVICE_KEY):
+            f.forbidden.append((f"<param key='{key}'>" if key else f"<{name}>", line))
+        elif name in ("vType", "vTypeDistribution"):
+            f.vtypes.setdefault(own, line)
+            if "laneChangeModel" in attrs:
+                f.lane_changes.append((own, attrs["laneChangeModel"], line))
+            who = f"vTypeDistribution '{own}'"
+            f.refs += [("vType", v, line, who) for v in attrs.get("vTypes", "").split()]
+        elif name == "routeDistribution":
+            f.routes.setdefault(own, ((), line))
+            who = f"routeDistribution '{own}'"
+            f.refs += [("route", r, line, who) for r in attrs.get("routes", "").split()]
+        elif name == "route":
+            self.route(attrs, line, parent)
+        elif name in DEMAND_TAGS:
+            ends = (attrs.get("from", ""), *attrs.get("via", "").split(), attrs.get("to", ""))
+            f.demands.append(
+                Demand(
+                    name, own, line, attrs.get("type", "DEFAULT_VEHTYPE"),
+                    attrs.get("route", ""), tuple(e for e in ends if e),
+                    attrs.get("departLane", ""),
+                )
+            )  # fmt: skip
+
+    def route(self, attrs: dict[str, str], line: int, parent: str) -> None:
+        edges = tuple(attrs.get("edges", "").split())
+        if parent in DEMAND_TAGS and self.file.demands:  # the vehicle's own route
+            self.file.demands[-1].edges = edges
+        elif "refId" in attrs:
+            self.file.refs.append(("route", attrs["refId"], line, "a route's refId"))
+        else:
+            self.file.routes.setdefault(attrs.get("id", ""), (edges, line))
+
+
+def read_route_file(path: Path) -> RouteFile:
+    """The route file's definitions and references; malformed XML is one line with its
+    file and line."""
+    reader = _Reader(path)
+    try:
+        with path.open("rb") as handle:
+            reader.parser.ParseFile(handle)
+    except xml.parsers.expat.ExpatError as exc:
+        why = xml.parsers.expat.ErrorString(exc.code)
+        raise DLEError(
+            f"{path}:{exc.lineno}: malformed route file ({why} at column {exc.offset + 1})"
+        ) from None
+    except OSError as exc:
+        raise DLEError(f"{path}: cannot read route file ({exc})") from None
+    return reader.file
+
+
+def check_route_file(
+    path: Path, manifest: Path, ego_vtype: str, sublane: bool = False
+) -> RouteFile:
+    """Refuses, by file and line, what SUMO would take badly: devices and includes, a vType
+    of another lane-change model than SL2015 with the sublane model on (``sublane``: SUMO
+    fails at the vehicle's insertion, after which libsumo is unusable), no ego vType (the
+    env fails at reset), and vType or route ids that resolve to nothing."""
+    routes = read_route_file(path)
+    for what, line in routes.forbidden:
+        raise DLEError(
+            f"{routes.at(line)}: {what} is not allowed in a region's route file (SUMO "
+            f"devices write files, includes read other files); referenced by {manifest}"
+        )
+    for vtype, model, line in routes.lane_changes if sublane else ():
+        if model != SUBLANE_MODEL:
+            raise DLEError(
+                f"{routes.at(line)}: vType '{vtype}' has laneChangeModel {model!r}, which "
+                f"SUMO refuses with the sublane model that {manifest}'s sumo_options turn "
+                f"on (--lateral-resolution): use {SUBLANE_MODEL} or drop the option"
+            )
+    _check_ego_vtype(routes, ego_vtype, manifest)
+    for d in routes.demands:
+        _resolve(routes, "vType", d.vtype, d.line, f"{d.tag} '{d.id}'")
+        if d.route:
+            _resolve(routes, "route", d.route, d.line, f"{d.tag} '{d.id}'")
+    for kind, name, line, who in routes.refs:
+        _resolve(routes, kind, name, line, who)
+    return routes
+
+
+def _check_ego_vtype(routes: RouteFile, vtype: str, manifest: Path) -> None:
+    if vtype in routes.vtypes or vtype in BUILTIN_VTYPES:
+        return
+    where = f"(field 'ego.vtype' of {manifest})"
+    if vtype in routes.commented:
+        raise DLEError(
+            f"{routes.path}: no vType '{vtype}' for the ego {where}: line "
+            f"{routes.commented[vtype]} has it only inside an XML comment, which SUMO ignores"
+        )
+    raise DLEError(
+        f"{routes.path}: no vType '{vtype}' for the ego {where}{_close(vtype, routes.vtypes)}"
+    )
+
+
+def _resolve(routes: RouteFile, kind: str, name: str, line: int, who: str) -> None:
+    """A vType or route id that the file defines (vTypes: or SUMO's own)."""
+    known = routes.vtypes if kind == "vType" else routes.routes
+    if name in known or kind == "vType" and name in BUILTIN_VTYPES:
+        return
+    raise DLEError(
+        f"{routes.at(line)}: {who} names {kind} '{name}', which {routes.path.name} does not "
+        f"define{_close(name, known)}"
+    )
+
+
+def _close(name: str, known) -> str:
+    close = difflib.get_close_matches(name, list(known), n=1)
+    return f" (did you mean '{close[0]}'?)" if close else ""
+
+
+def check_routes_on_net(route_file: Path, net) -> None:
+    """Every edge the route file names is in ``net`` (a sumolib net), and every numbered
+    departLane exists on its vehicle's first edge: SUMO would refuse them at its start or,
+    for a flow, when the flow first inserts, mid-run."""
+    routes = read_route_file(route_file)
+    for rid, (edges, line) in routes.routes.items():
+        _edges_in_net(routes, edges, line, f"route '{rid}'", net)
+    for d in routes.demands:
+        who = f"{d.tag} '{d.id}'"
+        _edges_in_net(routes, d.edges, d.line, who, net)
+        first = (d.edges or routes.routes.get(d.route, ((), 0))[0])[:1]
+        if not (first and d.depart_lane.isdigit()):  # a word (random, best, ...): SUMO's
+            continue
+        lanes = net.getEdge(first[0]).getLaneNumber()
+        if int(d.depart_lane) >= lanes:
+            raise DLEError(
+                f"{routes.at(d.line)}: {who} departs on lane {d.depart_lane} of edge "
+                f"'{first[0]}', which has {lanes} lane{'s' if lanes > 1 else ''} (0..{lanes - 1})"
+            )
+
+
+def _edges_in_net(routes: RouteFile, edges, line: int, who: str, net) -> None:
+    for edge in edges:
+        if not net.hasEdge(edge):
+            raise DLEError(f"{routes.at(line)}: {who} names edge '{edge}', which is not in the net")

@@ -1,4 +1,4 @@
-"""The lane-node graph of a SUMO net, read with sumolib (paper Sec. IV-B, method.md §5).
+"""The lane-node graph of a SUMO net, read with sumolib (paper Sec. IV-B, docs/method.md §5).
 
 Lane nodes lie on every lane's centre line (internal junction lanes included), spaced
 half the distance driven in one second at the lane's speed limit. Each node links to its
@@ -87,9 +87,47 @@ def build_lane_graph(net_file: str | Path) -> LaneGraph:
     if not lanes:
         raise DLEError(f"{net_file}: net has no lanes")
     lane_ids = [lane.getID() for lane in lanes]
-    first, count, spacing = [], [], []
-    pos, head, lane_of, vmax, width = [], [], [], [], []
-    off: list[float] = []
+    nodes = _lane_nodes(lanes)
+    first_a = np.array(nodes["first"])
+    count_a = np.array(nodes["count"])
+    index = {lane_id: i for i, lane_id in enumerate(lane_ids)}
+    edges_a = _node_edges(lanes, index, first_a, count_a)
+    n = len(nodes["offset"])
+    successor = np.full(n, -1, dtype=np.int64)
+    heads, first_listed = np.unique(edges_a[:, 0], return_index=True)
+    successor[heads] = edges_a[first_listed, 1]  # the first listed successor wins
+    offsets = np.array(nodes["offset"])
+    lane_a = np.array(nodes["lane"], dtype=np.int64)
+    position = np.array(nodes["position"])
+    length = np.array([lane.getLength() for lane in lanes])
+    links = lcs_links(lanes, index, lane_a, first_a, count_a, offsets, edges_a, length)
+    return LaneGraph(
+        lane_ids=lane_ids,
+        lane_first=first_a,
+        lane_count=count_a,
+        lane_spacing=np.array(nodes["spacing"]),
+        lane_length=length,
+        position=position,
+        heading=np.array(nodes["heading"]),
+        lane=lane_a,
+        offset=offsets,
+        speed_limit=np.array(nodes["speed_limit"]),
+        width=np.array(nodes["width"]),
+        edges=edges_a,
+        successor=successor,
+        lcs=LcsRows(links, position),
+        lanes_by_id=MappingProxyType(index),
+    )
+
+
+def _lane_nodes(lanes) -> dict[str, list]:
+    """Each lane cut into nodes NODE_TIME_SPACING s of its speed limit apart: per lane its
+    first node, node count and spacing; per node its position, heading, lane, offset along
+    the lane, speed limit and width."""
+    out: dict[str, list] = {key: [] for key in (
+        "first", "count", "spacing", "position", "heading", "lane", "offset", "speed_limit",
+        "width",
+    )}  # fmt: skip
     for i, lane in enumerate(lanes):
         shape = _clean_shape(lane.getShape())
         length = lane.getLength()
@@ -97,64 +135,39 @@ def build_lane_graph(net_file: str | Path) -> LaneGraph:
         scale = shape_len / length if length > 0 else 1.0
         step = max(NODE_TIME_SPACING * lane.getSpeed(), 0.5)
         n = max(1, int(math.ceil(length / step - 1e-9)))
-        first.append(len(off))
-        count.append(n)
-        spacing.append(step)
+        out["first"].append(len(out["offset"]))
+        out["count"].append(n)
+        out["spacing"].append(step)
         for k in range(n):
             o = k * step
             at = min(o * scale, shape_len - 1e-6)
-            pos.append(positionAtShapeOffset(shape, at))
+            out["position"].append(positionAtShapeOffset(shape, at))
             angle = rotationAtShapeOffset(shape, at)
             if angle is None:  # a degenerate shape: take its last segment
                 (x0, y0), (x1, y1) = shape[-2], shape[-1]
                 angle = math.atan2(y1 - y0, x1 - x0)
-            head.append(angle)
-            lane_of.append(i)
-            off.append(o)
-            vmax.append(lane.getSpeed())
-            width.append(lane.getWidth())
-    first_a = np.array(first)
-    count_a = np.array(count)
-    last = first_a + count_a - 1
-    index = {lane_id: i for i, lane_id in enumerate(lane_ids)}
+            out["heading"].append(angle)
+            out["lane"].append(i)
+            out["offset"].append(o)
+            out["speed_limit"].append(lane.getSpeed())
+            out["width"].append(lane.getWidth())
+    return out
 
+
+def _node_edges(lanes, index: dict[str, int], first: np.ndarray, count: np.ndarray) -> np.ndarray:
+    """The directed (from, to) node links: along each lane, and from a lane's last node to
+    the first of each lane it connects to (through the junction's internal lane)."""
+    last = first + count - 1
     edges: list[tuple[int, int]] = []
     for i in range(len(lanes)):
-        edges.extend((first_a[i] + k - 1, first_a[i] + k) for k in range(1, count_a[i]))
+        edges.extend((first[i] + k - 1, first[i] + k) for k in range(1, count[i]))
     for i, lane in enumerate(lanes):
         for conn in lane.getOutgoing():
             via = conn.getViaLaneID()
             target = via if via and via in index else conn.getToLane().getID()
             if target in index:
-                edges.append((int(last[i]), int(first_a[index[target]])))
-    edges_a = np.array(sorted(set(edges)), dtype=np.int64).reshape(-1, 2)
-
-    n = len(off)
-    successor = np.full(n, -1, dtype=np.int64)
-    heads, first_listed = np.unique(edges_a[:, 0], return_index=True)
-    successor[heads] = edges_a[first_listed, 1]  # the first listed successor wins
-    offsets = np.array(off)
-    lane_a = np.array(lane_of, dtype=np.int64)
-    position = np.array(pos)
-    length = np.array([lane.getLength() for lane in lanes])
-    links = lcs_links(lanes, index, lane_a, first_a, count_a, offsets, edges_a, length)
-    return LaneGraph(
-        lane_ids=lane_ids,
-        lane_first=first_a,
-        lane_count=count_a,
-        lane_spacing=np.array(spacing),
-        lane_length=length,
-        position=position,
-        heading=np.array(head),
-        lane=lane_a,
-        offset=offsets,
-        speed_limit=np.array(vmax),
-        width=np.array(width),
-        edges=edges_a,
-        successor=successor,
-        lcs=LcsRows(links, position),
-        lanes_by_id=MappingProxyType(index),
-    )
+                edges.append((int(last[i]), int(first[index[target]])))
+    return np.array(sorted(set(edges)), dtype=np.int64).reshape(-1, 2)
 
 
 def _clean_shape(shape):

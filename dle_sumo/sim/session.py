@@ -24,7 +24,7 @@ from typing import ClassVar
 import libsumo
 import numpy as np
 
-from dle_sumo.errors import DLEError, check_fields
+from dle_sumo.errors import Config, DLEError
 from dle_sumo.regions import Region
 from dle_sumo.sim.binaries import sumo_binary, sumo_error
 
@@ -47,7 +47,7 @@ _holder: tuple[int, weakref.ref] | None = None
 
 
 @dataclass(frozen=True)
-class SimConfig:
+class SimConfig(Config):
     """How SUMO runs under the env. The defaults are the ones the findings validated."""
 
     warm_states: int = 16  # warmed-up traffic states per region to start episodes from
@@ -60,9 +60,7 @@ class SimConfig:
         "extra_warmup": (0.0, None),
         "insert_attempts": (1, None),
     }
-
-    def __post_init__(self):
-        check_fields(self, "sim config")
+    WHERE: ClassVar[str] = "sim config"
 
 
 def sumo_args(region: Region, seed: int) -> list[str]:

@@ -156,7 +156,8 @@ def safety_checks(cfg: StudyConfig, rows: list[dict], scripted: dict) -> list[di
     LM_i and GM in their own regions collide at most SAFETY_MARGIN more often than the
     safer scripted policy there and rear-end a leader in at most REAR_END_BAR of the
     episodes; no seed's own-region APR is below OWN_APR_BAR; LM_12, GM and DLE have an
-    APR half-width of at most CI_BAR."""
+    APR half-width of at most CI_BAR (``ok`` None where there is no interval, as with
+    one seed: not judged, so not counted as failed)."""
     checks = []
 
     def row_of(pair, policy, tested):
@@ -197,10 +198,12 @@ def safety_checks(cfg: StudyConfig, rows: list[dict], scripted: dict) -> list[di
             add(pair, policy, both, "own-region APR", row["per_seed"]["apr_own"], OWN_APR_BAR,
                 upper=False)  # fmt: skip
             half = row["apr_own"][1]
+            known = half is not None and half == half  # no interval from one seed
             checks.append(
                 {"pair": pair, "policy": policy, "tested_on": both, "check": "APR half-width",
-                 "seed": None, "value": half, "bar": CI_BAR,
-                 "ok": bool(half == half and half <= CI_BAR + 1e-9)}
+                 "seed": None, "value": half if known else None, "bar": CI_BAR,
+                 "seeds": row.get("seeds"),
+                 "ok": bool(half <= CI_BAR + 1e-9) if known else None}
             )  # fmt: skip
     return checks
 
@@ -243,28 +246,41 @@ def _kinds(crashes: dict) -> list[str]:
     return cells
 
 
-def markdown(summary: dict) -> str:
-    """The study's tables: results, crashes by kind, safety checks, curves' ends."""
-    parts = [
-        _results_table(summary),
-        _taxonomy_table(summary.get("taxonomy", [])),
-        _checks_table(summary.get("checks", [])),
-        _curves_table(summary.get("curves", [])),
-    ]
+def markdown(summary: dict, brief: str | None = None) -> str:
+    """The study's tables: results, crashes by kind, safety checks, curves' ends.
+    ``brief`` (the results file's path): the results table only, then where the rest is
+    (what ``reproduce --quick`` prints, under 60 lines)."""
+    parts = [_results_table(summary)]
+    if brief is None:
+        parts += [
+            _taxonomy_table(summary.get("taxonomy", [])),
+            _checks_table(summary.get("checks", [])),
+            _curves_table(summary.get("curves", [])),
+        ]
+    else:
+        judged = [c for c in summary.get("checks", []) if c["ok"] is not None]
+        failed = sum(not c["ok"] for c in judged)
+        parts.append(
+            ["", f"Safety checks: {failed} of {len(judged)} judged failed; they, the crashes "
+             f"by kind and the training curves' ends are in {brief}"]
+        )  # fmt: skip
     return "\n".join(line for part in parts for line in part) + "\n"
 
 
 def _results_table(summary: dict) -> list[str]:
     cfg = summary["config"]
     head = (
+        "QUICK PRESET: tiny budget, one seed - the numbers are noise, not findings.\n"
+        if cfg["quick"]
+        else ""
+    )
+    head += (
         f"Study: {cfg['seeds']} seed(s) x {cfg['steps']} training steps per run, "
         f"{cfg['test_episodes']} test episodes per policy, region and seed; "
         f"± is the {int(100 * summary['ci_level'])}% confidence half-width over seeds "
         "(none with one seed). Each run is tested with the weights of its best validation "
         "evaluation; the final weights' scores are in the last two columns.\n"
     )
-    if cfg["quick"]:
-        head += "QUICK PRESET: tiny budget, one seed - the numbers are noise, not findings.\n"
     lines = [
         head,
         "| pair | policy | trained on | tested on | APR (own-optimal) | APR (GM) | R_c "
@@ -329,12 +345,20 @@ def _checks_table(checks: list[dict]) -> list[str]:
         bar = found[0]["bar"]
         bar_text = f"{100 * bar:.0f}%" if percent else f"{bar:.2f}"
         bound = "<=" if what != "own-region APR" else ">="
-        passed = sum(c["ok"] for c in found)
         lines.append(
             f"| {pair} | {policy} | {tested} | {what} | {values} | {bound} {bar_text} "
-            f"| {passed}/{len(found)} |"
+            f"| {_passed(found)} |"
         )
     return lines
+
+
+def _passed(found: list[dict]) -> str:
+    """The judged checks passed, as k/n; "n/a (1 seed)" where none could be judged."""
+    judged = [c for c in found if c["ok"] is not None]
+    if judged:
+        return f"{sum(c['ok'] for c in judged)}/{len(judged)}"
+    seeds = found[0].get("seeds")
+    return "n/a (1 seed)" if seeds == 1 else "n/a (no interval)"
 
 
 def _curves_table(curves: list[dict]) -> list[str]:

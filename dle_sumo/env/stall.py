@@ -1,0 +1,51 @@
+"""An ego that stands on a free road has failed the drive: the episode ends (terminated).
+
+The paper's simulator cannot park: highway-env's ego tracks target speeds of 20-30 m/s
+only. Here the speed levels reach 0, which SUMO's queues and junctions need, and under
+the paper's [0, 1] mapping a parked ego earns 0.846 a step against about 0.97 for the
+scripted rules, so standing still is nearly optimal (docs/environment.md, "Standing
+still"). The rule of the CARLA leaderboard ("agent blocked": a route is failed when the
+agent stands too long) ends that: below ``speed`` x the limit for ``decisions``
+consecutive decisions, with no leader closer than ``gap`` m to excuse it (a queue, a
+slower car ahead), the episode terminates, so the rest of its reward is forfeit as after
+a crash, without the collision term. Terminated, not truncated: failing the drive is a
+state of the task, and a learner must not bootstrap past it.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import ClassVar
+
+from dle_sumo.errors import Config
+
+
+@dataclass(frozen=True)
+class StallConfig(Config):
+    decisions: int = 0  # consecutive standing decisions that end the episode; 0: never
+    speed: float = 0.5  # "standing": below this fraction of the region's speed limit
+    gap: float = 50.0  # m: a leader on the ego's lanes closer than this excuses standing
+
+    RANGES: ClassVar[dict] = {
+        "decisions": (0, 1000),
+        "speed": (0.0, 1.0, True),
+        "gap": (0.0, 1000.0),
+    }
+    WHERE: ClassVar[str] = "stall config"
+
+
+class StallWatch:
+    """Counts an episode's consecutive standing decisions."""
+
+    def __init__(self, config: StallConfig):
+        self.config = config
+        self.run = 0
+
+    def standing(self, speed: float, limit: float) -> bool:
+        """Whether this speed counts as standing (then the leader is worth asking for)."""
+        return self.config.decisions > 0 and speed < self.config.speed * limit
+
+    def update(self, standing_free: bool) -> bool:
+        """One decision's verdict (standing with no close leader); True: the drive failed."""
+        self.run = self.run + 1 if standing_free else 0
+        return self.config.decisions > 0 and self.run >= self.config.decisions

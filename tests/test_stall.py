@@ -1,0 +1,71 @@
+"""An ego standing on a free road ends its episode when the stall rule is on
+(``env/stall.py``), and never when it is off (the default)."""
+
+from __future__ import annotations
+
+import math
+
+import gymnasium as gym
+import pytest
+
+from dle_sumo import spec
+from dle_sumo.env import ENV_ID
+from dle_sumo.env.config import EnvConfig
+from dle_sumo.env.stall import StallConfig, StallWatch
+from dle_sumo.errors import DLEError
+from dle_sumo.sim.session import SimConfig
+
+
+def park(region, stall: StallConfig) -> list[dict]:
+    """One episode of the action "slower" at every decision: its infos."""
+    config = EnvConfig(sim=SimConfig(warm_states=1), stall=stall)
+    env = gym.make(ENV_ID, region=str(region), config=config)
+    try:
+        _, info = env.reset(seed=0)
+        infos = [info]
+        terminated = truncated = False
+        while not (terminated or truncated):
+            _, _, terminated, truncated, info = env.step(spec.SLOWER)
+            infos.append({**info, "terminated": terminated, "truncated": truncated})
+        return infos
+    finally:
+        env.close()
+
+
+def test_a_parked_ego_on_a_free_road_fails_its_drive(road_region):
+    infos = park(road_region, StallConfig(decisions=3))
+    last = infos[-1]
+    assert last["terminated"] and last["stalled"] and not last["crashed"]
+    standing = [i["speed"] < 0.5 * 16.67 for i in infos[1:]]
+    assert standing[-3:] == [True, True, True]  # three standing decisions in a row
+    assert not any(i["stalled"] for i in infos[:-1])
+    assert all(type(i["stalled"]) is bool for i in infos)
+
+
+def test_off_by_default_the_parked_ego_reaches_the_horizon(road_region):
+    infos = park(road_region, StallConfig())
+    assert infos[-1]["truncated"] and not any(i["stalled"] for i in infos)
+    assert len(infos) - 1 == 40  # the test region's horizon
+
+
+def test_the_watch_counts_consecutive_standing_decisions():
+    watch = StallWatch(StallConfig(decisions=2, speed=0.5))
+    assert watch.standing(8.0, 20.0) and not watch.standing(10.0, 20.0)
+    assert [watch.update(s) for s in (True, False, True, True)] == [False, False, False, True]
+    assert not StallWatch(StallConfig()).standing(0.0, 20.0)  # off
+
+
+@pytest.mark.parametrize(
+    ("fields", "message"),
+    [
+        ({"decisions": -1}, r"stall config: decisions"),
+        ({"decisions": 2.5}, r"decisions must be an integer"),
+        ({"speed": math.nan}, r"stall config: speed.*nan"),
+        ({"speed": 0.0}, r"stall config: speed"),
+        ({"gap": math.inf}, r"stall config: gap"),
+    ],
+)
+def test_bad_stall_settings_are_refused_in_one_line(fields, message):
+    with pytest.raises(DLEError, match=message) as caught:
+        StallConfig(**fields)
+    assert "\n" not in str(caught.value)
