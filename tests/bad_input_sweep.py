@@ -176,6 +176,22 @@ def step_with(action: object):
     return make
 
 
+def env_config_of(config: object):
+    """An API case: the env made with something that is no EnvConfig."""
+
+    def make(work: Path):
+        def call() -> None:
+            import gymnasium as gym
+
+            from dle_sumo.env import ENV_ID
+
+            gym.make(ENV_ID, region=str(work / "region"), config=config).close()
+
+        return call
+
+    return make
+
+
 def symlink_escape(work: Path) -> list[str]:
     folder = work / "region"
     (folder / "out.net.xml").symlink_to(work / "escaped.net.xml")
@@ -1053,16 +1069,65 @@ CASES: list[Case] = [
             ("${HOME}", '["--default.carfollowmodel", "${HOME}"]', r"may not hold '\$'"),
             ("lone word", '["x.sumocfg"]', r"follows no option"),
             ("misspelt", '["--scal", "2"]', r"may not hold --scal \(did you mean --scale\?\)"),
+            ("departspeed a word", '["--default.departspeed", "banana"]', r"one of avg, desired"),
+            ("emergencydecel nan", '["--default.emergencydecel", "nan"]', r"\(0, 100\], got nan"),
         ]
     ],
     Case("sumo_options sublane with LC2013", sublane_lc2013, r"laneChangeModel 'LC2013'"),
+    # route-file values SUMO refuses at its start or mid-run: one line with file and line
+    *[
+        Case(
+            f"routes {shown}",
+            (
+                lambda was, now: (
+                    lambda work: [
+                        "regions",
+                        str(work / "region"),
+                        *(
+                            []
+                            if (work / "region" / "routes.rou.xml").write_text(
+                                (work / "region" / "routes.rou.xml")
+                                .read_text()
+                                .replace(was, now, 1)
+                            )
+                            else []
+                        ),
+                    ]
+                )
+            )(old, new),
+            expect,
+        )
+        for shown, old, new, expect in [
+            ("no path", 'from="AB" to="BC"', 'from="BC" to="AB"', r"xml:\d+: flow 'f': no path"),
+            ("model NOPE", '"IDM"', '"NOPE"', r"xml:\d+: vType 'ego' has carFollowModel 'NOPE'"),
+            ("accel -3", 'accel="3"', 'accel="-3"', r"rou\.xml:\d+: vType 'ego' attribute accel"),
+            ("probability 7", 'vehsPerHour="900"', 'probability="7"', r":\d+: flow 'f' .*\(0, 1\]"),
+            ("id twice", 'id="car"', 'id="ego"', r"rou\.xml:\d+: vType 'ego' is defined twice"),
+            (
+                "external entity",
+                "<routes>",
+                '<!DOCTYPE routes [<!ENTITY ext SYSTEM "/etc/hostname">]>\n<routes>',
+                r"rou\.xml:1: a region's route file may not declare entities",
+            ),
+        ]
+    ],
     Case(
         "collect SUMO's own error",
         lambda work: [
-            *region_with("sumo_options", '["--default.carfollowmodel", "x1"]', "collect")(work),
+            "collect",
+            str(work / "region"),
             "--quiet",
+            *(
+                []
+                if (work / "region" / "routes.rou.xml").write_text(
+                    (work / "region" / "routes.rou.xml")
+                    .read_text()
+                    .replace('id="ego"', 'id="ego" color="x1"')
+                )
+                else []
+            ),
         ],
-        r"SUMO failed to start .*: Error: Unknown model 'x1'",
+        r"SUMO failed to start .*: Error: Attribute 'color' .*Invalid color definition 'x1'",
         nothing_at("region/local_data.npz"),
     ),  # fmt: skip
     # collect: outputs over inputs, duplicate inputs, spans, a full disk
@@ -1146,6 +1211,53 @@ CASES: list[Case] = [
             "{run}",
         ),
         r"checkpoint.pt: written by an older dle-sumo .* cannot be loaded safely",
+    ),
+    # a best.pt written by pickle.dump, not torch.save: one line, torch's warning silenced
+    Case(
+        "evaluate best.pt a plain pickle",
+        run_dir_with(
+            {  # pickle.dumps({"policy": {}}, protocol=4)
+                "best.pt": lambda p: p.write_bytes(
+                    b"\x80\x04\x95\x0f" + bytes(7) + b"}\x94\x8c\x06policy\x94}\x94s."
+                )
+            },
+            *("evaluate", "{run}", "--regions", "merge_1"),
+        ),
+        r"best.pt: not a readable checkpoint",
+    ),
+    # a run written into a region folder would travel with the region, among its files
+    Case(
+        "train out in a region folder",
+        cli(*TRAIN, "--out", "{work}/region/run"),
+        r"--out .*region/run: lies inside the region folder .*region \(it holds region.toml\)",
+        nothing_at("region/run"),
+    ),
+    # one FCD file given under two names (a hard link) counts its vehicles twice
+    Case(
+        "collect FCD twice by a hard link",
+        lambda work: (
+            cli(
+                "collect", "{work}/region", "--from-fcd", "{file}", "{work}/hard", "--out", "o.npz"
+            )(work),
+            (work / "hard").hardlink_to(work / "afile"),
+        )[0],  # fmt: skip
+        r"hard: the same FCD file as .*afile",
+        nothing_at("o.npz"),
+    ),
+    # a make-regions rerun would delete a user's file inside a generated region folder
+    Case(
+        "make-regions rerun over a user's file",
+        lambda work: (
+            (work / "gen" / "r0").mkdir(parents=True),
+            (work / "gen" / "generated.json").write_text(
+                '{"files": ["generated.json", "r0"], "written": ["r0/region.toml"]}'
+            ),
+            (work / "gen" / "r0" / "region.toml").write_text("x"),
+            (work / "gen" / "r0" / "notes.md").write_text("mine"),
+            make_regions()(work),
+        )[-1],
+        r"--out .*gen: holds 'r0/notes.md', which make-regions did not write",
+        lambda work: None if (work / "gen/r0/notes.md").is_file() else "deleted r0/notes.md",
     ),
     # -- end run folders
     # -- issue 25: ranges that finish, values checked (CLI, configs, training, make-regions)
@@ -1277,6 +1389,8 @@ CASES: list[Case] = [
     Case("step a float", step_with(1.0), r"action 1.0 is not in the action space"),
     Case("step a bool", step_with(True), r"action True is not in the action space"),
     Case("step 5", step_with(5), r"action 5 is not in the action space Discrete\(5\)"),
+    Case("env config a dict", env_config_of({"speed_levels": 3}), r"config must be an EnvConfig"),
+    Case("env config a string", env_config_of("x"), r"config must be an EnvConfig .*, got str"),
     # -- end env
 ]
 

@@ -81,10 +81,11 @@ def test_malformed_net_file(region_copy):
 
 
 def test_malformed_route_file_passes_sumos_message_on(region_copy):
-    (region_copy / "routes.rou.xml").write_text("<routes><vType id='ego' accel='fast'/></routes>")
+    text = "<routes><vType id='ego' speedFactor='fast'/></routes>"  # a value only SUMO reads
+    (region_copy / "routes.rou.xml").write_text(text)
     with pytest.raises(DLEError) as e:
         make_env(region_copy)
-    assert_one_line(e, "SUMO failed to start", str(region_copy), "accel")
+    assert_one_line(e, "SUMO failed to start", str(region_copy), "distribution")
 
 
 def test_ego_route_not_in_the_net(region_copy):
@@ -95,8 +96,8 @@ def test_ego_route_not_in_the_net(region_copy):
 
 
 def test_sumo_that_fails_to_start(region_copy):
-    options = 'sumo_options = ["--default.carfollowmodel", "x1"]'  # a model SUMO does not know
-    edit_manifest(region_copy, "warmup = 20.0", f"warmup = 20.0\n{options}")
+    routes = region_copy / "routes.rou.xml"  # a colour SUMO cannot read
+    routes.write_text(routes.read_text().replace('id="ego"', 'id="ego" color="x1"'))
     with pytest.raises(DLEError) as e:
         make_env(region_copy)
     assert_one_line(e, "SUMO failed to start", "x1")

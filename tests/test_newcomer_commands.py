@@ -5,6 +5,7 @@ on stderr beside its JSON on stdout, a finished run's resume, the study's one-se
 from __future__ import annotations
 
 import json
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -190,3 +191,33 @@ def test_one_seed_checks_read_n_a_and_the_quick_table_is_brief():
     brief = markdown(summary, brief="out/results.md").splitlines()
     assert brief[0] == full[0] and len(brief) < 60 and len(full) > len(brief)
     assert brief[-1].startswith("Safety checks: ") and brief[-1].endswith("out/results.md")
+
+
+# -- evaluate names files and lines by region id, never past a file name's 255 bytes ------
+def twin_folders(road_region, tmp_path, ids) -> list[str]:
+    """Copies of the test region in folders all called ``x``, with the ids given."""
+    import shutil
+
+    folders = []
+    for k, region_id in enumerate(ids):
+        folder = shutil.copytree(road_region, tmp_path / f"d{k}" / "x")
+        manifest = folder / "region.toml"
+        manifest.write_text(manifest.read_text().replace('id = "test_road"', f'id = "{region_id}"'))
+        folders.append(str(folder))
+    return folders
+
+
+def test_evaluate_names_its_file_and_lines_by_region_id(tiny_run, road_region, tmp_path, capsys):
+    folders = twin_folders(road_region, tmp_path, ["road_a", "road_b"])
+    argv = ["evaluate", str(tiny_run), "--regions", ",".join(folders), "--episodes", "1"]
+    assert cli.main([*argv, "--no-progress", "--no-scripted"]) == 0
+    lines = capsys.readouterr().err.splitlines()
+    assert [line.split(":")[0] for line in lines[1:3]] == ["  road_a", "  road_b"]
+    written = tiny_run / "evaluation_best_nolocal_road_a+road_b.json"
+    assert lines[-1] == f"wrote {written}" and written.is_file()
+    long = [f"region_{k}_{'y' * 40}" for k in range(3)]  # joined: past MAX_TAGS
+    assert cli.main([*argv[:3], ",".join(twin_folders(road_region, tmp_path / "l", long)),
+                     "--episodes", "1", "--no-progress", "--no-scripted"]) == 0  # fmt: skip
+    written = Path(capsys.readouterr().err.splitlines()[-1].removeprefix("wrote "))
+    assert written.is_file() and len(written.name.encode()) <= 160
+    assert written.name.startswith(f"evaluation_best_nolocal_{long[0]}+2more-")

@@ -318,3 +318,144 @@ def test_make_regions_clears_its_own_killed_temporaries(tmp_path, monkeypatch):
     assert not any(p.exists() for p in killed) and all(p.exists() for p in others)
     left = sorted(p.name for p in tmp_path.iterdir() if p.name.startswith(".gen"))
     assert left == sorted([".gen.0a1b2c3d.tmp", live.name])  # and none of its own
+
+
+# -- run folders: evaluate's lock and file names, --out, finished runs, plain pickles ---------
+def test_evaluate_is_refused_while_another_dle_sumo_writes_the_run(runs, tmp_path, holder):
+    run = copy(runs["cut"], tmp_path)  # a train --resume still running: a mid-run model.pt
+    proc = holder(run)
+    with pytest.raises(DLEError, match=rf"{run}: another dle-sumo \(pid {proc.pid}\) holds") as err:
+        evaluate(run, ["fake_1"], 1, env=FakeDLEEnv(list(REGIONS)))
+    one_line(err)
+    assert not list(run.glob("evaluation_*"))
+    evaluate(run, ["fake_1"], 1, env=FakeDLEEnv(list(REGIONS)), write=False)  # reads only
+
+
+def test_evaluation_files_of_many_long_regions_stay_under_255_bytes(runs, tmp_path):
+    from dle_sumo.experiments.evaluate import evaluation_path
+
+    run = copy(runs["lm"], tmp_path)
+    names = [f"fake_{k:02d}_{'z' * 60}" for k in range(20)]
+    result = evaluate(run, names, 1, env=FakeDLEEnv(names), scripted=False)
+    (written,) = run.glob("evaluation_*")
+    assert len(written.name.encode()) <= 160
+    assert list(json.loads(written.read_text())["regions"]) == list(result["regions"]) == names
+    assert written.name.startswith(f"evaluation_best_nolocal_{names[0][:50]}+19more-")
+    shuffled = evaluation_path(run, "best", False, None, names[::-1])
+    assert shuffled.name.split("-")[-1] == written.name.split("-")[-1]  # the same set
+    other = evaluation_path(run, "best", False, None, names[:19])
+    assert other != written and "+18more-" in other.name
+    assert evaluation_path(run, "final", True, None, ["a", "b"]).name == (
+        "evaluation_final_local_a+b.json"
+    )
+
+
+def test_two_regions_of_one_id_are_refused_before_any_episode(runs, tmp_path):
+    from types import SimpleNamespace
+
+    from dle_sumo.experiments.evaluate import region_ids
+    from dle_sumo.regions import load_region
+
+    run = copy(runs["lm"], tmp_path)
+    with pytest.raises(DLEError, match=r"'a/fake_1' and 'b/fake_1' are both region id 'fake_1'"):
+        evaluate(run, ["a/fake_1", "b/fake_1"], 1, env=FakeDLEEnv(list(REGIONS)))
+    assert not list(run.glob("evaluation_*"))
+    env = SimpleNamespace(unwrapped=SimpleNamespace(regions=[]))
+    with pytest.raises(DLEError, match=r"'fake_1' and 'fake_1' are both"):
+        region_ids(env, ["fake_1", "fake_1"])
+    real = SimpleNamespace(unwrapped=SimpleNamespace(regions=[load_region("merge_1")]))
+    assert region_ids(real, ["merge_1", "tjunction_1"]) == ["merge_1", "tjunction_1"]
+
+
+def test_an_out_inside_a_region_folder_is_refused(tmp_path):
+    region = tmp_path / "region"
+    (region / "deep").mkdir(parents=True)
+    (region / "region.toml").write_text('id = "r"\n')
+    (tmp_path / "link").symlink_to(region / "deep")
+    for out in (region, region / "run", tmp_path / "link" / "run"):
+        with pytest.raises(DLEError, match=rf"--out {out}: lies inside the region folder {region}"):
+            train(config(out, "lm", steps=20), env=FakeDLEEnv(list(REGIONS)))
+    assert sorted(p.name for p in region.rglob("*")) == ["deep", "region.toml"]
+    train(config(tmp_path / "run", "lm", steps=20), env=FakeDLEEnv(list(REGIONS)))  # beside it
+
+
+@pytest.mark.parametrize(
+    ("change", "field"),
+    [
+        (lambda d: d.update(steps=400), r"steps=200 \(now 400\)"),
+        (lambda d: d["agent_config"].update(lr=0.5), r"agent_config.lr=0.0005 \(now 0.5\)"),
+    ],
+    ids=["steps", "lr"],
+)
+def test_a_finished_runs_edited_config_is_refused_not_called_finished(
+    runs, tmp_path, change, field
+):
+    run = copy(runs["lm"], tmp_path)
+    cfg = edit_config(run, change)
+    with pytest.raises(DLEError, match=field) as err:
+        train(cfg, env=FakeDLEEnv(list(REGIONS)), resume=True)
+    assert "config.json: differs from the settings checkpoint.pt was trained with" in one_line(err)
+
+
+def test_a_plain_pickle_is_one_error_and_no_torch_warning(tmp_path, recwarn):
+    import pickle
+
+    path = tmp_path / "best.pt"
+    path.write_bytes(pickle.dumps({"policy": {"w": [1.0]}}, protocol=4))
+    with pytest.raises(DLEError, match=r"best.pt: not a readable checkpoint") as err:
+        ckpt.load(path)
+    one_line(err)
+    assert not [w for w in recwarn if "torch" in str(w.filename)], [str(w.message) for w in recwarn]
+
+
+def test_one_fcd_file_under_two_names_is_refused_hard_links_too(tmp_path):
+    from dle_sumo.local.fcd import check_fcd_files
+
+    fcd = tmp_path / "fcd.xml"
+    fcd.write_text("<fcd-export/>\n")
+    os.link(fcd, tmp_path / "hard.xml")
+    (tmp_path / "sym.xml").symlink_to(fcd)
+    shutil.copy(fcd, tmp_path / "copy.xml")
+    for twin in ("hard.xml", "sym.xml"):
+        with pytest.raises(DLEError, match=rf"{twin}: the same FCD file as {fcd}"):
+            check_fcd_files([fcd, tmp_path / twin])
+    assert check_fcd_files([fcd, tmp_path / "copy.xml"]) == [fcd, tmp_path / "copy.xml"]
+
+
+# -- make-regions: a rerun never deletes a file it did not write -------------------------------
+def test_a_make_regions_rerun_keeps_a_users_file_in_a_region_folder(tmp_path):
+    from dle_sumo.experiments import make_regions as gen
+
+    out = tmp_path / "gen"
+    cfg = gen.GenerateConfig(family="merge", count=1, seed=0, collect_runs=1,
+                             collect_seconds=10.0, check_episodes=0)  # fmt: skip
+    gen.generate(cfg, out, log=lambda _: None)
+    written = json.loads((out / gen.MARKER).read_text())["written"]
+    assert "merge_s0_000/region.toml" in written and "merge_s0_000/local_data.npz" in written
+    notes = out / "merge_s0_000" / "notes.md"
+    notes.write_text("mine")
+    with pytest.raises(DLEError, match=r"holds 'merge_s0_000/notes.md', which make-regions did"):
+        gen.generate(cfg, out, log=lambda _: None)
+    assert notes.read_text() == "mine"
+    notes.unlink()
+    (out / "merge_s0_000" / "sub").mkdir()  # a folder of the user's, empty or not
+    with pytest.raises(DLEError, match=r"holds 'merge_s0_000/sub'"):
+        gen.check_out(out)
+    (out / "merge_s0_000" / "sub").rmdir()
+    (out / "merge_s0_000" / temp_path(Path("local_data.npz")).name).write_text("killed")
+    gen.generate(cfg, out, log=lambda _: None)  # its own leftovers only: replaced
+
+
+def test_an_older_make_regions_output_is_compared_with_what_a_region_gets(tmp_path):
+    from dle_sumo.experiments import make_regions as gen
+
+    out = tmp_path / "gen"
+    (out / "r0").mkdir(parents=True)
+    for name in gen.REGION_FILES:
+        (out / "r0" / name).write_text("x")
+    (out / gen.MARKER).write_text(json.dumps({"files": ["r0", gen.MARKER]}))  # no "written"
+    gen.check_out(out)
+    (out / "r0" / "results.csv").write_text("mine")
+    with pytest.raises(DLEError, match=r"--out .*gen: holds 'r0/results.csv'") as err:
+        gen.check_out(out)
+    one_line(err)

@@ -5,6 +5,7 @@ The one-line refusals are cases of tests/bad_input_sweep.py; these check the mec
 from __future__ import annotations
 
 import errno
+import re
 import subprocess
 import xml.etree.ElementTree as ET
 from pathlib import Path
@@ -15,7 +16,7 @@ import pytest
 from dle_sumo import cli
 from dle_sumo.errors import DLEError
 from dle_sumo.regions import load_region
-from dle_sumo.regions.manifest import _BOOL, ALLOWED_SUMO_OPTIONS, sumo_option_pairs
+from dle_sumo.regions.manifest import _BOOL, ALLOWED_SUMO_OPTIONS, _WordsOr, sumo_option_pairs
 from dle_sumo.sim.binaries import sumo_binary, sumo_error
 from dle_sumo.sim.netconvert import netconvert_options, netconvert_words
 
@@ -28,7 +29,7 @@ FCD = (
 
 def test_every_allowed_sumo_option_is_sumos_with_a_rule_of_its_type(tmp_path):
     """The allowlist against SUMO's own option table: each option exists, a BOOL has the
-    true/false rule, a number a range, a word a set of words or None."""
+    true/false rule, a number a range, a word a set of words or words-or-a-number."""
     template = tmp_path / "sumo.xml"
     subprocess.run([sumo_binary("sumo"), "--save-template", str(template)], check=True)
     kinds = {elem.tag: elem.get("type") for section in ET.parse(template).getroot()
@@ -41,7 +42,9 @@ def test_every_allowed_sumo_option_is_sumos_with_a_rule_of_its_type(tmp_path):
         elif kind in ("FLOAT", "TIME", "INT"):
             assert isinstance(rule, tuple) and rule[0] < rule[1], option
         else:
-            assert rule is None or isinstance(rule, frozenset) and rule != _BOOL, option
+            assert isinstance(rule, _WordsOr) or isinstance(rule, frozenset) and rule != _BOOL, (
+                option
+            )
 
 
 def test_sumo_options_pair_as_sumo_reads_them():
@@ -62,6 +65,58 @@ def test_allowed_values_load(region_copy):
         path.read_text().replace("warmup = 20.0", f"warmup = 20.0\nsumo_options = {options}")
     )
     assert load_region(region_copy).sumo_options[:2] == ("--scale", "1.5")
+
+
+def _with_options(folder: Path, options: str) -> None:
+    path = folder / "region.toml"
+    path.write_text(
+        path.read_text().replace("warmup = 20.0", f"warmup = 20.0\nsumo_options = {options}")
+    )
+
+
+@pytest.mark.parametrize(
+    ("options", "expect"),
+    [
+        ('["--default.departspeed", "banana"]', "departspeed must be one of avg, desired, last"),
+        ('["--default.departspeed", "-1"]', "departspeed must be finite and in [0, 100]"),
+        ('["--default.emergencydecel", "nan"]', "emergencydecel must be finite and in (0, 100]"),
+        ('["--default.emergencydecel", "0"]', "emergencydecel must be finite and in (0, 100]"),
+        ('["--default.departlane", "1.5"]', "departlane must be one of allowed, best, best_prob"),
+        ('["--default.carfollowmodel", "PWagner2011"]', "carfollowmodel must be one of ACC,"),
+        ('["--default.carfollowmodel", "CC"]', "carfollowmodel must be one of ACC,"),
+    ],
+)
+def test_word_or_number_options_take_only_what_sumo_reads(region_copy, options, expect):
+    _with_options(region_copy, options)
+    with pytest.raises(DLEError, match=re.escape(expect)):
+        load_region(region_copy)
+
+
+@pytest.mark.parametrize(
+    "value",
+    ['["--default.departspeed", "desired"]', '["--default.departspeed", "3.5"]',
+     '["--default.departlane", "best"]', '["--default.departlane", "1"]',
+     '["--default.emergencydecel", "decel"]', '["--default.emergencydecel", "9"]',
+     '["--default.carfollowmodel", "EIDM"]'],
+)  # fmt: skip
+def test_sumos_words_and_numbers_load(region_copy, value):
+    _with_options(region_copy, value)
+    assert load_region(region_copy).sumo_options[1] == value.split('"')[3]
+
+
+def test_sumo_reported_folds_libsumos_lines_into_one(tmp_path):
+    """libsumo's exception for an entity it cannot read spans three lines."""
+    from types import SimpleNamespace
+
+    from dle_sumo.sim.session import sumo_reported
+
+    text = "entity 'ext' not found\n In file 'r.rou.xml'\n At line/column 28/6.\n"
+    with pytest.raises(DLEError) as e, sumo_reported(SimpleNamespace(folder=tmp_path)):
+        raise RuntimeError(text)
+    assert str(e.value) == (
+        f"SUMO failed to start for {tmp_path}: entity 'ext' not found; In file 'r.rou.xml'; "
+        "At line/column 28/6."
+    )
 
 
 def test_sublane_with_sl2015_loads(region_copy):

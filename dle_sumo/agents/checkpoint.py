@@ -15,6 +15,7 @@ from __future__ import annotations
 import _compat_pickle
 import pickle
 import re
+import warnings
 import zipfile
 from collections.abc import Callable, Iterator
 from pathlib import Path
@@ -38,7 +39,9 @@ def load(path: Path, device="cpu", keys: tuple[str, ...] = ()):
     """A checkpoint's dict; a truncated, foreign or incomplete file, or one that would run
     code when unpickled, is a one-line DLEError."""
     try:
-        data = torch.load(path, map_location=device, weights_only=True)
+        with warnings.catch_warnings():  # torch warns about a plain pickle, then fails
+            warnings.simplefilter("ignore")
+            data = torch.load(path, map_location=device, weights_only=True)
     except FileNotFoundError:
         raise DLEError(f"{path}: not found") from None
     except pickle.UnpicklingError as exc:

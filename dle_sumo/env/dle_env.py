@@ -122,6 +122,11 @@ class DLESumoEnv(gym.Env):
         config: EnvConfig | None = None,
     ):
         check_free()  # before the regions' loading: a second env is refused at once
+        if config is not None and not isinstance(config, EnvConfig):  # a dict, a string
+            raise DLEError(
+                f"config must be an EnvConfig (EnvConfig.from_dict reads a saved one), got "
+                f"{type(config).__name__}"
+            )
         self.config = config or EnvConfig()
         if region is None:  # the first shipped region, so that a bare make() works
             shipped = shipped_region_folders()

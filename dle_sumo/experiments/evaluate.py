@@ -16,6 +16,7 @@ validation seeds.
 
 from __future__ import annotations
 
+import hashlib
 import json
 import math
 import sys
@@ -34,6 +35,7 @@ from dle_sumo.experiments.metrics import CI_LEVEL, driving, driving_scores, mean
 from dle_sumo.experiments.runner import run_episode
 from dle_sumo.experiments.setup import check_device, check_env_config, make_env, set_threads
 from dle_sumo.files.atomic import write_text_atomic
+from dle_sumo.files.lock import FolderLock
 from dle_sumo.regions import distinct_regions
 
 EVAL_SEED_BASE = 1_000_000  # final evaluations: seeds 1_000_000 + i, the same for all runs
@@ -217,8 +219,9 @@ def evaluate(
     progress: bool = False,
 ) -> dict:
     """Evaluates a run's policy greedily on fixed test seeds; writes
-    ``evaluation_<which>_<local>_<regions>.json`` into the run directory (unless ``write``
-    is False; ``evaluation_path``) and returns the same summary.
+    ``evaluation_<which>_<local>_<region ids>.json`` into the run directory (unless
+    ``write`` is False; ``evaluation_path``), holding the run folder's lock throughout, so
+    a train still writing the run refuses it; returns the same summary.
 
     :param run_dir: a training run directory.
     :param regions: region names or folders to test in.
@@ -237,17 +240,36 @@ def evaluate(
     set_threads(1)
     run_dir = Path(run_dir)
     agent, saved = load_policy(run_dir, device, which)
+    lock = FolderLock(run_dir, "run folder")  # a train still writing it (its model.pt)
+    if write:
+        lock.acquire()
+    try:
+        return _evaluate(
+            run_dir, agent, saved, regions, episodes, local, env, seed_base, write,
+            local_from, scripted, progress,
+        )  # fmt: skip
+    finally:
+        lock.release()
+
+
+def _evaluate(
+    run_dir, agent, saved, regions, episodes, local, env, seed_base, write, local_from,
+    scripted, progress,
+) -> dict:  # fmt: skip
+    """``evaluate``'s work, in the locked run folder; the file is named before any episode."""
     local = agent.use_local if local is None else bool(local)
     own_env = env is None
     env = make_env(regions, saved["env_config"]) if own_env else env
-    check_env_config(env, saved["env_config"], f"the model of {run_dir}")
     try:
+        check_env_config(env, saved["env_config"], f"the model of {run_dir}")
+        ids = region_ids(env, regions)
+        path = evaluation_path(run_dir, saved["model"], local, local_from, ids)
         result = evaluate_agent(
             env, agent, regions, episodes, local, seed_base, local_from=local_from,
             progress=progress,
         )  # fmt: skip
-        for summary in result["regions"].values():
-            summary["D"] = None  # without the scripted policies: no scale
+        for name, region_id in zip(regions, ids, strict=True):
+            result["regions"][name].update(region_id=region_id, D=None)  # D: no scale yet
         scripted_scale(env, result, regions if scripted else [], episodes, seed_base, progress)
     finally:
         if own_env:
@@ -256,8 +278,30 @@ def evaluate(
     result = {**header(run_dir, saved, seeds, local, local_from), "params": agent.n_params(),
               **result}  # fmt: skip
     if write:
-        write_text_atomic(evaluation_path(result, regions), json.dumps(result, indent=2))
+        try:
+            write_text_atomic(path, json.dumps(result, indent=2))
+        except OSError as exc:
+            raise DLEError(f"{path}: cannot write the evaluation ({exc.strerror})") from None
     return result
+
+
+def region_ids(env, regions: list[str]) -> list[str]:
+    """The id of each region given (a name or a folder: its manifest's id; a stand-in
+    env without Region objects: the name's last part); two regions of one id refused,
+    since files and summary lines are named by id."""
+    from dle_sumo.regions import Region, load_region
+
+    real = any(isinstance(r, Region) for r in getattr(env.unwrapped, "regions", ()))
+    ids = [load_region(r).id if real else Path(r).name for r in regions]
+    first: dict[str, str] = {}
+    for name, region_id in zip(regions, ids, strict=True):
+        if region_id in first:
+            raise DLEError(
+                f"--regions: '{first[region_id]}' and '{name}' are both region id "
+                f"'{region_id}'; evaluate each once"
+            )
+        first[region_id] = name
+    return ids
 
 
 def header(run_dir: Path, saved: dict, seeds: list[int], local: bool, local_from) -> dict:
@@ -277,13 +321,29 @@ def header(run_dir: Path, saved: dict, seeds: list[int], local: bool, local_from
     }
 
 
-def evaluation_path(result: dict, regions: list[str]) -> Path:
-    """Where ``evaluate`` writes a result: named by its model, local data and regions."""
-    tags = "+".join(Path(r).name for r in regions)  # a region may be given as a folder
-    data = ("local" if result["local_data"] else "nolocal") + (
-        "-swapped" if result["local_data_from"] else ""
+MAX_TAGS = 100  # bytes of region ids in a file name (names end at 255 bytes)
+
+
+def evaluation_path(run_dir, model: str, local: bool, local_from, ids: list[str]) -> Path:
+    """Where ``evaluate`` writes a result: named by its model, local data and region ids;
+    the ids joined while short, else the first, the count of the others and a hash of
+    them all (20 regions, or long ids, would pass the file system's 255 bytes)."""
+    tags = "+".join(ids)
+    if len(tags.encode()) > MAX_TAGS:
+        digest = hashlib.sha256("\n".join(sorted(ids)).encode()).hexdigest()[:10]
+        first = ids[0].encode()[: MAX_TAGS // 2].decode(errors="ignore")
+        more = f"+{len(ids) - 1}more" if len(ids) > 1 else ""
+        tags = f"{first}{more}-{digest}"
+    data = ("local" if local else "nolocal") + ("-swapped" if local_from else "")
+    return Path(run_dir) / f"evaluation_{model}_{data}_{tags}.json"
+
+
+def result_path(result: dict) -> Path:
+    """The file an evaluation's result was written to (``evaluation_path``)."""
+    ids = [s["region_id"] for s in result["regions"].values()]
+    return evaluation_path(
+        result["run"], result["model"], result["local_data"], result["local_data_from"], ids
     )
-    return Path(result["run"]) / f"evaluation_{result['model']}_{data}_{tags}.json"
 
 
 def run_steps(run_dir: Path) -> int | None:
@@ -300,7 +360,10 @@ def model_label(result: dict) -> str:
     of = f" of {result['run_steps']:,}" if result.get("run_steps") else ""
     if result["model"] == "best":
         return f"best.pt, kept at step {result['trained_steps']:,}{of}"
-    return f"model.pt, the final weights at step {result['trained_steps']:,}{of}"
+    steps, total = result["trained_steps"], result.get("run_steps")
+    if total and steps < total:  # a run stopped (killed) before its end
+        return f"model.pt, the last saved weights at step {steps:,}{of} (the run is unfinished)"
+    return f"model.pt, the final weights at step {steps:,}{of}"
 
 
 def _interval(s: dict) -> str:
@@ -322,10 +385,10 @@ def summary_lines(result: dict) -> list[str]:
         f"{result['agent']} run {result['run']}: {model_label(result)}; "
         f"{local}, test seeds {first:,}..{last:,}"
     ]
-    for name, s in result["regions"].items():
+    for s in result["regions"].values():
         d = "" if s["D"] is None else f", D {s['D']:.2f}"
         lines.append(
-            f"  {Path(name).name}: return {s['mean_reward']:.3f}{_interval(s)}, "
+            f"  {s['region_id']}: return {s['mean_reward']:.3f}{_interval(s)}, "
             f"collisions {_pct(s['collision_rate'])}, passes {_pct(s['pass_rate'])}, "
             f"{s['mean_speed']:.1f} m/s{d}"
         )
@@ -403,7 +466,7 @@ def main(args) -> int:
     print(json.dumps(shown, indent=2))
     for line in summary_lines(result):
         print(line, file=sys.stderr)
-    print(f"wrote {evaluation_path(result, regions)}", file=sys.stderr)
+    print(f"wrote {result_path(result)}", file=sys.stderr)
     if args.model == "best" and result["model"] == "final":
         print(
             f"note: {args.run_dir} has no best.pt (no selection evaluation ran): these are "

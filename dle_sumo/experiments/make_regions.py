@@ -28,7 +28,7 @@ from pathlib import Path
 import numpy as np
 
 from dle_sumo.errors import DLEError, cli_number, nonneg_int, positive_int, writable_dir
-from dle_sumo.files.atomic import remove_stale_temps, temp_path
+from dle_sumo.files.atomic import is_temp, remove_stale_temps, temp_path
 from dle_sumo.files.lock import claim
 from dle_sumo.regions import MANIFEST, Region, load_region
 from dle_sumo.regions.families import DECISION_PERIOD, DEPART_POS, HORIZON, WRITERS, RegionFiles
@@ -204,22 +204,65 @@ def check_out(out: Path) -> None:
             f"--out {out}: is a symbolic link; give the folder it points to, {out.resolve()}"
         )
     writable_dir(out)
-    if not out.is_dir():
+    if not out.is_dir() or not any(out.iterdir()):
         return
-    entries = sorted(p.name for p in out.iterdir())
-    if not entries:
-        return
-    known: set[str] = set()
-    try:
-        known = set(json.loads((out / MARKER).read_text())["files"])
-    except (OSError, ValueError, KeyError, TypeError):
-        pass
-    extra = [e for e in entries if e not in known]
-    if extra:
+    extra = next(unexpected_files(out, read_marker(out)), None)
+    if extra is not None:
         raise DLEError(
-            f"--out {out}: holds {extra[0]!r}, which make-regions did not write; give a new or "
-            f"empty folder, or an earlier make-regions output"
+            f"--out {out}: holds {extra!r}, which make-regions did not write (a rerun "
+            f"replaces the folder); move it out, or give a new or empty folder"
         )
+
+
+# what the generator writes in a region folder (an output whose marker lists none)
+REGION_FILES = (
+    "plain.nod.xml", "plain.edg.xml", "plain.con.xml", "net.net.xml", "routes.rou.xml",
+    MANIFEST, "sampled.json", "local_data.npz",
+)  # fmt: skip
+
+
+def read_marker(out: Path) -> dict:
+    """An output's generated.json ({} where missing or not one: nothing is known)."""
+    try:
+        marker = json.loads((out / MARKER).read_text())
+    except (OSError, ValueError):
+        return {}
+    return marker if isinstance(marker, dict) else {}
+
+
+def unexpected_files(out: Path, marker: dict):
+    """Every path under ``out`` (relative, in order) that make-regions did not write: the
+    whole tree is compared with the marker's ``written`` list (an older marker: the
+    files a region folder gets), so a rerun never deletes a user's file."""
+    top = marker.get("files")
+    top = set(top) if isinstance(top, list) and all(isinstance(t, str) for t in top) else set()
+    written = marker.get("written")
+    if not isinstance(written, list):
+        regions = [t for t in top if (out / t).is_dir()]
+        written = [f"{r}/{name}" for r in regions for name in REGION_FILES]
+    known = top | {w for w in written if isinstance(w, str)}
+    for rel, is_folder in _tree(out):
+        ours = rel in known or ("/" in rel and is_temp(Path(rel).name))  # a kill's leftover
+        if not ours or (is_folder and "/" in rel):
+            yield rel
+
+
+def _tree(folder: Path):
+    """(relative path, whether a real folder) of everything under ``folder``, in order,
+    symlinks not followed (a link is an entry of its own)."""
+    for root, dirs, files in os.walk(folder):
+        dirs.sort()
+        base = Path(root).relative_to(folder)
+        real_dirs = [d for d in dirs if not (Path(root) / d).is_symlink()]
+        entries = [(d, d in real_dirs) for d in dirs] + [(f, False) for f in files]
+        for name, is_folder in sorted(entries):
+            yield (base / name).as_posix(), is_folder
+        dirs[:] = real_dirs
+
+
+def written_files(folder: Path) -> list[str]:
+    """The files under ``folder`` (relative), for the marker's ``written`` list."""
+    return sorted(rel for rel, is_folder in _tree(folder) if not is_folder)
 
 
 def _swap_in(tmp: Path, out: Path) -> None:
@@ -293,7 +336,7 @@ def _fill(cfg: GenerateConfig, tmp: Path, log, progress: bool) -> dict:
         files += RANKING
         log(f"ranking: {cfg.check_episodes} episodes per policy and region, "
             f"{time.perf_counter() - start:.0f} s")  # fmt: skip
-    marker = {**settings(cfg), "files": sorted(files)}
+    marker = {**settings(cfg), "files": sorted(files), "written": written_files(tmp)}
     (tmp / MARKER).write_text(json.dumps(marker, indent=1, sort_keys=True) + "\n")
     return {"timings": timings, "results": results, "ranking": ranking}
 

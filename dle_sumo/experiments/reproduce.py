@@ -39,6 +39,7 @@ from dle_sumo.experiments.study.plan import (
 from dle_sumo.experiments.study.runs import run_job
 from dle_sumo.experiments.study.table import markdown, summarise
 from dle_sumo.files.lock import FolderLock
+from dle_sumo.files.paths import outside_regions
 
 
 def params_against_regions(max_regions: int = 8) -> dict:
@@ -165,8 +166,9 @@ def draw_figures(out: str, script: str, draw: bool = True) -> str:
     if not draw or not path.is_file():
         why = f"no {path}: it comes with a clone" if draw else "--no-figures"
         return f"figures not drawn ({why}); draw them with: {command}"
-    print(f"drawing the figures: {command}", flush=True)
-    done = subprocess.run([sys.executable, str(path), out])  # its messages shown as they come
+    print(f"drawing the figures: {command}", file=sys.stderr, flush=True)
+    # its messages shown as they come, on stderr (fd 2): stdout holds the table and summary
+    done = subprocess.run([sys.executable, str(path), out], stdout=2)
     if done.returncode != 0:
         raise DLEError(
             f"{command} failed (exit {done.returncode}, its message above); the study's "
@@ -202,6 +204,7 @@ def main(args: argparse.Namespace) -> int:
     for pair in cfg.pairs:
         pair_regions(pair)  # unknown pairs fail before any work starts
     writable_dir(cfg.out)  # a file or an unwritable place fails now, not after the runs
+    outside_regions(cfg.out)
     summary = reproduce(cfg)
     # the quick preset's table is noise: its results only (under 60 lines), the rest in the file
     print(markdown(summary, brief=str(Path(cfg.out) / "results.md") if cfg.quick else None))

@@ -45,6 +45,7 @@ from dle_sumo.experiments.study.scale_plan import (
 )
 from dle_sumo.experiments.study.scale_table import markdown_scale, summarise_scale
 from dle_sumo.files.lock import FolderLock
+from dle_sumo.files.paths import outside_regions
 
 
 def generate_config(cfg: ScaleConfig):
@@ -112,6 +113,7 @@ def main(args: argparse.Namespace) -> int:
         cfg = replace(cfg, out="results/scale_quick" if quick else ScaleConfig.out)
     check_executor(cfg.executor, cfg.address)
     writable_dir(cfg.out)
+    outside_regions(cfg.out)
     summary = scale_study(cfg)
     print(markdown_scale(summary))
     where = ran_on(cfg.executor, summary["workers"])

@@ -64,6 +64,7 @@ from dle_sumo.experiments.setup import (
 )
 from dle_sumo.files.atomic import remove_stale_temps, write_text_atomic
 from dle_sumo.files.lock import FolderLock
+from dle_sumo.files.paths import outside_regions
 from dle_sumo.regions import distinct_regions
 
 
@@ -259,9 +260,9 @@ def resume_run(
     if problem:
         raise DLEError(f"{files.checkpoint}: cannot be resumed by this code: {problem}")
     loop = loop_state(state["loop"], files.checkpoint)
+    check_trained_with(state.get("config"), cfg, files)  # a finished run's too (steps: 400)
     if loop.done:
         return loop
-    check_trained_with(state.get("config"), cfg, files)
     if "agent" not in state:
         raise DLEError(f"{files.checkpoint}: not a dle-sumo checkpoint (missing agent)")
     restore(files.checkpoint, "its agent state", agent.load_state_dict, state["agent"])
@@ -499,6 +500,7 @@ def train(
         optional ``tensorboard`` extra; ``experiments/scalars.py``).
     """
     validate(cfg)
+    outside_regions(cfg.out)  # a run never lands among a region's files
     monitor = Monitor(cfg, tensorboard)  # a missing tensorboard extra fails before any work
     set_threads(cfg.threads)
     files = RunFiles(Path(cfg.out))

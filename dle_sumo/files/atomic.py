@@ -31,6 +31,11 @@ def temp_path(path: Path, kind: str = "tmp") -> Path:
     return path.parent / f".{path.name}.dle-{uuid.uuid4().hex[:12]}.{kind}"
 
 
+def is_temp(name: str) -> bool:
+    """Whether ``name`` is one of ``temp_path``'s (what a killed atomic write leaves)."""
+    return _TEMP.fullmatch(name) is not None
+
+
 def write_text_atomic(path: Path, text: str) -> None:
     """A text file (JSON, markdown), written atomically."""
     write_atomic(Path(path), lambda f: f.write(text.encode()))

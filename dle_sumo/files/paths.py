@@ -51,3 +51,24 @@ def has_control(text: str) -> bool:
     """Control or format characters (terminal escapes, bidi overrides, NUL): printed raw,
     they rewrite the terminal or hide what a message says."""
     return any(unicodedata.category(c)[0] == "C" for c in text)
+
+
+def region_folder_of(path: Path | str, manifest: str = "region.toml") -> Path | None:
+    """The region folder ``path`` lies in (itself or an ancestor holding ``manifest``,
+    symlinks followed), else None."""
+    for folder in (real(path), *real(path).parents):
+        if (folder / manifest).is_file():
+            return folder
+    return None
+
+
+def outside_regions(path: Path | str, what: str = "--out") -> Path:
+    """``path`` unless it lies inside a region folder: a run or study written there would
+    mix with the region's files (and travel with it when the region is copied)."""
+    folder = region_folder_of(path)
+    if folder is not None:
+        raise DLEError(
+            f"{what} {path}: lies inside the region folder {folder} (it holds region.toml); "
+            f"write runs and studies outside region folders"
+        )
+    return Path(path)

@@ -17,7 +17,6 @@ from pathlib import Path
 import numpy as np
 
 from dle_sumo.errors import DLEError
-from dle_sumo.files.paths import real
 from dle_sumo.local.aggregate import Aggregator, Snapshot, first_bad_value
 
 FIELDS = ("id", "lane", "pos", "speed", "angle")
@@ -95,20 +94,23 @@ def _time(elem, path: Path) -> float:
 
 
 def check_fcd_files(paths: list[Path]) -> list[Path]:
-    """The FCD files, each an existing file, none given twice (under any name: its real
-    path), since a file given twice would count each of its vehicles twice."""
-    seen: dict[Path, Path] = {}
+    """The FCD files, each an existing file, none given twice (under any name: a symlink
+    or a hard link to it, so compared by device and inode), since a file given twice
+    would count each of its vehicles twice."""
+    seen: dict[tuple[int, int], Path] = {}
     for path in map(Path, paths):
         if path.is_dir():
             raise DLEError(f"{path}: is a directory, not an FCD file")
         if not path.is_file():
             raise DLEError(f"{path}: FCD file does not exist")
-        if real(path) in seen:
+        st = path.stat()  # follows symlinks: the file itself
+        key = (st.st_dev, st.st_ino)
+        if key in seen:
             raise DLEError(
-                f"{path}: the same FCD file as {seen[real(path)]} (given twice, its "
-                f"vehicles would count twice)"
+                f"{path}: the same FCD file as {seen[key]} (given twice, its vehicles "
+                f"would count twice)"
             )
-        seen[real(path)] = path
+        seen[key] = path
     return list(seen.values())
 
 

@@ -16,7 +16,7 @@ from pathlib import Path
 
 from dle_sumo.errors import DLEError, number
 from dle_sumo.files.paths import has_control, leaves, sealed, sumo_expands
-from dle_sumo.regions.routes import check_route_file
+from dle_sumo.regions.routes import CAR_FOLLOW_MODELS, check_route_file
 
 MANIFEST = "region.toml"
 _XML_COMMENT = re.compile(rb"<!--.*?-->", re.DOTALL)
@@ -211,11 +211,36 @@ def _lanes(ego: dict, path: Path) -> tuple[int, ...]:
 # and short forms, and some read further options or files (-c, -a) or write files anywhere
 # (--summary, --tripinfo, ...): a list of the allowed ones, not of the bad ones. A value
 # rule is a (low, high) range of finite numbers, a set of words (_BOOL: the value may be
-# left out), or None: a word SUMO itself checks (a model's name).
+# left out), or _WordsOr: SUMO's documented words or a number in range (what `sumo --help`
+# and SUMO's route schema give; SUMO reads other words as 0 or only warns).
 _BOOL = frozenset({"true", "false"})
 DAY = 86_400.0  # s
 _WAIT = (-1.0, DAY)  # s a vehicle waits before SUMO acts; -1 turns the rule off
-ALLOWED_SUMO_OPTIONS: dict[str, tuple[float, float] | frozenset[str] | None] = {
+
+
+@dataclass(frozen=True)
+class _WordsOr:
+    """One of ``words``, else a number in [low, high] (``lo_open``: > low; ``integer``)."""
+
+    words: frozenset[str]
+    low: float = 0.0
+    high: float = 0.0
+    lo_open: bool = False
+    integer: bool = False
+
+
+MAX_LANE_INDEX = 15  # a depart lane SUMO can find on a road of at most 16 lanes
+MAX_DECEL = 100.0  # m/s^2, about 10 g: an emergency braking no car exceeds
+_CF_OPTION = _WordsOr(CAR_FOLLOW_MODELS - {"CC"})  # CC needs lanesCount, an option has none
+_DEPART_SPEED = _WordsOr(
+    frozenset({"random", "max", "desired", "speedLimit", "last", "avg"}), 0.0, MAX_SPEED_LIMIT
+)
+_DEPART_LANE = _WordsOr(
+    frozenset({"random", "free", "allowed", "best", "best_prob", "first"}),
+    0, MAX_LANE_INDEX, integer=True,
+)  # fmt: skip
+_EMERGENCY_DECEL = _WordsOr(frozenset({"decel", "default"}), 0.0, MAX_DECEL, lo_open=True)
+ALLOWED_SUMO_OPTIONS: dict[str, tuple[float, float] | frozenset[str] | _WordsOr] = {
     "time-to-teleport": _WAIT, "time-to-teleport.highways": (0.0, DAY),
     "time-to-teleport.highways.min-speed": (0.0, MAX_SPEED_LIMIT),
     "time-to-teleport.disconnected": _WAIT, "time-to-teleport.remove": _BOOL,
@@ -227,8 +252,9 @@ ALLOWED_SUMO_OPTIONS: dict[str, tuple[float, float] | frozenset[str] | None] = {
     "lateral-resolution": (-1.0, 10.0),  # m; -1: no sublane model
     "lanechange.duration": (0.0, 60.0), "lanechange.overtake-right": _BOOL,
     "default.action-step-length": (MIN_STEP_LENGTH, MAX_DECISION_PERIOD),
-    "default.speeddev": (-1.0, 1.0), "default.departspeed": None, "default.departlane": None,
-    "default.carfollowmodel": None, "default.emergencydecel": None,
+    "default.speeddev": (-1.0, 1.0), "default.departspeed": _DEPART_SPEED,
+    "default.departlane": _DEPART_LANE, "default.carfollowmodel": _CF_OPTION,
+    "default.emergencydecel": _EMERGENCY_DECEL,
     "step-method.ballistic": _BOOL, "ignore-junction-blocker": _WAIT, "max-depart-delay": _WAIT,
     "eager-insert": _BOOL, "random-depart-offset": (0.0, DAY), "scale": (0.0, 100.0),
     "extrapolate-departpos": _BOOL, "ignore-route-errors": _BOOL,
@@ -294,16 +320,34 @@ def _check_sumo_option(name: str, value: str | None, path: Path) -> None:
     where = f"{path}: field 'sumo_options' {name}"
     if value is None and rule is not _BOOL:
         raise DLEError(f"{where} needs a value")
-    word = value.lower() if rule is _BOOL and value is not None else value
-    if isinstance(rule, frozenset) and word is not None and word not in rule:
+    if value is not None:
+        _check_option_value(option, rule, value, where)
+
+
+def _check_option_value(
+    option: str, rule: tuple[float, float] | frozenset[str] | _WordsOr, value: str, where: str
+) -> None:
+    """The value against its rule: a word of the set, or a number in range."""
+    word = value.lower() if rule is _BOOL else value
+    if isinstance(rule, frozenset) and word not in rule:
         why = f" ({_WHY_NOT[option, word]})" if (option, word) in _WHY_NOT else ""
         raise DLEError(f"{where} must be one of {', '.join(sorted(rule))}{why}, got {value!r}")
-    if isinstance(rule, tuple):
+    if isinstance(rule, _WordsOr) and value in rule.words:
+        return
+    if isinstance(rule, _WordsOr) and rule.low == rule.high:  # words only
+        raise DLEError(f"{where} must be one of {', '.join(sorted(rule.words))}, got {value!r}")
+    if isinstance(rule, tuple | _WordsOr):
+        low, high, lo_open = (*rule, False) if isinstance(rule, tuple) else (
+            rule.low, rule.high, rule.lo_open,
+        )  # fmt: skip
+        words = f"one of {', '.join(sorted(rule.words))} or " if isinstance(rule, _WordsOr) else ""
+        integer = isinstance(rule, _WordsOr) and rule.integer
         try:
-            given = float(value)  # type: ignore[arg-type]
+            given = int(value) if integer else float(value)
         except ValueError:
-            raise DLEError(f"{where} must be a number, got {value!r}") from None
-        number(where, given, *rule)
+            kind = "a whole number" if integer else "a number"
+            raise DLEError(f"{where} must be {words}{kind}, got {value!r}") from None
+        number(where, given, low, high, lo_open)
 
 
 def _sublane(options: tuple[str, ...], path: Path) -> bool:

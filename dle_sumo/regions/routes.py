@@ -13,12 +13,13 @@ what SUMO would refuse only mid-run or at the ego's insertion, naming file and l
 from __future__ import annotations
 
 import difflib
+import itertools
 import re
 import xml.parsers.expat
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from dle_sumo.errors import DLEError
+from dle_sumo.errors import DLEError, number
 
 # Paper Table I through SUMO: IDM, accel 3, decel 5, tau 1.5, minGap 5, delta 3.4-4.5,
 # desired speed about 50 km/h (speedFactor around 13.9 / 16.67 = 0.834 of the limit).
@@ -113,6 +114,30 @@ SUBLANE_MODEL = "SL2015"  # the one lane-change model SUMO runs with --lateral-r
 _DEVICE_KEY = ("device.", "has.")
 # a vType pasted inside a comment: SUMO ignores it, so it is named in the error
 _COMMENTED_VTYPE = re.compile(r"<vType(?:Distribution)?\b[^>]*?\bid\s*=\s*[\"']([^\"']*)[\"']")
+# SUMO 1.28's car-following models (it refuses any other name, and CC without lanesCount)
+CAR_FOLLOW_MODELS = frozenset(
+    "IDM IDMM EIDM Krauss KraussOrig1 KraussPS KraussX SmartSK Daniel1 PWagner2009 BKerner "
+    "Wiedemann W99 Rail ACC CACC CC".split()
+)
+# the numbers SUMO refuses at its start outside these ranges ((lo, hi, lo_open); NaN and
+# inf are refused too), per element: a vType's, a flow's
+_POSITIVE = (0.0, None, True)
+VALUE_RULES: dict[str, dict[str, tuple[float, float | None, bool]]] = {
+    "vType": {
+        **dict.fromkeys(
+            ("accel", "decel", "emergencyDecel", "apparentDecel", "length", "maxSpeed", "tau"),
+            _POSITIVE,
+        ),
+        "minGap": (0.0, None, False), "sigma": (0.0, 1.0, False),
+    },
+    "flow": {"probability": (0.0, 1.0, True), "vehsPerHour": _POSITIVE, "period": _POSITIVE},
+}  # fmt: skip
+# the id spaces SUMO refuses a second definition in ("Another flow with the id ... exists")
+_ID_SPACE = {
+    "vType": "vType", "vTypeDistribution": "vType", "route": "route",
+    "routeDistribution": "route", "flow": "flow", "vehicle": "vehicle", "trip": "vehicle",
+}  # fmt: skip
+_EXP_PERIOD = re.compile(r"^exp\((.*)\)$")  # period="exp(rate)": random gaps of that rate
 
 
 @dataclass
@@ -126,6 +151,7 @@ class Demand:
     route: str  # the id of a route or routeDistribution; "" with an inline route or from/to
     edges: tuple[str, ...]  # its inline route's edges, or from, via..., to
     depart_lane: str
+    by_ends: bool = True  # edges are from, via..., to (SUMO routes between them)
 
 
 @dataclass
@@ -142,6 +168,8 @@ class RouteFile:
     forbidden: list[tuple[str, int]] = field(default_factory=list)  # devices, includes
     lane_changes: list[tuple[str, str, int]] = field(default_factory=list)  # vType, model
     commented: dict[str, int] = field(default_factory=dict)  # vType ids in comments
+    members: dict[str, list[str]] = field(default_factory=dict)  # routeDistribution: routes
+    ids: dict[tuple[str, str], int] = field(default_factory=dict)  # (id space, id): line
 
     def at(self, line: int) -> str:
         return f"{self.path}:{line}"
@@ -157,6 +185,15 @@ class _Reader:
         self.parser.StartElementHandler = self.start
         self.parser.EndElementHandler = lambda _name: self.stack.pop()
         self.parser.CommentHandler = self.comment
+        self.parser.StartDoctypeDeclHandler = lambda *_args: self.entities()
+        self.parser.EntityDeclHandler = lambda *_args: self.entities()
+        self.distribution = ""  # the routeDistribution being read
+
+    def entities(self) -> None:
+        raise DLEError(
+            f"{self.file.at(self.parser.CurrentLineNumber)}: a region's route file may not "
+            f"declare entities (<!DOCTYPE>, <!ENTITY>): they can read files outside the folder"
+        )
 
     def comment(self, text: str) -> None:
         for match in _COMMENTED_VTYPE.finditer(text):
@@ -168,6 +205,7 @@ class _Reader:
         parent = self.stack[-1] if self.stack else ""
         self.stack.append(name)
         key, own = attrs.get("key", ""), attrs.get("id", "")
+        self.check_values(name, own, attrs, line, parent)
         if name == "include" or name == "param" and key.startswith(_DEVICE_KEY):
             f.forbidden.append((f"<param key='{key}'>" if key else f"<{name}>", line))
         elif name in ("vType", "vTypeDistribution"):
@@ -178,8 +216,9 @@ class _Reader:
             f.refs += [("vType", v, line, who) for v in attrs.get("vTypes", "").split()]
         elif name == "routeDistribution":
             f.routes.setdefault(own, ((), line))
+            self.distribution, f.members[own] = own, attrs.get("routes", "").split()
             who = f"routeDistribution '{own}'"
-            f.refs += [("route", r, line, who) for r in attrs.get("routes", "").split()]
+            f.refs += [("route", r, line, who) for r in f.members[own]]
         elif name == "route":
             self.route(attrs, line, parent)
         elif name in DEMAND_TAGS:
@@ -195,11 +234,52 @@ class _Reader:
     def route(self, attrs: dict[str, str], line: int, parent: str) -> None:
         edges = tuple(attrs.get("edges", "").split())
         if parent in DEMAND_TAGS and self.file.demands:  # the vehicle's own route
-            self.file.demands[-1].edges = edges
+            self.file.demands[-1].edges, self.file.demands[-1].by_ends = edges, False
         elif "refId" in attrs:
             self.file.refs.append(("route", attrs["refId"], line, "a route's refId"))
         else:
             self.file.routes.setdefault(attrs.get("id", ""), (edges, line))
+            if parent == "routeDistribution":
+                self.file.members[self.distribution].append(attrs.get("id", ""))
+
+    def check_values(
+        self, tag: str, own: str, attrs: dict[str, str], line: int, parent: str
+    ) -> None:
+        """What SUMO refuses at its start: a second definition of an id, an unknown
+        car-following model, a vType's or flow's number out of SUMO's range."""
+        who = f"{self.file.at(line)}: {tag} '{own}'"
+        space = _ID_SPACE.get(tag) if own and parent not in DEMAND_TAGS else None
+        if space and (space, own) in self.file.ids:
+            raise DLEError(
+                f"{who} is defined twice (first at line {self.file.ids[space, own]}); SUMO "
+                f"refuses a second {space} with one id"
+            )
+        if space:
+            self.file.ids[space, own] = line
+        model = attrs.get("carFollowModel", "")
+        if model and model not in CAR_FOLLOW_MODELS or model == "CC" and "lanesCount" not in attrs:
+            why = "needs lanesCount" if model == "CC" else "is not one of SUMO's: "
+            raise DLEError(
+                f"{who} has carFollowModel {model!r}, which SUMO refuses: it "
+                + (why if model == "CC" else why + ", ".join(sorted(CAR_FOLLOW_MODELS)))
+            )
+        for key, (lo, hi, lo_open) in VALUE_RULES.get(tag, {}).items():
+            if key in attrs:
+                _number_attr(f"{who} attribute {key}", attrs[key], lo, hi, lo_open)
+        if tag == "flow" and "number" in attrs and not re.fullmatch(r"\d+", attrs["number"]):
+            raise DLEError(
+                f"{who} attribute number must be a whole number >= 0, got {attrs['number']!r}"
+            )
+
+
+def _number_attr(where: str, text: str, lo: float, hi: float | None, lo_open: bool) -> None:
+    """A route-file number (a period may be exp(rate)) finite and in SUMO's range."""
+    match = _EXP_PERIOD.match(text) if where.endswith("period") else None
+    try:
+        value = float(match.group(1) if match else text)
+    except ValueError:
+        raise DLEError(f"{where} must be a number, got {text!r}") from None
+    number(where, value, lo, hi, lo_open)
 
 
 def read_route_file(path: Path) -> RouteFile:
@@ -225,7 +305,9 @@ def check_route_file(
     """Refuses, by file and line, what SUMO would take badly: devices and includes, a vType
     of another lane-change model than SL2015 with the sublane model on (``sublane``: SUMO
     fails at the vehicle's insertion, after which libsumo is unusable), no ego vType (the
-    env fails at reset), and vType or route ids that resolve to nothing."""
+    env fails at reset), and vType or route ids that resolve to nothing; reading it has
+    refused entity declarations, ids defined twice, unknown car-following models and
+    vType or flow numbers out of SUMO's range (``_Reader.check_values``)."""
     routes = read_route_file(path)
     for what, line in routes.forbidden:
         raise DLEError(
@@ -280,15 +362,21 @@ def _close(name: str, known) -> str:
 
 
 def check_routes_on_net(route_file: Path, net) -> None:
-    """Every edge the route file names is in ``net`` (a sumolib net), and every numbered
-    departLane exists on its vehicle's first edge: SUMO would refuse them at its start or,
-    for a flow, when the flow first inserts, mid-run."""
+    """Every edge the route file names is in ``net`` (a sumolib net), each used route's
+    consecutive edges are connected (a from/to demand's ends by some path), and every
+    numbered departLane exists on its vehicle's first edge: SUMO would refuse them at its
+    start or, for a flow, when the flow first inserts, mid-run."""
     routes = read_route_file(route_file)
     for rid, (edges, line) in routes.routes.items():
         _edges_in_net(routes, edges, line, f"route '{rid}'", net)
+    used = {d.route for d in routes.demands} | {m for ms in routes.members.values() for m in ms}
+    for rid in used & routes.routes.keys():
+        edges, line = routes.routes[rid]
+        _connected(routes, edges, line, f"route '{rid}'", net, False)
     for d in routes.demands:
         who = f"{d.tag} '{d.id}'"
         _edges_in_net(routes, d.edges, d.line, who, net)
+        _connected(routes, d.edges, d.line, who, net, d.by_ends)
         first = (d.edges or routes.routes.get(d.route, ((), 0))[0])[:1]
         if not (first and d.depart_lane.isdigit()):  # a word (random, best, ...): SUMO's
             continue
@@ -304,3 +392,17 @@ def _edges_in_net(routes: RouteFile, edges, line: int, who: str, net) -> None:
     for edge in edges:
         if not net.hasEdge(edge):
             raise DLEError(f"{routes.at(line)}: {who} names edge '{edge}', which is not in the net")
+
+
+def _connected(routes: RouteFile, edges, line: int, who: str, net, by_ends: bool) -> None:
+    """Each edge leads on to the next: directly (a route) or by some path (from, via, to),
+    else SUMO finds "no valid route" when the vehicle is inserted, mid-run."""
+    for a, b in itertools.pairwise(edges):
+        start, end = net.getEdge(a), net.getEdge(b)
+        if by_ends and net.getShortestPath(start, end)[0] is None:
+            raise DLEError(f"{routes.at(line)}: {who}: no path in the net from edge '{a}' to '{b}'")
+        if not by_ends and end not in start.getOutgoing():
+            raise DLEError(
+                f"{routes.at(line)}: {who}: edge '{a}' is not connected to the next edge "
+                f"'{b}' in the net (SUMO: no valid route)"
+            )

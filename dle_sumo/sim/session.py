@@ -322,7 +322,8 @@ def _captured_stderr(captured: _Captured):
 @contextlib.contextmanager
 def sumo_reported(region: Region, what: str = "SUMO"):
     """Starting or loading SUMO: a failure becomes one DLEError with SUMO's own error line
-    (libsumo's exception says only "Could not parse commandline options.")."""
+    (libsumo's exception says only "Could not parse commandline options."), its lines
+    folded into one ("...; In file '...'; At line/column 28/6."): the CLI prints one line."""
     captured = _Captured()
     try:
         with _captured_stderr(captured):
@@ -330,7 +331,8 @@ def sumo_reported(region: Region, what: str = "SUMO"):
     except DLEError:
         raise
     except Exception as exc:  # libsumo raises TraCIException / FatalTraCIError
-        message = sumo_error(captured.text) or str(exc).strip() or type(exc).__name__
+        lines = (sumo_error(captured.text) or str(exc)).splitlines()
+        message = "; ".join(line.strip() for line in lines if line.strip()) or type(exc).__name__
         raise DLEError(f"{what} failed to start for {region.folder}: {message}") from None
 
 
