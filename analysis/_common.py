@@ -11,13 +11,12 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-POLICY_COLOURS = {
-    "LM_1": "tab:orange",
-    "LM_2": "tab:green",
-    "LM_12": "tab:purple",
-    "GM": "tab:blue",
-    "DLE": "tab:red",
-}
+from dle_sumo.experiments.study.policies import colours  # noqa: E402
+
+
+def colour(policy: str) -> str:
+    """A policy's colour in every figure, from the studies' policy registry."""
+    return colours()[policy]
 
 
 def results_dir(argv: list[str]) -> Path:

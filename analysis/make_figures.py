@@ -15,7 +15,8 @@ from pathlib import Path
 
 from _common import figures_of, results_dir, run_dirs
 
-from dle_sumo.experiments.study.plan import CASE_POLICIES, CASE_SEED
+from dle_sumo.experiments.study.plan import CASE_SEED
+from dle_sumo.experiments.study.policies import case_policies
 from dle_sumo.regions import regions_of_pair
 
 HERE = Path(__file__).resolve().parent
@@ -35,9 +36,9 @@ def main() -> None:
     for script in ("plot_training_curves.py", "plot_table.py", "plot_params.py"):
         run(script, str(path))
     for pair in pairs:  # the paper's case study: LM_12 against DLE, on the pair's region 2
-        runs = [run_dirs(path, pair, policy) for policy in CASE_POLICIES]
+        runs = [run_dirs(path, pair, policy) for policy in case_policies()]
         if not all(runs):
-            sys.exit(f"error: no {' or '.join(CASE_POLICIES)} run under {path / pair}")
+            sys.exit(f"error: no {' or '.join(case_policies())} run under {path / pair}")
         region = regions_of_pair(pair)[-1].id
         case = ["--region", region, "--seed", str(CASE_SEED), "--out", str(figures_of(path))]
         run("plot_case_study.py", *(str(r[0]) for r in runs), *case, "--name", f"case_study_{pair}")

@@ -11,10 +11,13 @@ from __future__ import annotations
 import sys
 
 import numpy as np
-from _common import POLICY_COLOURS, figures_of, load_results, plt, results_dir, save
+from _common import colour, figures_of, load_results, plt, results_dir, save
 
-COLOURS = {**POLICY_COLOURS, "LM_all": POLICY_COLOURS["LM_12"], "LM_own": "tab:gray"}
-POLICIES = ("DLE", "GM", "LM_all")
+from dle_sumo.experiments.study.policies import SCALE, learners, the_reference
+
+POLICIES = [p.name for p in learners(SCALE)]  # the own-region reference is the line at 1
+OWN = the_reference(SCALE, "own").name
+GIVEN = {"default": "own data", "swapped": "wrong data", "nolocal": "no data"}
 
 
 def series(rows, policy, tested, key, variant="default"):
@@ -39,8 +42,8 @@ def against_n_s(path, summary) -> None:
                 n, mean, half = series(rows, policy, tested, key)
                 x = np.array(n, dtype=float) * (1 + 0.03 * (i - 1))  # side by side
                 ax.errorbar(x, mean, yerr=half, fmt="o-", capsize=3,
-                            color=COLOURS[policy], label=policy)  # fmt: skip
-            ref = "GM" if tested == "training" else "LM_own"
+                            color=colour(policy), label=policy)  # fmt: skip
+            ref = the_reference(SCALE, "all").name if tested == "training" else OWN
             norm = f" ({ref} = 1)" if key == "apr" else ""
             ax.set_title(f"{label} on the {tested} regions{norm}")
             ax.set_xscale("log", base=2)
@@ -62,7 +65,7 @@ def params(path, summary) -> None:
         n, _, _ = series(summary["rows"], policy, "training", "apr")
         counts = [next(r["params"] for r in summary["rows"]
                        if r["policy"] == policy and r["n_s"] == k) for k in n]  # fmt: skip
-        ax.plot(n, counts, "o-", color=COLOURS[policy], label=policy)
+        ax.plot(n, counts, "o-", color=colour(policy), label=policy)
     ax.set_xscale("log", base=2)
     ax.set_xlabel("training regions n_s")
     ax.set_ylabel("parameters (trained models)")
@@ -76,13 +79,7 @@ def zero_shot(path, summary) -> None:
     region's, none; GM; LM_all; the own-region LM."""
     rows = [r for r in summary["rows"] if r["tested"] == "held-out"]
     n = max(r["n_s"] for r in rows if r["n_s"] is not None)
-    bars = [
-        ("DLE", "default", "DLE\nown data"),
-        ("DLE", "swapped", "DLE\nwrong data"),
-        ("DLE", "nolocal", "DLE\nno data"),
-        ("GM", "default", "GM\nnearest expert"),
-        ("LM_all", "default", "LM_all"),
-    ]
+    bars = [(p.name, v, _bar_label(p, v)) for p in learners(SCALE) for v in p.variants]
     labels, means, halves, colours = [], [], [], []
     for policy, variant, label in bars:
         found = [r for r in rows if r["policy"] == policy and r["variant"] == variant
@@ -91,16 +88,26 @@ def zero_shot(path, summary) -> None:
             labels.append(label)
             means.append(found[0]["apr"][0])
             halves.append(np.nan if found[0]["apr"][1] is None else found[0]["apr"][1])
-            colours.append(COLOURS[policy])
+            colours.append(colour(policy))
     fig, ax = plt.subplots(figsize=(7, 3.5))
     ax.bar(range(len(means)), means, yerr=halves, capsize=3, color=colours)
-    ax.axhline(1.0, color=COLOURS["LM_own"], linestyle="--", label="LM_own (trained there)")
+    ax.axhline(1.0, color=colour(OWN), linestyle="--", label=f"{OWN} (trained there)")
     ax.set_xticks(range(len(labels)), labels)
     ax.set_ylabel("APR on the held-out regions")
     ax.set_ylim(min(0.8, np.nanmin(means) - 0.05), max(1.05, np.nanmax(means) + 0.05))
     ax.set_title(f"zero-shot, n_s = {n}")
     ax.legend(loc="lower right")
     save(fig, figures_of(path), "scale_zero_shot")
+
+
+def _bar_label(policy, variant: str) -> str:
+    """What the policy drove with: its own, another region's or no local data; GM its
+    nearest expert; a plain LM nothing."""
+    if policy.uses_local:
+        return f"{policy.name}\n{GIVEN[variant]}"
+    if policy.experts_per_region:
+        return f"{policy.name}\nnearest expert"
+    return policy.name
 
 
 def main() -> None:

@@ -10,9 +10,10 @@ import json
 import sys
 
 import numpy as np
-from _common import POLICY_COLOURS, figures_of, load_results, plt, results_dir, run_dirs, save
+from _common import figures_of, load_results, plt, results_dir, run_dirs, save
 
 from dle_sumo.experiments.metrics import mean_ci
+from dle_sumo.experiments.study.policies import STUDY
 
 
 def curves(path, pair, policy):
@@ -34,7 +35,7 @@ def main() -> None:
     pairs = summary["config"]["pairs"]
     fig, axes = plt.subplots(1, len(pairs), figsize=(6 * len(pairs), 4), squeeze=False)
     for ax, pair in zip(axes[0], pairs, strict=True):
-        for policy, colour in POLICY_COLOURS.items():
+        for policy, colour in ((p.name, p.colour) for p in STUDY.values()):
             steps, rewards = curves(path, pair, policy)
             if steps is None:
                 continue

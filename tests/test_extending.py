@@ -1,8 +1,10 @@
 """The recipes of docs/extending.md, each run as far as it runs fast: a reward term, an
-observation column, a policy (learned and scripted), a region family's registries and a
-study's policy table."""
+observation column, a policy (learned and scripted), a region family's record and a
+study's policy entry."""
 
+import argparse
 from dataclasses import dataclass
+from typing import ClassVar
 
 import numpy as np
 import pytest
@@ -16,10 +18,12 @@ from dle_sumo.agents.dqn import DQNAgent
 from dle_sumo.env import reward
 from dle_sumo.env.observation import vehicle_rows
 from dle_sumo.env.reward import RewardConfig, StepOutcome
+from dle_sumo.errors import DLEError
 from dle_sumo.experiments.evaluate import evaluate
 from dle_sumo.experiments.runner import run_episode
 from dle_sumo.experiments.train import TrainConfig, train
 from dle_sumo.models.encoders import DecisionEncoder, NetSize
+from dle_sumo.regions.ranges import MergeRanges
 
 torch.set_num_threads(1)
 
@@ -100,23 +104,100 @@ def test_a_scripted_policy_is_a_function_of_the_observation():
     assert stats.steps > 0
 
 
-def test_a_region_family_is_named_in_each_of_its_registries():
-    """Until one Family record holds them (issue 27, item 2), a family is four entries."""
-    from dle_sumo.experiments.make_regions import FAMILY_CODES
+class RampRanges(MergeRanges):
+    """A test family: the merge's road and writer under a name and seed code of its own."""
+
+    family: ClassVar[str] = "ramp"
+
+
+def test_a_region_family_is_one_family_record(monkeypatch):
+    from dle_sumo.experiments import make_regions
     from dle_sumo.experiments.study.scale_plan import ScaleConfig
-    from dle_sumo.regions.families import WRITERS
-    from dle_sumo.regions.ranges import FAMILIES
+    from dle_sumo.regions.families import merge
+    from dle_sumo.regions.registry import FAMILIES, Family
 
-    assert set(FAMILIES) == set(WRITERS) == set(FAMILY_CODES)
-    assert set(ScaleConfig.CHOICES["family"]) == set(FAMILIES)
+    monkeypatch.setitem(FAMILIES, "ramp", Family("ramp", RampRanges, merge, code=3))
+    cfg = make_regions.GenerateConfig("ramp", 2, seed=5)
+    assert cfg.ids == ("ramp_s5_000", "ramp_s5_001") and type(cfg.ranges) is RampRanges
+    values = make_regions.sample_values(cfg, 0, [])
+    same_seed = make_regions.sample_values(make_regions.GenerateConfig("merge", 2, seed=5), 0, [])
+    assert values != same_seed  # its own seed code: other regions than merge's
+    assert "routes.rou.xml" in FAMILIES["ramp"].writer(cfg.ids[0], values).files
+    parser = argparse.ArgumentParser()
+    make_regions.add_arguments(parser)
+    args = parser.parse_args(["--family", "ramp", "--count", "1", "--out", "x"])
+    assert args.family == "ramp"
+    assert ScaleConfig(family="ramp").family == "ramp"
+    with pytest.raises(DLEError, match="family must be one of merge, tjunction, ramp"):
+        ScaleConfig(family="roundabout")
+    with pytest.raises(DLEError, match="its ranges are ramp's"):
+        Family("merge", RampRanges, merge, code=4)
 
 
-def test_a_study_policy_is_a_row_of_the_policy_table(monkeypatch, tmp_path):
-    from dle_sumo.experiments.study import plan
+def _fake_result(job: dict) -> dict:
+    """A finished run of a study job, as ``run_job`` returns it: known scores."""
+    summary = {"mean_reward": 50.0 + job["seed"], "collision_rate": 0.0, "rear_end_rate": 0.0,
+               "crashes": {}, "mean_speed": 10.0, "lane_changes_per_episode": 1.0}  # fmt: skip
+    tests = {v: {r: summary for r in job["regions"]} for v in ("final", *job["variants"])}
+    keys = ("pair", "policy", "agent", "train_regions", "seed", "steps")
+    return {**{k: job[k] for k in keys}, "params": 1000, "best_step": job["steps"],
+            "tests": tests, "curve": {"late_mean": 1.0, "late_change": 0.0}}  # fmt: skip
 
-    monkeypatch.setitem(plan.POLICIES, "CAUTIOUS_12", ("cautious", (0, 1)))
-    cfg = plan.StudyConfig(pairs=("merge",), seeds=1, out=str(tmp_path))
-    jobs = [j for j in plan.jobs_of(cfg) if j.get("policy") == "CAUTIOUS_12"]
-    assert [(j["agent"], j["train_regions"]) for j in jobs] == [
-        ("cautious", ["merge_1", "merge_2"])
-    ]
+
+def test_a_study_policy_is_an_agent_and_one_registry_entry(monkeypatch, tmp_path):
+    """CAUTIOUS_12 (the CautiousLM above, on both regions of the pair) reaches the jobs,
+    the table's rows and checks, and the figures' colours from its one entry."""
+    import sys
+    from pathlib import Path
+
+    from dle_sumo.experiments.study import plan, policies
+    from dle_sumo.experiments.study.table import markdown, summarise
+
+    cautious = policies.Policy("CAUTIOUS_12", "cautious", "tab:brown")
+    monkeypatch.setitem(factory.AGENTS, "cautious", CautiousLM)
+    monkeypatch.setitem(policies.STUDY, cautious.name, cautious)
+    cfg = plan.StudyConfig(pairs=("merge",), seeds=2, out=str(tmp_path))
+    jobs = plan.jobs_of(cfg)
+    mine = [j for j in jobs if j.get("policy") == "CAUTIOUS_12"]
+    assert [(j["agent"], j["train_regions"], j["seed"]) for j in mine] == [
+        ("cautious", ["merge_1", "merge_2"], 0), ("cautious", ["merge_1", "merge_2"], 1)
+    ]  # fmt: skip
+    results = [_fake_result(j) for j in jobs if j.get("kind") != "scripted"]
+    summary = summarise(cfg, results)
+    rows = [r for r in summary["rows"] if r["policy"] == "CAUTIOUS_12"]
+    assert [r["tested_on"] for r in rows] == ["1&2", "1", "2"]
+    assert rows[0]["apr_own"][0] == pytest.approx(1.0)  # scored as the own LMs are
+    checks = {c["check"] for c in summary["checks"] if c["policy"] == "CAUTIOUS_12"}
+    assert checks == {"own-region APR", "APR half-width"}  # trained on both regions
+    assert "| merge | CAUTIOUS_12 | 1&2 | 1&2 |" in markdown(summary)
+    monkeypatch.syspath_prepend(str(Path(__file__).resolve().parents[1] / "analysis"))
+    monkeypatch.delitem(sys.modules, "_common", raising=False)
+    import _common
+
+    assert _common.colour("CAUTIOUS_12") == "tab:brown"
+    assert _common.colour("DLE") == "tab:red"
+
+
+def test_a_scaling_study_policy_is_one_registry_entry(monkeypatch, tmp_path):
+    from dle_sumo.experiments.study import policies
+    from dle_sumo.experiments.study.scale_plan import ScaleConfig, jobs_of_scale
+
+    cautious = policies.Policy("CAUTIOUS_all", "cautious", "tab:brown")
+    monkeypatch.setitem(policies.SCALE, cautious.name, cautious)
+    cfg = ScaleConfig(n_s=(1, 2), held_out=2, seeds=1, out=str(tmp_path))
+    mine = [j for j in jobs_of_scale(cfg) if j["policy"] == "CAUTIOUS_all"]
+    assert [(j["n_s"], j["agent"], len(j["train_regions"])) for j in mine] == [
+        (2, "cautious", 2), (1, "cautious", 1)
+    ]  # fmt: skip
+    assert all(j["variants"] == ("default",) for j in mine)  # no local data: tested as is
+
+
+def test_a_policy_record_refuses_what_no_study_can_run():
+    from dle_sumo.experiments.study.policies import Policy, registry
+
+    with pytest.raises(DLEError, match="only a policy that uses local data"):
+        Policy("LM_x", "lm", "k", variants=("default", "nolocal"))
+    with pytest.raises(DLEError, match="variants must be 'default' then"):
+        Policy("DLE_x", "dle", "k", uses_local=True, variants=("nolocal",))
+    with pytest.raises(DLEError, match="names .* repeat"):
+        registry(Policy("A", "lm", "k"), Policy("A", "gm", "k"))

@@ -97,3 +97,27 @@ def test_the_readme_is_a_front_page():
     readme = PACKAGE.parent / "README.md"
     assert len(readme.read_bytes()) <= 12_000
     assert not [line for line in readme.read_text().splitlines() if len(line) > 200]
+
+
+def test_no_branch_on_a_policy_name():
+    """The package and the figure scripts branch on what a policy is (its record in
+    ``experiments/study/policies.py``), not on its name: no ``== "dle"``, ``!= "GM"`` or
+    ``in ("LM_1", ...)`` outside the agent registry and the policy registry."""
+    from dle_sumo.agents.factory import AGENTS
+    from dle_sumo.experiments.study.policies import SCALE, STUDY
+
+    names = {*AGENTS, *(a.upper() for a in AGENTS), *STUDY, *SCALE}
+    registries = {PACKAGE / "agents" / "factory.py", PACKAGE / "experiments/study/policies.py"}
+    scripts = sorted((PACKAGE.parent / "analysis").glob("*.py"))
+
+    def named(node: ast.AST) -> bool:
+        if isinstance(node, ast.Constant):
+            return node.value in names
+        return isinstance(node, ast.Tuple | ast.List | ast.Set) and any(map(named, node.elts))
+
+    found = []
+    for path in sorted(set(PACKAGE.rglob("*.py")) - registries) + scripts:
+        for node in ast.walk(ast.parse(path.read_text())):
+            if isinstance(node, ast.Compare) and any(map(named, [node.left, *node.comparators])):
+                found.append(f"{path.relative_to(PACKAGE.parent)}:{node.lineno}")
+    assert not found, f"policy-name comparisons: {found}"

@@ -18,7 +18,8 @@ from dle_sumo import cli
 from dle_sumo.errors import DLEError
 from dle_sumo.experiments import make_regions as gen
 from dle_sumo.regions import NETWORKS_DIR, load_region
-from dle_sumo.regions.ranges import FAMILIES, MergeRanges, TJunctionRanges
+from dle_sumo.regions.ranges import MergeRanges, TJunctionRanges
+from dle_sumo.regions.registry import FAMILIES
 
 SHORT = {"collect_runs": 1, "collect_seconds": 20.0, "check_episodes": 0}
 SEEDS = range(10)  # the default run; -m slow: SLOW_SEEDS
@@ -199,7 +200,7 @@ def test_rerun_replaces_an_earlier_output_and_a_failure_keeps_it(generated, tmp_
 )
 def test_bad_ranges_are_refused_in_one_line(family, overrides, parts):
     with pytest.raises(DLEError) as e:
-        FAMILIES[family]().with_overrides(overrides)
+        FAMILIES[family].ranges().with_overrides(overrides)
     message = str(e.value)
     assert "\n" not in message
     for part in parts:

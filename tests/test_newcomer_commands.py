@@ -154,7 +154,8 @@ def test_evaluate_prints_json_on_stdout_and_a_summary_on_stderr(tiny_run, road_r
 
 # -- the study's table: one seed judges no interval, the quick preset prints briefly ------
 def quick_summary() -> dict:
-    from dle_sumo.experiments.study.plan import POLICIES, QUICK, StudyConfig
+    from dle_sumo.experiments.study.plan import QUICK, StudyConfig
+    from dle_sumo.experiments.study.policies import STUDY as POLICIES
     from dle_sumo.experiments.study.table import safety_checks
 
     cfg = StudyConfig(**QUICK, pairs=("merge", "tjunction"), quick=True)

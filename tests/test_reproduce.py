@@ -13,8 +13,9 @@ import pytest
 from dle_sumo.env import crashes
 from dle_sumo.errors import DLEError
 from dle_sumo.experiments.reproduce import reproduce
-from dle_sumo.experiments.study.plan import POLICIES, StudyConfig
+from dle_sumo.experiments.study.plan import StudyConfig
 from dle_sumo.experiments.study.plan import to_json as _json
+from dle_sumo.experiments.study.policies import STUDY as POLICIES
 from dle_sumo.experiments.study.table import markdown
 
 ROOT = Path(__file__).resolve().parent.parent

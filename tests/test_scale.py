@@ -14,8 +14,8 @@ import pytest
 
 from dle_sumo import spec
 from dle_sumo.errors import DLEError
+from dle_sumo.experiments.study.policies import SCALE, the_reference
 from dle_sumo.experiments.study.scale_plan import (
-    OWN,
     SCALE_QUICK,
     ScaleConfig,
     eval_episodes_for,
@@ -30,6 +30,7 @@ from dle_sumo.regions import load_region
 from dle_sumo.road.lane_graph import build_lane_graph
 
 STATS = slice(spec.NODE_GEOMETRY, spec.NODE_FEATURES - 1)
+OWN = the_reference(SCALE, "own").name  # LM_own
 
 
 def test_plan_trains_on_nested_regions_and_never_on_the_held_out_ones(tmp_path):

@@ -31,8 +31,9 @@ from dle_sumo.errors import DLEError, cli_number, nonneg_int, positive_int, writ
 from dle_sumo.files.atomic import is_temp, remove_stale_temps, temp_path
 from dle_sumo.files.lock import claim
 from dle_sumo.regions import MANIFEST, Region, load_region
-from dle_sumo.regions.families import DECISION_PERIOD, DEPART_POS, HORIZON, WRITERS, RegionFiles
-from dle_sumo.regions.ranges import FAMILIES, FamilyRanges
+from dle_sumo.regions.families import DECISION_PERIOD, DEPART_POS, HORIZON, RegionFiles
+from dle_sumo.regions.ranges import FamilyRanges
+from dle_sumo.regions.registry import FAMILIES
 from dle_sumo.sim.netconvert import run_netconvert
 
 MARKER = "generated.json"  # what make-regions wrote in --out; no marker, no replacing
@@ -45,7 +46,6 @@ NETCONVERT = (
 _NET_DATE = re.compile(rb"<!-- generated on \S+ by ")  # netconvert has no option to omit it
 MIN_SPACING_KM = 1.0  # between two generated regions' global positions
 MAX_COUNT = 10_000
-FAMILY_CODES = {"merge": 1, "tjunction": 2}  # part of each region's seed
 # local data: collect's defaults, as the shipped regions (8 runs of 900 s, seeds 1..8)
 COLLECT_RUNS, COLLECT_SECONDS, COLLECT_SEED = 8, 900.0, 1
 CHECK_EPISODES, CHECK_SEED = 50, 0
@@ -72,8 +72,8 @@ class GenerateConfig:
         if self.seed < 0:
             raise DLEError(f"--seed must be >= 0, got {self.seed}")
         if self.ranges is None:
-            object.__setattr__(self, "ranges", FAMILIES[self.family]())
-        elif type(self.ranges) is not FAMILIES[self.family]:
+            object.__setattr__(self, "ranges", FAMILIES[self.family].ranges())
+        elif type(self.ranges) is not FAMILIES[self.family].ranges:
             raise DLEError(f"ranges of {type(self.ranges).__name__} for family {self.family}")
         width = max(3, len(str(self.count - 1)))
         ids = tuple(f"{self.family}_s{self.seed}_{k:0{width}d}" for k in range(self.count))
@@ -85,7 +85,7 @@ def sample_values(cfg: GenerateConfig, k: int, taken: list[tuple[float, float]])
     """Region k's values; its global position redrawn (same generator) while within
     MIN_SPACING_KM of an earlier region's."""
     assert cfg.ranges is not None
-    rng = np.random.default_rng([cfg.seed, FAMILY_CODES[cfg.family], k])
+    rng = np.random.default_rng([cfg.seed, FAMILIES[cfg.family].code, k])
     values = cfg.ranges.sample(rng)
     for _ in range(1000):
         g = (values["global_x"], values["global_y"])
@@ -138,7 +138,7 @@ def manifest_text(region_id: str, family: str, pair: str, values: dict, files: R
 
 def write_region(folder: Path, region_id: str, family: str, values: dict, pair: str) -> Region:
     """A region folder without local data: files, manifest, the net (reproducible)."""
-    files = WRITERS[family](region_id, values)
+    files = FAMILIES[family].writer(region_id, values)
     folder.mkdir()
     for name, text in files.files.items():
         (folder / name).write_text(text)
@@ -408,7 +408,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
 
 def main(args: argparse.Namespace) -> int:
     overrides = parse_ranges(args.range)
-    ranges = FAMILIES[args.family]().with_overrides(overrides)
+    ranges = FAMILIES[args.family].ranges().with_overrides(overrides)
     cfg = GenerateConfig(
         family=args.family, count=args.count, seed=args.seed, ranges=ranges,
         collect_runs=args.collect_runs, collect_seconds=args.collect_seconds,

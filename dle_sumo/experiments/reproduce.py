@@ -36,6 +36,7 @@ from dle_sumo.experiments.study.plan import (
     to_json,
     write,
 )
+from dle_sumo.experiments.study.policies import STUDY, size_policies
 from dle_sumo.experiments.study.runs import run_job
 from dle_sumo.experiments.study.table import markdown, summarise
 from dle_sumo.files.lock import FolderLock
@@ -43,16 +44,18 @@ from dle_sumo.files.paths import outside_regions
 
 
 def params_against_regions(max_regions: int = 8) -> dict:
-    """Parameter counts of GM and DLE for n_s = 1..max_regions (GM grows, DLE does not)."""
+    """Parameter counts of each learner of the study for n_s = 1..max_regions, by its
+    ``Policy.model`` label (GM grows with n_s, DLE does not)."""
     from dle_sumo.agents.config import AgentConfig
     from dle_sumo.agents.factory import make_agent
 
-    counts: dict[str, list[int]] = {"n_s": [], "GM": [], "DLE": [], "LM": []}
+    policies = size_policies(STUDY)
+    counts: dict[str, list[int]] = {"n_s": [], **{p.model: [] for p in policies}}
     for n in range(1, max_regions + 1):
         regions = [f"region_{i}" for i in range(n)]
         counts["n_s"].append(n)
-        for name, kind in (("GM", "gm"), ("DLE", "dle"), ("LM", "lm")):
-            counts[name].append(make_agent(kind, AgentConfig(), regions).n_params())
+        for p in policies:
+            counts[p.model].append(make_agent(p.agent, AgentConfig(), regions).n_params())
     return counts
 
 

@@ -280,6 +280,3 @@ class TJunctionRanges(FamilyRanges):
                 f"{max(map(abs, self.side_angle)):g} degrees lets the two side roads cross "
                 f"(junction_spacing from {self.junction_spacing[0]:g} m)"
             )
-
-
-FAMILIES: dict[str, type[FamilyRanges]] = {"merge": MergeRanges, "tjunction": TJunctionRanges}

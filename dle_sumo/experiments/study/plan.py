@@ -10,21 +10,9 @@ from typing import Any, ClassVar
 
 from dle_sumo.errors import DLEError, check_fields
 from dle_sumo.experiments.executors import EXECUTORS
+from dle_sumo.experiments.study.policies import STUDY
 
-# Table II: policy -> (agent, indices of the pair's regions it trains on)
-POLICIES = {
-    "LM_1": ("lm", (0,)),
-    "LM_2": ("lm", (1,)),
-    "LM_12": ("lm", (0, 1)),
-    "GM": ("gm", (0, 1)),
-    "DLE": ("dle", (0, 1)),
-}
-
-
-CASE_POLICIES = ("LM_12", "DLE")  # the case study compares these two
-
-
-CASE_SEED = 3_000_000  # its one fixed episode seed
+CASE_SEED = 3_000_000  # the case study's one fixed episode seed
 
 
 @dataclass(frozen=True)
@@ -83,17 +71,19 @@ def jobs_of(cfg: StudyConfig) -> list[dict[str, Any]]:
     jobs: list[dict[str, Any]] = []
     for pair in cfg.pairs:
         regions = pair_regions(pair)
-        for policy, (agent, used) in POLICIES.items():
+        for policy in STUDY.values():
             for seed in range(cfg.seeds):
                 jobs.append(
                     {
                         "pair": pair,
                         "regions": regions,
-                        "policy": policy,
-                        "agent": agent,
-                        "train_regions": [regions[i] for i in used],
+                        "policy": policy.name,
+                        "agent": policy.agent,
+                        "variants": policy.variants,
+                        "case_study": policy.case_study,
+                        "train_regions": [regions[i] for i in policy.trains_on],
                         "seed": seed,
-                        "dir": str(Path(cfg.out) / pair / policy / f"seed_{seed}"),
+                        "dir": str(Path(cfg.out) / pair / policy.name / f"seed_{seed}"),
                         "steps": cfg.steps,
                         "test_episodes": cfg.test_episodes,
                         "eval_every": cfg.eval_every,
@@ -102,7 +92,7 @@ def jobs_of(cfg: StudyConfig) -> list[dict[str, Any]]:
                     }
                 )
     # the slowest runs (several regions, bigger models) first: better packing on few cores
-    jobs = sorted(jobs, key=lambda j: (-len(j["train_regions"]), j["agent"] == "lm"))
+    jobs = sorted(jobs, key=lambda j: (-len(j["train_regions"]), STUDY[j["policy"]].plain))
     for pair in cfg.pairs:  # the scripted policies: no training, 400 episodes a pair
         jobs.append(
             {

@@ -11,7 +11,7 @@ from pathlib import Path
 
 import numpy as np
 
-from dle_sumo.experiments.study.plan import CASE_POLICIES, CASE_SEED, to_json, write
+from dle_sumo.experiments.study.plan import CASE_SEED, to_json, write
 
 
 def run_job(job: dict) -> dict:
@@ -27,7 +27,7 @@ def run_job(job: dict) -> dict:
     try:
         train_run(job, run_dir, env)
         tests = _test(job, run_dir, env)
-        if job["policy"] in CASE_POLICIES:
+        if job["case_study"]:
             case = case_study(run_dir, job["regions"][-1], env)
             write(run_dir / "case_study.json", json.dumps(case))
     finally:
@@ -99,7 +99,8 @@ def _train_config(job: dict, run_dir: Path):
 
 def _test(job: dict, run_dir: Path, env) -> dict[str, dict]:
     """The policy of the best validation evaluation on the test seeds, and the final
-    weights beside it (so the selection can be judged); DLE also without local data."""
+    weights beside it (so the selection can be judged); a policy that uses local data
+    also without (its ``nolocal`` variant)."""
     from dle_sumo.experiments.evaluate import evaluate
 
     def test(which: str, local: bool | None = None) -> dict:
@@ -108,7 +109,7 @@ def _test(job: dict, run_dir: Path, env) -> dict[str, dict]:
     tests = {"default": test("best")}
     selected_final = tests["default"]["trained_steps"] == job["steps"]
     tests["final"] = tests["default"] if selected_final else test("final")
-    if job["agent"] == "dle":
+    if "nolocal" in job["variants"]:
         tests["nolocal"] = test("best", local=False)
     return tests
 

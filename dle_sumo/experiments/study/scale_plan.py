@@ -17,9 +17,8 @@ from typing import Any, ClassVar
 
 from dle_sumo.errors import DLEError, check_fields
 from dle_sumo.experiments.executors import EXECUTORS
-
-SCALE_POLICIES = {"DLE": "dle", "GM": "gm", "LM_all": "lm"}  # name -> agent
-OWN = "LM_own"  # one LM per held-out region, trained there: its APR reference
+from dle_sumo.experiments.study.policies import SCALE, Policy, learners, the_reference
+from dle_sumo.regions.registry import FAMILIES
 
 
 @dataclass(frozen=True)
@@ -62,7 +61,7 @@ class ScaleConfig:
         "collect_seconds": (1.0, None),
         "jobs": (0, None),
     }
-    CHOICES: ClassVar[dict] = {"executor": EXECUTORS, "family": ("merge", "tjunction")}
+    CHOICES: ClassVar[dict] = {"executor": EXECUTORS, "family": FAMILIES}
 
     def __post_init__(self):
         check_fields(self, "scale study config")
@@ -110,18 +109,19 @@ def jobs_of_scale(cfg: ScaleConfig) -> list[dict[str, Any]]:
     train, held = region_folders(cfg)
     jobs = []
 
-    def job(policy, agent, n, train_regions, tested, where, seed):
+    def job(policy: Policy, n, train_regions, tested, where, seed):
         return {
             "study": "scale",
             "pair": f"n_s={n}",
             "n_s": n,
-            "policy": policy,
-            "agent": agent,
+            "policy": policy.name,
+            "agent": policy.agent,
+            "variants": policy.variants,
             "train_regions": train_regions,
             "regions": tested,
             "held_out": [r for r in tested if r in held],
             "seed": seed,
-            "dir": str(Path(cfg.out) / where / policy / f"seed_{seed}"),
+            "dir": str(Path(cfg.out) / where / policy.name / f"seed_{seed}"),
             "steps": steps_for(cfg, n),
             "test_episodes": cfg.test_episodes,
             "eval_every": cfg.eval_every,
@@ -129,18 +129,20 @@ def jobs_of_scale(cfg: ScaleConfig) -> list[dict[str, Any]]:
         }
 
     for n in sorted(cfg.n_s, reverse=True):  # the longest runs first: better packing
-        for policy, agent in SCALE_POLICIES.items():
+        for policy in learners(SCALE):
             for seed in range(cfg.seeds):
-                jobs.append(job(policy, agent, n, train[:n], train[:n] + held, f"n_s_{n}", seed))
+                jobs.append(job(policy, n, train[:n], train[:n] + held, f"n_s_{n}", seed))
+    own = the_reference(SCALE, "own")  # trained on each held-out region alone
     for h in held:
         for seed in range(cfg.seeds):
-            jobs.append(job(OWN, "lm", 1, [h], [h], f"own/{Path(h).name}", seed))
+            jobs.append(job(own, 1, [h], [h], f"own/{Path(h).name}", seed))
     return jobs
 
 
 def run_scale_job(job: dict) -> dict:
     """Trains (or resumes) one run and tests it on its training and held-out regions;
-    DLE also with the held-out regions' local data swapped, and with none."""
+    a policy that uses local data also with none and with the held-out regions' swapped
+    (its variants)."""
     from dle_sumo.experiments.study.plan import to_json, write
     from dle_sumo.experiments.study.runs import curve_end, finished, job_env, summary, train_run
 
@@ -184,8 +186,8 @@ def _scale_tests(job: dict, run_dir: Path, env) -> dict[str, dict]:
 
     held = job["held_out"]
     tests = {"default": test(job["regions"])}
-    if job["agent"] == "dle" and held:
+    if "nolocal" in job["variants"] and held:
         tests["nolocal"] = test(held, local=False)
-        if swapped(held):
-            tests["swapped"] = test(held, local=True, local_from=swapped(held))
+    if "swapped" in job["variants"] and swapped(held):
+        tests["swapped"] = test(held, local=True, local_from=swapped(held))
     return tests

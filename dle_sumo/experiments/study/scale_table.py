@@ -12,19 +12,14 @@ from pathlib import Path
 import numpy as np
 
 from dle_sumo.experiments.metrics import CI_LEVEL, apr, mean_ci
-from dle_sumo.experiments.study.scale_plan import (
-    OWN,
-    SCALE_POLICIES,
-    ScaleConfig,
-    region_folders,
-    steps_for,
-)
+from dle_sumo.experiments.study.policies import SCALE, VARIANT_NAMES, learners, the_reference
+from dle_sumo.experiments.study.scale_plan import ScaleConfig, region_folders, steps_for
 from dle_sumo.experiments.study.table import _fmt, _kinds, _sum_tallies
 
 VARIANTS = {  # test name -> what the policy got on the held-out regions
     "default": "as trained",
     "swapped": "another held-out region's local data",
-    "nolocal": "no local data",
+    "nolocal": VARIANT_NAMES["nolocal"],
 }
 
 
@@ -65,18 +60,23 @@ def summarise_scale(cfg: ScaleConfig, results: list[dict], positions: dict) -> d
     # in a fixed order, not the order the runs finished in: the same runs, the same table
     results = sorted(results, key=lambda r: (r["n_s"], r["policy"], r["train_regions"], r["seed"]))
     train, held = ([Path(g).name for g in f] for f in region_folders(cfg))
-    own = {h: [r for r in results if r["policy"] == OWN and Path(r["train_regions"][0]).name == h]
+    own_name = the_reference(SCALE, "own").name
+    own = {h: [r for r in results
+               if r["policy"] == own_name and Path(r["train_regions"][0]).name == h]
            for h in held}  # fmt: skip
     own_ref = {h: _mean_reward(own[h], h) for h in held}
     rows = [
-        {"n_s": None, "policy": OWN, "tested": "held-out", "variant": "default",
+        {"n_s": None, "policy": own_name, "tested": "held-out", "variant": "default",
          **_row(own[h], [h], own_ref, "default"), "region": h}
         for h in held
     ]  # fmt: skip
+    names = [p.name for p in learners(SCALE)]
+    gm_name = the_reference(SCALE, "all").name
     for n in sorted(cfg.n_s):
-        runs = [r for r in results if r["n_s"] == n and r["policy"] in SCALE_POLICIES]
-        gm_ref = {g: _mean_reward([r for r in runs if r["policy"] == "GM"], g) for g in train[:n]}
-        for policy in SCALE_POLICIES:
+        runs = [r for r in results if r["n_s"] == n and r["policy"] in names]
+        gm_ref = {g: _mean_reward([r for r in runs if r["policy"] == gm_name], g)
+                  for g in train[:n]}  # fmt: skip
+        for policy in names:
             mine = [r for r in runs if r["policy"] == policy]
             base = {"n_s": n, "policy": policy, "params": mine[0]["params"]}
             rows.append({**base, "tested": "training", "variant": "default",
@@ -169,7 +169,7 @@ def _main_table(summary: dict) -> list[str]:
         "|---|---|---|---|---|---|---|---|",
     ]
     for row in summary["rows"]:
-        if row["variant"] != "default" or row["policy"] == OWN:
+        if row["variant"] != "default" or SCALE[row["policy"]].apr_reference == "own":
             continue
         lines.append(
             f"| {row['n_s']} | {row['policy']} | {row['params']:,} | {row['tested']} "
@@ -193,13 +193,7 @@ def _zero_shot_table(summary: dict) -> list[str]:
     for row in summary["rows"]:
         if row["tested"] != "held-out":
             continue
-        given = VARIANTS[row["variant"]]
-        if row["policy"] == OWN:
-            given = f"trained on {row['region']} alone"
-        elif row["policy"] == "GM":
-            given = "its nearest expert"
-        elif row["policy"] == "LM_all":
-            given = "nothing (it reads no local data)"
+        given = _given(row)
         n = "-" if row["n_s"] is None else row["n_s"]
         lines.append(
             f"| {n} | {row['policy']} | {given} | {_fmt(row['apr'])} "
@@ -214,12 +208,24 @@ def _zero_shot_table(summary: dict) -> list[str]:
     return [*lines, "", f"GM's expert for each held-out region: {picks}."]
 
 
+def _given(row: dict) -> str:
+    """What a policy drove a held-out region with, from what the policy is."""
+    policy = SCALE[row["policy"]]
+    if policy.apr_reference == "own":
+        return f"trained on {row['region']} alone"
+    if policy.experts_per_region:
+        return "its nearest expert"
+    if not policy.uses_local:
+        return "nothing (it reads no local data)"
+    return VARIANTS[row["variant"]]
+
+
 def _params_table(summary: dict) -> list[str]:
     by_n: dict[int, dict[str, int]] = {}
     for row in summary["rows"]:
         if row["n_s"] is not None:
             by_n.setdefault(row["n_s"], {})[row["policy"]] = row["params"]
-    names = list(SCALE_POLICIES)
+    names = [p.name for p in learners(SCALE)]
     lines = ["", "Parameters (counted from the trained models):", "",
              "| n_s | " + " | ".join(names) + " |", "|---|" + "---|" * len(names)]  # fmt: skip
     for n, found in sorted(by_n.items()):

@@ -9,7 +9,8 @@ from dataclasses import asdict
 import numpy as np
 
 from dle_sumo.experiments.metrics import CI_LEVEL, apr
-from dle_sumo.experiments.study.plan import POLICIES, StudyConfig, pair_regions
+from dle_sumo.experiments.study.plan import StudyConfig, pair_regions
+from dle_sumo.experiments.study.policies import STUDY, Policy, the_reference
 
 
 # -- the table ---------------------------------------------------------------------------
@@ -48,12 +49,13 @@ def _pair(cfg: StudyConfig, pair: str, runs: list[dict]) -> tuple[list[dict], li
     from dle_sumo.experiments.metrics import mean_ci
 
     regions = pair_regions(pair)
-    own = {r: np.mean([t[r]["mean_reward"] for t in _per_seed(runs, POLICIES_OWN[i])])
+    own = {r: np.mean([t[r]["mean_reward"] for t in _per_seed(runs, _own_of(i).name)])
            for i, r in enumerate(regions)}  # fmt: skip
-    gm = {r: np.mean([t[r]["mean_reward"] for t in _per_seed(runs, "GM")]) for r in regions}
+    gm_name = the_reference(STUDY, "all").name
+    gm = {r: np.mean([t[r]["mean_reward"] for t in _per_seed(runs, gm_name)]) for r in regions}
     rows, taxonomy = [], []
-    for policy, test in [(p, "default") for p in POLICIES] + [("DLE", "nolocal")]:
-        name = policy if test == "default" else "DLE (no local data)"
+    for p, test in _row_tests():
+        policy, name = p.name, p.label(test)
         per_seed = _per_seed(runs, policy, test)
         trained = next(r["train_regions"] for r in runs if r["policy"] == policy)
         for tested in (regions, *([r] for r in regions)):
@@ -83,6 +85,18 @@ def _pair(cfg: StudyConfig, pair: str, runs: list[dict]) -> tuple[list[dict], li
             for region in regions
         ]
     return rows, taxonomy
+
+
+def _row_tests() -> list[tuple[Policy, str]]:
+    """The table's rows in order: every policy as tested, then the variants beyond."""
+    return [(p, "default") for p in STUDY.values()] + [
+        (p, v) for p in STUDY.values() for v in p.variants[1:]
+    ]
+
+
+def _own_of(i: int) -> Policy:
+    """The pair's region i's own-optimal policy (trained there alone)."""
+    return the_reference(STUDY, "own", (i,))
 
 
 def _scripted_taxonomy(pair: str, scripted: dict) -> list[dict]:
@@ -118,7 +132,7 @@ def _curves(cfg: StudyConfig, results: list[dict]) -> list[dict]:
             "best_steps": [r.get("best_step") for r in chosen],
         }
         for pair in cfg.pairs
-        for policy in POLICIES
+        for policy in STUDY
         if (chosen := [r for r in results if r["pair"] == pair and r["policy"] == policy])
     ]
 
@@ -183,17 +197,18 @@ def safety_checks(cfg: StudyConfig, rows: list[dict], scripted: dict) -> list[di
                 (p["collision_rate"] for p in (found or {}).get("policies", {}).values()),
                 default=float("nan"),
             )
-            for policy in (POLICIES_OWN[i], "GM"):
+            own = _own_of(i).name
+            for policy in (own, the_reference(STUDY, "all").name):
                 row = row_of(pair, policy, tested)
                 add(pair, policy, tested, "R_c", row["per_seed"]["collision_rate"],
                     safest + SAFETY_MARGIN)  # fmt: skip
                 add(pair, policy, tested, "rear-end rate", row["per_seed"]["rear_end_rate"],
                     REAR_END_BAR)  # fmt: skip
-            own_row = row_of(pair, POLICIES_OWN[i], tested)
-            add(pair, POLICIES_OWN[i], tested, "own-region APR", own_row["per_seed"]["apr_own"],
+            own_row = row_of(pair, own, tested)
+            add(pair, own, tested, "own-region APR", own_row["per_seed"]["apr_own"],
                 OWN_APR_BAR, upper=False)  # fmt: skip
         both = "&".join(_short(r, regions) for r in regions)
-        for policy in ("LM_12", "GM", "DLE"):
+        for policy in [p.name for p in STUDY.values() if len(p.trains_on) == len(regions)]:
             row = row_of(pair, policy, both)
             add(pair, policy, both, "own-region APR", row["per_seed"]["apr_own"], OWN_APR_BAR,
                 upper=False)  # fmt: skip
@@ -216,9 +231,6 @@ def _sum_tallies(tallies: list[dict]) -> dict:
             for origin, n in by_origin.items():
                 into[origin] = into.get(origin, 0) + n
     return out
-
-
-POLICIES_OWN = ("LM_1", "LM_2")  # the regions' own optimal policies, by region index
 
 
 def _short(region: str, regions: list[str]) -> str:

@@ -1,0 +1,133 @@
+"""The studies' policies, described by what they are: the paper study's (Table II) and
+the scaling study's. Plans, runs, tables and the analysis figures branch on these
+properties, never on a policy's name, so a new policy is its agent (``agents/factory.py``)
+plus one entry here.
+
+A policy's ``variants`` are the tests it gets beyond ``default`` (the weights as trained,
+with the local data of the region driven): ``nolocal`` (no local data) and ``swapped``
+(the scaling study: another held-out region's data); only a policy that uses local data
+has them. Its ``apr_reference`` makes its mean return a denominator of APR: ``own`` for
+the region(s) it trains on alone (the own-region optimum: LM_1, LM_2; LM_own on each
+held-out region), ``all`` over all the regions it trains on (GM: the paper's second
+normalisation; the scaling study's on its training regions).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Literal
+
+from dle_sumo.errors import DLEError
+
+VARIANTS = ("default", "swapped", "nolocal")
+VARIANT_NAMES = {"nolocal": "no local data", "swapped": "another region's local data"}
+REFERENCES = (None, "own", "all")
+
+
+@dataclass(frozen=True)
+class Policy:
+    """One policy of a study."""
+
+    name: str  # its rows in the tables, its folder of runs
+    agent: str  # the learner (a key of ``agents.factory.AGENTS``)
+    colour: str  # in the analysis figures (a matplotlib colour)
+    trains_on: tuple[int, ...] = (0, 1)  # the paper study: indices of the pair's regions
+    uses_local: bool = False  # reads a region's local data (DLE)
+    experts_per_region: bool = False  # one expert per training region (GM): grows with n_s
+    apr_reference: Literal["own", "all"] | None = None  # the module's docstring
+    variants: tuple[str, ...] = ("default",)  # its tests, of VARIANTS
+    case_study: bool = False  # the paper study records its case-study episode
+
+    def __post_init__(self):
+        where = f"policy {self.name}"
+        if self.apr_reference not in REFERENCES:
+            raise DLEError(f"{where}: apr_reference must be one of {REFERENCES}")
+        if not self.variants or self.variants[0] != "default" or set(self.variants) - set(VARIANTS):
+            raise DLEError(f"{where}: variants must be 'default' then some of {VARIANTS[1:]}")
+        if len(self.variants) > 1 and not self.uses_local:
+            raise DLEError(f"{where}: only a policy that uses local data is tested without")
+
+    @property
+    def plain(self) -> bool:
+        """One network, no experts and no local data (an LM): the smallest, fastest model."""
+        return not (self.uses_local or self.experts_per_region)
+
+    @property
+    def model(self) -> str:
+        """Its learner's label in the parameter counts (params.json): GM, DLE, LM."""
+        return self.agent.upper()
+
+    def label(self, variant: str) -> str:
+        """Its name in a table's row of one test variant: "DLE (no local data)"."""
+        return self.name if variant == "default" else f"{self.name} ({VARIANT_NAMES[variant]})"
+
+
+def registry(*policies: Policy) -> dict[str, Policy]:
+    """Name -> policy, in table order; a name given twice is refused."""
+    names = [p.name for p in policies]
+    if len(set(names)) != len(names):
+        raise DLEError(f"study policies: names {names} repeat")
+    return {p.name: p for p in policies}
+
+
+LM_COLOUR = "tab:purple"
+GM = Policy("GM", "gm", "tab:blue", experts_per_region=True, apr_reference="all")
+
+# Table II: the pair's own-region LMs, the LM of both regions, GM and DLE
+STUDY: dict[str, Policy] = registry(
+    Policy("LM_1", "lm", "tab:orange", trains_on=(0,), apr_reference="own"),
+    Policy("LM_2", "lm", "tab:green", trains_on=(1,), apr_reference="own"),
+    Policy("LM_12", "lm", LM_COLOUR, case_study=True),
+    GM,
+    Policy(
+        "DLE", "dle", "tab:red", uses_local=True, variants=("default", "nolocal"), case_study=True
+    ),  # fmt: skip
+)
+
+# the scaling study: each trains on the n_s training regions, but an own-region reference
+# (LM_own), which trains on each held-out region alone
+SCALE: dict[str, Policy] = registry(
+    Policy("DLE", "dle", "tab:red", uses_local=True, variants=VARIANTS),
+    GM,
+    Policy("LM_all", "lm", LM_COLOUR),
+    Policy("LM_own", "lm", "tab:gray", apr_reference="own"),
+)
+
+
+def the_reference(policies: dict[str, Policy], kind: str, trains_on: tuple | None = None):
+    """The one policy whose mean return is APR's ``kind`` reference (of those trained on
+    ``trains_on``, if given)."""
+    found = [
+        p
+        for p in policies.values()
+        if p.apr_reference == kind and (trains_on is None or p.trains_on == trains_on)
+    ]
+    if len(found) != 1:
+        raise DLEError(f"study policies: {len(found)} {kind}-region references, not one")
+    return found[0]
+
+
+def learners(policies: dict[str, Policy]) -> list[Policy]:
+    """The scaling study's policies trained on the training regions (not a reference
+    trained on a held-out region alone)."""
+    return [p for p in policies.values() if p.apr_reference != "own"]
+
+
+def size_policies(policies: dict[str, Policy]) -> list[Policy]:
+    """One policy per learner, the one trained on the most regions, the bigger models
+    first: what the parameter count against n_s compares (labelled by its agent)."""
+    widest: dict[str, Policy] = {}
+    for p in policies.values():
+        if p.agent not in widest or len(p.trains_on) > len(widest[p.agent].trains_on):
+            widest[p.agent] = p
+    return sorted(widest.values(), key=lambda p: p.plain)
+
+
+def case_policies() -> tuple[str, ...]:
+    """The paper study's case study compares these (in table order)."""
+    return tuple(p.name for p in STUDY.values() if p.case_study)
+
+
+def colours() -> dict[str, str]:
+    """Policy name -> colour in the figures, of both studies."""
+    return {p.name: p.colour for p in (*STUDY.values(), *SCALE.values())}
