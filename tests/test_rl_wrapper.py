@@ -37,26 +37,25 @@ class Layout(gym.Env):
     action_space = spaces.Discrete(len(spec.ACTIONS))
 
 
-@pytest.mark.parametrize("wrap", [IndexedFeatures, flat], ids=["dict", "flat"])
-def test_sb3s_checker_finds_nothing_to_warn_about(road_region, wrap):
-    env = wrap(gym.make(ENV_ID, region=str(road_region), config=ONE_STATE))
+def sb3_warnings(env) -> list[warnings.WarningMessage]:
+    """What SB3's env checker warns about ``env`` (closed afterwards)."""
     try:
         with warnings.catch_warnings(record=True) as caught:
             warnings.simplefilter("always")
             check_env(env)
     finally:
         env.close()
+    return caught
+
+
+@pytest.mark.parametrize("wrap", [IndexedFeatures, flat], ids=["dict", "flat"])
+def test_sb3s_checker_finds_nothing_to_warn_about(road_region, wrap):
+    caught = sb3_warnings(wrap(gym.make(ENV_ID, region=str(road_region), config=ONE_STATE)))
     assert [str(w.message) for w in caught] == []
 
 
 def test_the_raw_observation_is_what_sb3_warns_about(road_region):
-    env = gym.make(ENV_ID, region=str(road_region), config=ONE_STATE)
-    try:
-        with warnings.catch_warnings(record=True) as caught:
-            warnings.simplefilter("always")
-            check_env(env)
-    finally:
-        env.close()
+    caught = sb3_warnings(gym.make(ENV_ID, region=str(road_region), config=ONE_STATE))
     unconventional = sorted(
         key
         for key in spec.observation_space().spaces
