@@ -36,7 +36,7 @@ from dle_sumo.experiments.runner import run_episode
 from dle_sumo.experiments.setup import check_device, check_env_config, make_env, set_threads
 from dle_sumo.files.atomic import write_text_atomic
 from dle_sumo.files.lock import FolderLock
-from dle_sumo.regions import distinct_regions
+from dle_sumo.regions import Region, distinct_regions, load_region
 
 EVAL_SEED_BASE = 1_000_000  # final evaluations: seeds 1_000_000 + i, the same for all runs
 CURVE_SEED_BASE = 2_000_000  # training-curve evaluations: 2_000_000 + i
@@ -114,13 +114,16 @@ def region_summary(env, runs: list, level: float) -> dict:
     }
 
 
+def env_regions(env) -> dict[str, Region]:
+    """The env's regions by id; empty for a stand-in env without Region objects (tests)."""
+    return {r.id: r for r in getattr(env.unwrapped, "regions", ()) if isinstance(r, Region)}
+
+
 def conflict_end(env, region_id: str) -> float | None:
     """The end of the env's region's conflict zone, where an episode passes the region
-    (None in a stand-in env without Region objects: no pass rate)."""
-    from dle_sumo.regions import Region
-
-    found = [r for r in getattr(env.unwrapped, "regions", ()) if isinstance(r, Region)]
-    return next((pass_line(r) for r in found if r.id == region_id), None)
+    (None in a stand-in env: no pass rate)."""
+    region = env_regions(env).get(region_id)
+    return None if region is None else pass_line(region)
 
 
 def scripted_scale(env, result: dict, regions, episodes, seed_base, progress=False) -> None:
@@ -128,11 +131,10 @@ def scripted_scale(env, result: dict, regions, episodes, seed_base, progress=Fal
     region's summary as ``scripted`` (their returns, collisions, passes, D), and the
     policy's own driving score ``D`` beside them."""
     from dle_sumo.experiments.region_check import PARK, POLICIES, compare_policies
-    from dle_sumo.regions import Region
 
     if not regions:
         return
-    known = {r.id: r for r in getattr(env.unwrapped, "regions", ()) if isinstance(r, Region)}
+    known = env_regions(env)
     keep = ("mean_return", "collision_rate", "pass_rate", "mean_speed", "distance", "D")
     for name in regions:
         summary = result["regions"][name]
@@ -289,9 +291,7 @@ def region_ids(env, regions: list[str]) -> list[str]:
     """The id of each region given (a name or a folder: its manifest's id; a stand-in
     env without Region objects: the name's last part); two regions of one id refused,
     since files and summary lines are named by id."""
-    from dle_sumo.regions import Region, load_region
-
-    real = any(isinstance(r, Region) for r in getattr(env.unwrapped, "regions", ()))
+    real = bool(env_regions(env))
     ids = [load_region(r).id if real else Path(r).name for r in regions]
     first: dict[str, str] = {}
     for name, region_id in zip(regions, ids, strict=True):

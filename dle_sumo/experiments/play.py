@@ -25,14 +25,15 @@ from pathlib import Path
 
 from dle_sumo.env.config import EnvConfig
 from dle_sumo.errors import DLEError, cli_number, nonneg_int, positive_int, writable_file
+from dle_sumo.experiments import region_check
 from dle_sumo.experiments.evaluate import MODELS, load_policy
-from dle_sumo.experiments.region_check import anticipate, keep_lane, park
 from dle_sumo.experiments.runner import run_episode
 from dle_sumo.experiments.setup import check_device, make_env, set_threads
 from dle_sumo.experiments.video import VideoWriter, check_video_path
 from dle_sumo.regions import distinct_regions
 
-SCRIPTED = {"keep_lane": keep_lane, "anticipate": anticipate, "park": park}
+# the region check's policies by their plain names ("A keep_lane" -> "keep_lane")
+SCRIPTED = {name.split()[-1]: rule for name, rule in region_check.SCRIPTED.items()}
 VIDEO_FPS = 2.0  # frames (decisions of 1 s) per second: twice real time
 
 

@@ -31,7 +31,7 @@ from dle_sumo.local.aggregate import Aggregator, Snapshot
 from dle_sumo.local.container import FORMAT, VERSION, Container, node_keys, save_container
 from dle_sumo.local.fcd import aggregate_fcd, check_fcd_files
 from dle_sumo.regions import MANIFEST, Region, load_region
-from dle_sumo.regions.cli import check_routes
+from dle_sumo.regions.routes import check_routes
 from dle_sumo.road.lane_graph import LaneGraph, build_lane_graph
 from dle_sumo.sim.session import sumo_args, sumo_reported
 
@@ -92,7 +92,8 @@ def collect_sumo(
     Returns the container and timing figures (vehicle-seconds per wall second).
     """
     _check_collection(region, runs, seconds, seed, every)
-    check_routes(region)  # what SUMO would refuse mid-run (a disconnected route), first
+    # what SUMO would refuse mid-run (a disconnected route), first
+    check_routes(region.route_file, region.net_file)
     graph = graph or build_lane_graph(region.net_file)
     agg = Aggregator(region.net_file, graph)
     warmup = region.warmup if warmup is None else float(warmup)

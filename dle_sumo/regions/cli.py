@@ -8,9 +8,8 @@ import json
 import sys
 from dataclasses import asdict
 
-from dle_sumo.errors import DLEError
-from dle_sumo.regions import Region, check_unique_ids, load_region, shipped_region_folders
-from dle_sumo.regions.routes import check_routes_on_net
+from dle_sumo.regions import check_unique_ids, load_region, shipped_region_folders
+from dle_sumo.regions.routes import check_routes
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
@@ -18,23 +17,12 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--json", action="store_true", help="one JSON object per region")
 
 
-def check_routes(region: Region) -> None:
-    """The route file's edges and depart lanes against the net: the env's own check."""
-    import sumolib
-
-    try:
-        net = sumolib.net.readNet(str(region.net_file))
-    except Exception as exc:  # sumolib raises bare SAX/XML errors
-        raise DLEError(f"{region.net_file}: cannot read SUMO net ({exc})") from None
-    check_routes_on_net(region.route_file, net)
-
-
 def main(args: argparse.Namespace) -> int:
     folders = args.folders or shipped_region_folders()
     regions = [load_region(folder) for folder in folders]  # manifests, route files
     check_unique_ids(regions)
     for r in regions:
-        check_routes(r)
+        check_routes(r.route_file, r.net_file)
     for r in regions:
         if args.json:
             print(json.dumps(asdict(r), default=str))

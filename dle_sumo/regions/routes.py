@@ -361,6 +361,18 @@ def _close(name: str, known) -> str:
     return f" (did you mean '{close[0]}'?)" if close else ""
 
 
+def check_routes(route_file: Path, net_file: Path) -> None:
+    """``check_routes_on_net`` with the net read from ``net_file``: the env's own check,
+    for the commands that have no net at hand (``regions``, ``collect``)."""
+    import sumolib
+
+    try:
+        net = sumolib.net.readNet(str(net_file))
+    except Exception as exc:  # sumolib raises bare SAX/XML errors
+        raise DLEError(f"{net_file}: cannot read SUMO net ({exc})") from None
+    check_routes_on_net(route_file, net)
+
+
 def check_routes_on_net(route_file: Path, net) -> None:
     """Every edge the route file names is in ``net`` (a sumolib net), each used route's
     consecutive edges are connected (a from/to demand's ends by some path), and every
