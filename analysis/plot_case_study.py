@@ -64,7 +64,7 @@ def trace_of(source: str, region: str, seed: int, target: Path) -> dict:
             raise DLEError(f"{path}: holds no episode of --seed {seed} (seeds {seeds})")
         return {**data, "episode": data["episodes"][seeds.index(seed)]}
     from dle_sumo.experiments import play
-    from dle_sumo.experiments.setup import make_env
+    from dle_sumo.experiments.common.setup import make_env
 
     if source in play.SCRIPTED:
         driver = play.scripted_driver(source)

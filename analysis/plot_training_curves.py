@@ -12,7 +12,7 @@ import sys
 import numpy as np
 from _common import figures_of, load_results, plt, results_dir, run_dirs, save
 
-from dle_sumo.experiments.metrics import mean_ci
+from dle_sumo.experiments.common.metrics import mean_ci
 from dle_sumo.experiments.study.policies import STUDY
 
 

@@ -39,7 +39,7 @@ SUBCOMMANDS = {
         "the scaling study: n_s = 2, 4, 8 generated regions and held-out ones (zero-shot)",
     ),
     "bench": (
-        "dle_sumo.experiments.bench",
+        "dle_sumo.experiments.bench.command",
         "speed and memory benchmarks (env, train, graph, memory)",
     ),
 }

@@ -10,7 +10,7 @@ from pathlib import Path
 
 import pytest
 
-from dle_sumo.experiments.reproduce import ANALYSIS, draw_figures
+from dle_sumo.experiments.study.figures import ANALYSIS, draw_figures
 
 
 def run(script: str, *args: str) -> list[str]:

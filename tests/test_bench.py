@@ -1,6 +1,6 @@
 """The env benchmark runs and reports its figures (no timing is asserted: that is its job)."""
 
-from dle_sumo.experiments.bench import bench_env
+from dle_sumo.experiments.bench.command import bench_env
 
 
 def test_bench_env_reports_rates_and_ratio(road_region):
@@ -15,7 +15,7 @@ def test_bench_env_reports_rates_and_ratio(road_region):
 
 
 def test_bench_train_compares_agents_in_one_run(road_region):
-    from dle_sumo.experiments.bench_train import compare
+    from dle_sumo.experiments.bench.train import compare
 
     # (the test road has no local-data container, which DLE needs: GM against LM)
     lm, gm = compare(["lm", "gm"], str(road_region), steps=40, rounds=1)

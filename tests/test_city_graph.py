@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 import sumolib
 
-from dle_sumo.experiments.bench_graph import bench_graph
+from dle_sumo.experiments.bench.graph import bench_graph
 from dle_sumo.road.lane_graph import LCS_RADIUS, NODE_TIME_SPACING, build_lane_graph
 from dle_sumo.road.lcs import LcsRows
 from dle_sumo.sim.binaries import sumo_binary

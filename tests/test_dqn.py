@@ -6,7 +6,7 @@ from fakes import ChainEnv
 
 from dle_sumo.agents.config import AgentConfig
 from dle_sumo.agents.factory import make_agent
-from dle_sumo.experiments.runner import run_episode
+from dle_sumo.experiments.common.runner import run_episode
 
 torch.set_num_threads(1)
 

@@ -11,8 +11,10 @@ from pathlib import Path
 import pytest
 
 from dle_sumo.errors import DLEError
-from dle_sumo.experiments.executors import run_jobs
-from dle_sumo.experiments.reproduce import QUICK, StudyConfig, reproduce, run_job
+from dle_sumo.experiments.reproduce import QUICK, StudyConfig, reproduce
+from dle_sumo.experiments.study.executors import run_jobs
+from dle_sumo.experiments.study.jobs import Job
+from dle_sumo.experiments.study.runs import run_job
 
 HAS_RAY = importlib.util.find_spec("ray") is not None
 needs_ray = pytest.mark.skipif(not HAS_RAY, reason='Ray is not installed (the "ray" extra)')
@@ -44,11 +46,10 @@ def test_ray_executor_without_ray_fails_in_one_line(tmp_path):
 @needs_ray
 def test_ray_yields_every_result_and_a_runs_error_as_one_line(tmp_path):
     results = list(run_jobs(copy.copy, JOBS, "ray", workers=2))
-    expected = [{**job, "dir": str(Path(job["dir"]).absolute())} for job in JOBS]
-    assert sorted(results, key=lambda r: r["n"]) == expected  # paths: the driver's folder
-    bad = {"kind": "scripted", "pair": "p", "regions": ["no_such_region"], "test_episodes": 1}
+    assert sorted(results, key=lambda r: r["n"]) == JOBS
+    bad = Job("scripted", "p", ("no_such_region",), str(tmp_path), test_episodes=1)
     with pytest.raises(DLEError, match="no_such_region") as excinfo:
-        list(run_jobs(run_job, [{**bad, "dir": str(tmp_path)}], "ray", workers=1))
+        list(run_jobs(run_job, [bad], "ray", workers=1))
     assert "\n" not in str(excinfo.value)
 
 
@@ -103,12 +104,12 @@ def test_quick_preset_on_a_local_ray_of_two_cpus_writes_the_pools_table(tmp_path
 
 
 def test_ray_jobs_carry_absolute_folders_and_shipped_names(tmp_path, monkeypatch):
-    from dle_sumo.experiments.executors import _absolute
+    from dle_sumo.experiments.study.executors import _absolute
 
     (tmp_path / "regions" / "r0").mkdir(parents=True)
     monkeypatch.chdir(tmp_path)
-    job = {"dir": "out/run", "regions": ["regions/r0", "merge_1"], "train_regions": ["merge_1"]}
+    job = Job("train", "p", ("regions/r0", "merge_1"), "out/run", 1, train_regions=("merge_1",))
     sent = _absolute(job)
-    assert sent["dir"] == str(tmp_path / "out" / "run")
-    assert sent["regions"] == [str(tmp_path / "regions" / "r0"), "merge_1"]
-    assert sent["train_regions"] == ["merge_1"] and job["regions"][0] == "regions/r0"
+    assert sent.dir == str(tmp_path / "out" / "run")
+    assert sent.regions == (str(tmp_path / "regions" / "r0"), "merge_1")
+    assert sent.train_regions == ("merge_1",) and job.regions[0] == "regions/r0"

@@ -19,8 +19,9 @@ from dle_sumo.env import reward
 from dle_sumo.env.observation import vehicle_rows
 from dle_sumo.env.reward import RewardConfig, StepOutcome
 from dle_sumo.errors import DLEError
+from dle_sumo.experiments.common.runner import run_episode
 from dle_sumo.experiments.evaluate import evaluate
-from dle_sumo.experiments.runner import run_episode
+from dle_sumo.experiments.study.jobs import Job
 from dle_sumo.experiments.train import TrainConfig, train
 from dle_sumo.models.encoders import DecisionEncoder, NetSize
 from dle_sumo.regions.ranges import MergeRanges
@@ -134,13 +135,14 @@ def test_a_region_family_is_one_family_record(monkeypatch):
         Family("merge", RampRanges, merge, code=4)
 
 
-def _fake_result(job: dict) -> dict:
+def _fake_result(job: Job) -> dict:
     """A finished run of a study job, as ``run_job`` returns it: known scores."""
-    summary = {"mean_reward": 50.0 + job["seed"], "collision_rate": 0.0, "rear_end_rate": 0.0,
+    summary = {"mean_reward": 50.0 + job.seed, "collision_rate": 0.0, "rear_end_rate": 0.0,
                "crashes": {}, "mean_speed": 10.0, "lane_changes_per_episode": 1.0}  # fmt: skip
-    tests = {v: {r: summary for r in job["regions"]} for v in ("final", *job["variants"])}
+    tests = {v: {r: summary for r in job.regions} for v in ("final", *job.variants)}
     keys = ("pair", "policy", "agent", "train_regions", "seed", "steps")
-    return {**{k: job[k] for k in keys}, "params": 1000, "best_step": job["steps"],
+    plain = {k: getattr(job, k) for k in keys} | {"train_regions": list(job.train_regions)}
+    return {**plain, "params": 1000, "best_step": job.steps,
             "tests": tests, "curve": {"late_mean": 1.0, "late_change": 0.0}}  # fmt: skip
 
 
@@ -158,11 +160,11 @@ def test_a_study_policy_is_an_agent_and_one_registry_entry(monkeypatch, tmp_path
     monkeypatch.setitem(policies.STUDY, cautious.name, cautious)
     cfg = plan.StudyConfig(pairs=("merge",), seeds=2, out=str(tmp_path))
     jobs = plan.jobs_of(cfg)
-    mine = [j for j in jobs if j.get("policy") == "CAUTIOUS_12"]
-    assert [(j["agent"], j["train_regions"], j["seed"]) for j in mine] == [
-        ("cautious", ["merge_1", "merge_2"], 0), ("cautious", ["merge_1", "merge_2"], 1)
+    mine = [j for j in jobs if j.policy == "CAUTIOUS_12"]
+    assert [(j.agent, j.train_regions, j.seed) for j in mine] == [
+        ("cautious", ("merge_1", "merge_2"), 0), ("cautious", ("merge_1", "merge_2"), 1)
     ]  # fmt: skip
-    results = [_fake_result(j) for j in jobs if j.get("kind") != "scripted"]
+    results = [_fake_result(j) for j in jobs if j.kind != "scripted"]
     summary = summarise(cfg, results)
     rows = [r for r in summary["rows"] if r["policy"] == "CAUTIOUS_12"]
     assert [r["tested_on"] for r in rows] == ["1&2", "1", "2"]
@@ -185,11 +187,11 @@ def test_a_scaling_study_policy_is_one_registry_entry(monkeypatch, tmp_path):
     cautious = policies.Policy("CAUTIOUS_all", "cautious", "tab:brown")
     monkeypatch.setitem(policies.SCALE, cautious.name, cautious)
     cfg = ScaleConfig(n_s=(1, 2), held_out=2, seeds=1, out=str(tmp_path))
-    mine = [j for j in jobs_of_scale(cfg) if j["policy"] == "CAUTIOUS_all"]
-    assert [(j["n_s"], j["agent"], len(j["train_regions"])) for j in mine] == [
+    mine = [j for j in jobs_of_scale(cfg) if j.policy == "CAUTIOUS_all"]
+    assert [(j.n_s, j.agent, len(j.train_regions)) for j in mine] == [
         (2, "cautious", 2), (1, "cautious", 1)
     ]  # fmt: skip
-    assert all(j["variants"] == ("default",) for j in mine)  # no local data: tested as is
+    assert all(j.variants == ("default",) for j in mine)  # no local data: tested as is
 
 
 def test_a_policy_record_refuses_what_no_study_can_run():

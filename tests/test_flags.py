@@ -8,7 +8,7 @@ import dataclasses
 import pytest
 
 from dle_sumo.agents.config import AgentConfig
-from dle_sumo.experiments.flags import add_config_flags, config_from_args, flags
+from dle_sumo.experiments.common.flags import add_config_flags, config_from_args, flags
 from dle_sumo.experiments.train import TrainConfig
 
 

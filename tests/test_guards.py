@@ -247,7 +247,7 @@ def test_atomic_text_writes_leave_no_temp_and_follow_the_umask(tmp_path):
 
 
 def test_a_study_clears_the_stale_temps_of_its_own_files_only(tmp_path):
-    from dle_sumo.experiments.reproduce import clear_stale_temps
+    from dle_sumo.experiments.study.execute import clear_stale_temps
     from dle_sumo.experiments.study.plan import StudyConfig, jobs_of
 
     cfg = StudyConfig(pairs=("merge",), seeds=1, out=str(tmp_path))
@@ -333,7 +333,7 @@ POOL = """
 import os, time
 from concurrent.futures import ProcessPoolExecutor
 from multiprocessing import get_context
-from dle_sumo.experiments.executors import exit_with_parent
+from dle_sumo.experiments.study.executors import exit_with_parent
 
 pool = ProcessPoolExecutor(
     1, mp_context=get_context("spawn"), initializer=exit_with_parent,

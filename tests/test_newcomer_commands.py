@@ -17,7 +17,7 @@ from dle_sumo import cli
 from dle_sumo.agents import checkpoint as ckpt
 from dle_sumo.agents.config import AgentConfig
 from dle_sumo.experiments import region_check
-from dle_sumo.experiments.metrics import driving_score, driving_scores, paired_winner
+from dle_sumo.experiments.common.metrics import driving_score, driving_scores, paired_winner
 from dle_sumo.experiments.train import TrainConfig, train
 
 torch.set_num_threads(1)

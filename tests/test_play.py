@@ -14,8 +14,8 @@ from dle_sumo.agents import checkpoint as ckpt
 from dle_sumo.agents.config import AgentConfig
 from dle_sumo.errors import DLEError
 from dle_sumo.experiments import play
+from dle_sumo.experiments.common.video import VideoWriter
 from dle_sumo.experiments.train import TrainConfig, train
-from dle_sumo.experiments.video import VideoWriter
 
 torch.set_num_threads(1)
 REGIONS = ("fake_1", "fake_2")
@@ -169,7 +169,7 @@ def test_route_line_positions_and_sides():
 def test_scene_positions_follow_sumos_route_distance():
     """The route line's position of the ego is SUMO's own distance along its route (to
     the few metres a junction's internal lane adds), so the others' share its axis."""
-    from dle_sumo.experiments.setup import make_env
+    from dle_sumo.experiments.common.setup import make_env
 
     env = make_env(["tjunction_2"])
     try:

@@ -22,7 +22,7 @@ from dle_sumo.env.config import EnvConfig
 from dle_sumo.env.reward import RewardConfig
 from dle_sumo.errors import DLEError
 from dle_sumo.experiments import make_regions
-from dle_sumo.experiments.setup import make_env
+from dle_sumo.experiments.common.setup import make_env
 from dle_sumo.experiments.train import TrainConfig, train
 from dle_sumo.regions import load_region
 from dle_sumo.regions.manifest import (

@@ -10,7 +10,7 @@ from fakes import FakeDLEEnv
 
 from dle_sumo.agents.config import AgentConfig
 from dle_sumo.errors import DLEError
-from dle_sumo.experiments.scalars import ScalarLogger
+from dle_sumo.experiments.common.scalars import ScalarLogger
 from dle_sumo.experiments.train import TrainConfig, train
 
 torch.set_num_threads(1)

@@ -7,6 +7,7 @@ from __future__ import annotations
 import json
 import subprocess
 import sys
+from dataclasses import asdict
 from pathlib import Path
 
 import numpy as np
@@ -39,17 +40,17 @@ def test_plan_trains_on_nested_regions_and_never_on_the_held_out_ones(tmp_path):
     assert len(train) == 8 and len(held) == 2 and not set(train) & set(held)
     jobs = jobs_of_scale(cfg)
     assert len(jobs) == 3 * 3 * 3 + 2 * 3
-    assert len({j["dir"] for j in jobs}) == len(jobs)
+    assert len({j.dir for j in jobs}) == len(jobs)
     for job in jobs:
-        if job["policy"] == OWN:
-            assert job["train_regions"] == job["regions"] == job["held_out"]
-            assert job["train_regions"][0] in held
+        if job.policy == OWN:
+            assert job.train_regions == job.regions == job.held_out
+            assert job.train_regions[0] in held
             continue
-        n = job["n_s"]
-        assert job["train_regions"] == train[:n]  # n_s = 4 adds regions to n_s = 2's
-        assert job["regions"] == train[:n] + held and job["held_out"] == held
-        assert job["steps"] == steps_for(cfg, n)
-        assert job["eval_episodes"] == eval_episodes_for(cfg, n)
+        n = job.n_s
+        assert list(job.train_regions) == train[:n]  # n_s = 4 adds regions to n_s = 2's
+        assert list(job.regions) == train[:n] + held and list(job.held_out) == held
+        assert job.steps == steps_for(cfg, n)
+        assert job.eval_episodes == eval_episodes_for(cfg, n)
     budgets = [steps_for(cfg, n) for n in (1, 2, 4, 8)]
     assert budgets == sorted(budgets) and len(set(budgets)) == 4
     assert [eval_episodes_for(cfg, n) for n in (2, 4, 8)] == [20, 10, 5]
@@ -136,17 +137,17 @@ def _fake_results(cfg: ScaleConfig) -> list[dict]:
     results = []
     for job in jobs_of_scale(cfg):
 
-        def test(regions, r=reward[job["policy"]], seed=job["seed"]):
+        def test(regions, r=reward[job.policy], seed=job.seed):
             return {g: {"mean_reward": r + seed, "collision_rate": 0.01 * seed,
                         "rear_end_rate": 0.0, "crashes": {"rear_end": {"main": seed}}}
                     for g in regions}  # fmt: skip
 
-        tests = {"default": test(job["regions"])}
-        if job["policy"] == "DLE":
+        tests = {"default": test(job.regions)}
+        if job.policy == "DLE":
             tests["nolocal"] = test(held, r=30.0)
             tests["swapped"] = test(held, r=35.0)
-        results.append({**job, "params": 10 * job["n_s"] if job["policy"] == "GM" else 10,
-                        "tests": tests, "best_step": job["steps"], "wall_s": 1.0,
+        results.append({**asdict(job), "params": 10 * job.n_s if job.policy == "GM" else 10,
+                        "tests": tests, "best_step": job.steps, "wall_s": 1.0,
                         "curve": {"late_mean": 50.0, "late_change": 0.1}})  # fmt: skip
     return results
 

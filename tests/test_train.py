@@ -139,7 +139,7 @@ def test_user_errors_are_one_line(tmp_path):
 
 
 def test_benchmark_reports_speeds():
-    from dle_sumo.experiments.bench_train import benchmark
+    from dle_sumo.experiments.bench.train import benchmark
 
     result = benchmark("dle", "fake_1", 120, env=FakeDLEEnv("fake_1"))
     for key in ("env_steps_per_s", "learner_updates_per_s", "decision_latency_ms_p99"):
@@ -216,7 +216,7 @@ def test_a_model_of_another_layout_or_env_is_refused_in_one_line(tmp_path):
 
 def test_a_model_evaluated_in_an_env_of_other_settings_is_refused(tmp_path, road_region):
     from dle_sumo.env.config import EnvConfig
-    from dle_sumo.experiments.setup import make_env
+    from dle_sumo.experiments.common.setup import make_env
 
     run = train(config(tmp_path, "lm", "lm", steps=50), env=FakeDLEEnv(list(REGIONS)))
     env = make_env([str(road_region)], EnvConfig(speed_levels=9))
@@ -247,7 +247,7 @@ def test_a_fresh_run_drops_a_stale_best_model(tmp_path):
 def test_an_env_with_other_settings_is_refused(tmp_path, road_region):
     from dle_sumo.env.config import EnvConfig
     from dle_sumo.env.reward import RewardConfig
-    from dle_sumo.experiments.setup import make_env
+    from dle_sumo.experiments.common.setup import make_env
 
     env = make_env([str(road_region)], EnvConfig(reward=RewardConfig(mode="raw")))
     try:

@@ -16,6 +16,7 @@ validation seeds.
 
 from __future__ import annotations
 
+import argparse
 import hashlib
 import json
 import math
@@ -23,6 +24,7 @@ import sys
 from pathlib import Path
 
 import numpy as np
+from tqdm import tqdm
 
 from dle_sumo import spec
 from dle_sumo.agents.checkpoint import check_finite, load, restore
@@ -31,9 +33,16 @@ from dle_sumo.agents.factory import AGENTS, make_agent
 from dle_sumo.env import crashes
 from dle_sumo.env.config import EnvConfig, differences
 from dle_sumo.errors import DLEError, positive_int, region_list, writable_dir
-from dle_sumo.experiments.metrics import CI_LEVEL, driving, driving_scores, mean_ci, pass_line
-from dle_sumo.experiments.runner import run_episode
-from dle_sumo.experiments.setup import check_device, check_env_config, make_env, set_threads
+from dle_sumo.experiments.common.metrics import (
+    CI_LEVEL,
+    driving,
+    driving_scores,
+    mean_ci,
+    pass_line,
+)
+from dle_sumo.experiments.common.runner import run_episode
+from dle_sumo.experiments.common.setup import check_device, check_env_config, make_env, set_threads
+from dle_sumo.experiments.region_check import PARK, POLICIES, compare_policies
 from dle_sumo.files.atomic import write_text_atomic
 from dle_sumo.files.lock import FolderLock
 from dle_sumo.regions import Region, distinct_regions, load_region
@@ -56,8 +65,6 @@ def evaluate_agent(
     """Greedy episodes on seeds seed_base + i in each region; per-region summaries.
     ``local_from`` (region -> region) gives a region another region's local data;
     ``progress`` shows a bar (the region and episode it is on) that goes when done."""
-    from tqdm import tqdm
-
     out, latencies = {}, []
 
     def policy(obs, info):
@@ -130,8 +137,6 @@ def scripted_scale(env, result: dict, regions, episodes, seed_base, progress=Fal
     """The region check's rules and the parked car on the same test seeds, into each
     region's summary as ``scripted`` (their returns, collisions, passes, D), and the
     policy's own driving score ``D`` beside them."""
-    from dle_sumo.experiments.region_check import PARK, POLICIES, compare_policies
-
     if not regions:
         return
     known = env_regions(env)
@@ -394,8 +399,6 @@ def summary_lines(result: dict) -> list[str]:
         )
         scripted = s.get("scripted")
         if scripted:
-            from dle_sumo.experiments.region_check import PARK, POLICIES
-
             rule = max(POLICIES, key=lambda p: scripted[p]["mean_return"])
             lines.append(
                 f"    for scale, same seeds: scripted rule {rule} "
@@ -406,8 +409,6 @@ def summary_lines(result: dict) -> list[str]:
 
 
 def add_arguments(parser) -> None:
-    import argparse
-
     parser.add_argument("run_dir", type=Path, help="a training run directory")
     parser.add_argument("--regions", required=True, help="comma-separated region names")
     parser.add_argument(

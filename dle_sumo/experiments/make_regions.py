@@ -26,10 +26,14 @@ from dataclasses import asdict, dataclass, field
 from pathlib import Path
 
 import numpy as np
+from tqdm import tqdm
 
 from dle_sumo.errors import DLEError, cli_number, nonneg_int, positive_int, writable_dir
+from dle_sumo.experiments.region_check import check_regions, markdown_table
 from dle_sumo.files.atomic import is_temp, remove_stale_temps, temp_path
 from dle_sumo.files.lock import claim
+from dle_sumo.local.collect import collect_sumo
+from dle_sumo.local.container import save_container
 from dle_sumo.regions import MANIFEST, Region, load_region
 from dle_sumo.regions.families import DECISION_PERIOD, DEPART_POS, HORIZON, RegionFiles
 from dle_sumo.regions.ranges import FamilyRanges
@@ -151,9 +155,6 @@ def write_region(folder: Path, region_id: str, family: str, values: dict, pair: 
 
 
 def collect_region(region: Region, cfg: GenerateConfig, progress: bool = False) -> None:
-    from dle_sumo.local.collect import collect_sumo
-    from dle_sumo.local.container import save_container
-
     container, _ = collect_sumo(
         region, runs=cfg.collect_runs, seconds=cfg.collect_seconds, seed=COLLECT_SEED,
         progress=progress,
@@ -164,8 +165,6 @@ def collect_region(region: Region, cfg: GenerateConfig, progress: bool = False) 
 # -- the ranking ----------------------------------------------------------------------------
 def rank_regions(regions: list[Region], episodes: int, progress: bool = False) -> list[dict]:
     """check-regions' scripted policies on every region (one env, paired seeds)."""
-    from dle_sumo.experiments.region_check import check_regions
-
     return check_regions(regions, episodes, CHECK_SEED, progress=progress)
 
 
@@ -182,8 +181,6 @@ def ranking_summary(results: list[dict]) -> str:
 
 
 def write_ranking(folder: Path, results: list[dict], episodes: int) -> str:
-    from dle_sumo.experiments.region_check import markdown_table
-
     summary = ranking_summary(results)
     data = {"episodes": episodes, "seed": CHECK_SEED, "results": results, "summary": summary}
     (folder / RANKING[0]).write_text(json.dumps(data, indent=1, sort_keys=True) + "\n")
@@ -303,8 +300,6 @@ def generate(cfg: GenerateConfig, out: Path, log=None, progress: bool = False) -
 
 
 def _fill(cfg: GenerateConfig, tmp: Path, log, progress: bool) -> dict:
-    from tqdm import tqdm
-
     log = log or tqdm.write
     regions: list[Region] = []
     taken: list[tuple[float, float]] = []

@@ -26,10 +26,11 @@ from pathlib import Path
 from dle_sumo.env.config import EnvConfig
 from dle_sumo.errors import DLEError, cli_number, nonneg_int, positive_int, writable_file
 from dle_sumo.experiments import region_check
+from dle_sumo.experiments.common.runner import run_episode
+from dle_sumo.experiments.common.setup import check_device, make_env, set_threads
+from dle_sumo.experiments.common.video import VideoWriter, check_video_path
 from dle_sumo.experiments.evaluate import MODELS, load_policy
-from dle_sumo.experiments.runner import run_episode
-from dle_sumo.experiments.setup import check_device, make_env, set_threads
-from dle_sumo.experiments.video import VideoWriter, check_video_path
+from dle_sumo.files.atomic import write_text_atomic
 from dle_sumo.regions import distinct_regions
 
 # the region check's policies by their plain names ("A keep_lane" -> "keep_lane")
@@ -204,8 +205,6 @@ def main(args) -> int:
     if writer:
         print(f"{video}: {writer.frames} frames")
     if trace_path is not None:
-        from dle_sumo.files.atomic import write_text_atomic
-
         record = {"policy": driver.label, "region": region.id, "local_data": driver.local}
         write_text_atomic(trace_path, json.dumps({**record, "episodes": episodes}))
         print(trace_path)

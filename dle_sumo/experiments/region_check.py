@@ -38,21 +38,24 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from functools import cache
 
+import gymnasium
 import libsumo
 import numpy as np
+from tqdm import tqdm
 
+import dle_sumo.env  # noqa: F401  (registers the env)
 from dle_sumo.env.config import EnvConfig
 from dle_sumo.env.crashes import share, tally
 from dle_sumo.env.reward import REWARD_MODES, RewardConfig
 from dle_sumo.errors import DLEError, nonneg_int, positive_int
-from dle_sumo.experiments.metrics import (
+from dle_sumo.experiments.common.metrics import (
     CI_LEVEL,
     driving,
     driving_scores,
     paired_winner,
     pass_line,
 )
-from dle_sumo.experiments.runner import EpisodeStats, run_episode
+from dle_sumo.experiments.common.runner import EpisodeStats, run_episode
 from dle_sumo.regions import (
     Region,
     distinct_regions,
@@ -234,10 +237,6 @@ def compare_policies(
     clear winner); ahead the rule of the higher mean either way. Each summary has its
     driving score ``D`` (the parked car's 0, the better rule's 1).
     """
-    import gymnasium
-    from tqdm import tqdm
-
-    import dle_sumo.env  # noqa: F401  (registers the env)
 
     region = region if isinstance(region, Region) else load_region(region)
     own = env is None
@@ -286,9 +285,6 @@ def check_regions(
     progress: bool = False,
 ) -> list[dict]:
     """compare_policies for each region, sharing one env (one SUMO)."""
-    import gymnasium
-
-    import dle_sumo.env  # noqa: F401
 
     env = gymnasium.make(
         "DLESumo-v0", region=[str(r.folder) for r in regions], config=config or EnvConfig()

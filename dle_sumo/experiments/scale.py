@@ -13,7 +13,7 @@ there). Runs go through the same executors as ``reproduce`` (process pool or Ray
 finished run writes ``test.json`` and an interrupted study resumes. Output: run
 directories ``n_s_<n>/<policy>/seed_<k>/`` and ``own/<region>/LM_own/seed_<k>/``,
 ``results.json``, ``results.md``; at the end ``figures/``, drawn by
-``python analysis/plot_scale.py <out>`` (``reproduce.draw_figures``).
+``python analysis/plot_scale.py <out>`` (``study/figures.py``).
 """
 
 from __future__ import annotations
@@ -25,16 +25,11 @@ from dataclasses import replace
 from pathlib import Path
 
 from dle_sumo.errors import writable_dir
-from dle_sumo.experiments.executors import check_executor, ran_on
-from dle_sumo.experiments.flags import add_config_flags, config_from_args
-from dle_sumo.experiments.reproduce import (
-    add_figure_flag,
-    check_settings,
-    clear_stale_temps,
-    draw_figures,
-    execute,
-    timing,
-)
+from dle_sumo.experiments.common.flags import add_config_flags, config_from_args
+from dle_sumo.experiments.make_regions import MARKER, GenerateConfig, generate, settings
+from dle_sumo.experiments.study.execute import check_settings, clear_stale_temps, execute, timing
+from dle_sumo.experiments.study.executors import check_executor, ran_on
+from dle_sumo.experiments.study.figures import add_figure_flag, draw_figures
 from dle_sumo.experiments.study.plan import to_json, write
 from dle_sumo.experiments.study.scale_plan import (
     SCALE_QUICK,
@@ -46,11 +41,10 @@ from dle_sumo.experiments.study.scale_plan import (
 from dle_sumo.experiments.study.scale_table import markdown_scale, summarise_scale
 from dle_sumo.files.lock import FolderLock
 from dle_sumo.files.paths import outside_regions
+from dle_sumo.regions import load_region
 
 
 def generate_config(cfg: ScaleConfig):
-    from dle_sumo.experiments.make_regions import GenerateConfig
-
     return GenerateConfig(
         family=cfg.family,
         count=max(cfg.n_s) + cfg.held_out,
@@ -63,8 +57,6 @@ def generate_config(cfg: ScaleConfig):
 
 def ensure_regions(cfg: ScaleConfig, log=print) -> Path:
     """``<out>/regions``: make-regions output for this study, generated when missing."""
-    from dle_sumo.experiments.make_regions import MARKER, generate, settings
-
     folder = Path(cfg.out) / "regions"
     gen = generate_config(cfg)
     wanted = settings(gen)
@@ -80,8 +72,6 @@ def ensure_regions(cfg: ScaleConfig, log=print) -> Path:
 
 
 def scale_study(cfg: ScaleConfig) -> dict:
-    from dle_sumo.regions import load_region
-
     out = Path(cfg.out)
     out.mkdir(parents=True, exist_ok=True)
     with FolderLock(out, "study folder"):  # a second study on --out is refused

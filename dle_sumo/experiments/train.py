@@ -36,6 +36,7 @@ from typing import ClassVar
 
 import numpy as np
 import torch
+from tqdm import tqdm
 
 from dle_sumo import spec
 from dle_sumo.agents.base import Agent
@@ -50,18 +51,18 @@ from dle_sumo.errors import (
     region_list,
     writable_dir,
 )
-from dle_sumo.experiments.evaluate import CURVE_SEED_BASE, evaluate_agent
-from dle_sumo.experiments.flags import add_config_flags, config_from_args, given_flags
-from dle_sumo.experiments.metrics import CI_LEVEL
-from dle_sumo.experiments.runner import run_episode
-from dle_sumo.experiments.scalars import ScalarLogger
-from dle_sumo.experiments.setup import (
+from dle_sumo.experiments.common.flags import add_config_flags, config_from_args, given_flags
+from dle_sumo.experiments.common.metrics import CI_LEVEL
+from dle_sumo.experiments.common.runner import run_episode
+from dle_sumo.experiments.common.scalars import ScalarLogger
+from dle_sumo.experiments.common.setup import (
     check_device,
     check_env_config,
     episode_seed,
     make_env,
     set_threads,
 )
+from dle_sumo.experiments.evaluate import CURVE_SEED_BASE, evaluate_agent
 from dle_sumo.files.atomic import remove_stale_temps, write_text_atomic
 from dle_sumo.files.lock import FolderLock
 from dle_sumo.files.paths import outside_regions
@@ -90,7 +91,7 @@ class TrainConfig(Config):
     agent_config: AgentConfig = field(default_factory=AgentConfig)
     env_config: EnvConfig = field(default_factory=EnvConfig)  # the env it trains in
 
-    FLAT: ClassVar[tuple] = ("agent_config",)  # --lr, not --agent-config-lr (experiments.flags)
+    FLAT: ClassVar[tuple] = ("agent_config",)  # --lr, not --agent-config-lr (common/flags.py)
     RANGES: ClassVar[dict] = {
         "steps": (1, None),
         "seed": (0, None),
@@ -497,7 +498,7 @@ def train(
     :param stop_after_steps: return right after the first checkpoint at or past this
         step, as if the process were killed there (for testing resume).
     :param tensorboard: a folder to log each metrics line's scalars to as well (the
-        optional ``tensorboard`` extra; ``experiments/scalars.py``).
+        optional ``tensorboard`` extra; ``experiments/common/scalars.py``).
     """
     validate(cfg)
     outside_regions(cfg.out)  # a run never lands among a region's files
@@ -577,8 +578,6 @@ class Monitor:
 
     def start(self, step: int) -> None:
         if self.cfg.progress:
-            from tqdm import tqdm
-
             desc = f"{self.cfg.agent} {'+'.join(self.cfg.regions)}"
             self.bar = tqdm(total=self.cfg.steps, initial=step, desc=desc)
 
@@ -597,7 +596,6 @@ class Monitor:
 
     def say(self, text: str) -> None:
         """A line on stderr, above the bar where there is one."""
-        from tqdm import tqdm
 
         tqdm.write(text, file=sys.stderr)
 

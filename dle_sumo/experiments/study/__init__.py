@@ -1,3 +1,5 @@
-"""The paper's study, in three parts: the plan (which runs, with which settings), the
-runs (train, test, record one), and the table (APR, crashes, safety checks, markdown).
-``experiments/reproduce.py`` runs the plan and writes the table."""
+"""The study machinery that ``reproduce`` (the paper's study) and ``scale`` (the scaling
+study) share: the policy registry (``policies``), the frozen ``Job`` record (``jobs``),
+the plans (``plan``, ``scale_plan``), one job's training and tests (``runs``), where jobs
+run (``executors``, ``execute``), the tables (``table``, ``scale_table``) and the figures
+(``figures``)."""

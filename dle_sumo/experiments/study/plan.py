@@ -9,8 +9,11 @@ from pathlib import Path
 from typing import Any, ClassVar
 
 from dle_sumo.errors import DLEError, check_fields
-from dle_sumo.experiments.executors import EXECUTORS
+from dle_sumo.experiments.study.executors import EXECUTORS
+from dle_sumo.experiments.study.jobs import Job
 from dle_sumo.experiments.study.policies import STUDY
+from dle_sumo.files.atomic import write_text_atomic
+from dle_sumo.regions import regions_of_pair
 
 CASE_SEED = 3_000_000  # the case study's one fixed episode seed
 
@@ -27,7 +30,7 @@ class StudyConfig:
     eval_episodes: int = 10  # ... of this many episodes per region (validation seeds) ...
     select_episodes: int = 40  # ... this many in the second half, where the test model is picked
     jobs: int = 0  # parallel processes; 0: one per CPU core
-    executor: str = "pool"  # or "ray": each run a Ray task of one CPU (experiments/executors.py)
+    executor: str = "pool"  # or "ray": each run a Ray task of one CPU (study/executors.py)
     address: str | None = None  # Ray: an existing cluster's address; none: a local Ray
     out: str = "results/study"  # results folder (results/quick with --quick)
     quick: bool = False  # the few-minutes preset (one seed, tiny budget: noise, not findings)
@@ -59,49 +62,48 @@ QUICK: dict[str, Any] = {
 
 
 def pair_regions(pair: str) -> list[str]:
-    from dle_sumo.regions import regions_of_pair
-
     regions = [r.id for r in regions_of_pair(pair)]
     if len(regions) != 2:
         raise DLEError(f"pair '{pair}' has {len(regions)} shipped regions; the study needs two")
     return regions
 
 
-def jobs_of(cfg: StudyConfig) -> list[dict[str, Any]]:
-    jobs: list[dict[str, Any]] = []
+def jobs_of(cfg: StudyConfig) -> list[Job]:
+    jobs: list[Job] = []
     for pair in cfg.pairs:
-        regions = pair_regions(pair)
+        regions = tuple(pair_regions(pair))
         for policy in STUDY.values():
             for seed in range(cfg.seeds):
                 jobs.append(
-                    {
-                        "pair": pair,
-                        "regions": regions,
-                        "policy": policy.name,
-                        "agent": policy.agent,
-                        "variants": policy.variants,
-                        "case_study": policy.case_study,
-                        "train_regions": [regions[i] for i in policy.trains_on],
-                        "seed": seed,
-                        "dir": str(Path(cfg.out) / pair / policy.name / f"seed_{seed}"),
-                        "steps": cfg.steps,
-                        "test_episodes": cfg.test_episodes,
-                        "eval_every": cfg.eval_every,
-                        "eval_episodes": cfg.eval_episodes,
-                        "select_episodes": cfg.select_episodes,
-                    }
+                    Job(
+                        kind="train",
+                        pair=pair,
+                        regions=regions,
+                        policy=policy.name,
+                        agent=policy.agent,
+                        variants=policy.variants,
+                        case_study=policy.case_study,
+                        train_regions=tuple(regions[i] for i in policy.trains_on),
+                        seed=seed,
+                        dir=str(Path(cfg.out) / pair / policy.name / f"seed_{seed}"),
+                        steps=cfg.steps,
+                        test_episodes=cfg.test_episodes,
+                        eval_every=cfg.eval_every,
+                        eval_episodes=cfg.eval_episodes,
+                        select_episodes=cfg.select_episodes,
+                    )
                 )
     # the slowest runs (several regions, bigger models) first: better packing on few cores
-    jobs = sorted(jobs, key=lambda j: (-len(j["train_regions"]), STUDY[j["policy"]].plain))
+    jobs = sorted(jobs, key=lambda j: (-len(j.train_regions), STUDY[j.policy].plain))
     for pair in cfg.pairs:  # the scripted policies: no training, 400 episodes a pair
         jobs.append(
-            {
-                "kind": "scripted",
-                "pair": pair,
-                "regions": pair_regions(pair),
-                "dir": str(Path(cfg.out) / pair),
-                "test_episodes": cfg.test_episodes,
-            }
+            Job(
+                kind="scripted",
+                pair=pair,
+                regions=tuple(pair_regions(pair)),
+                dir=str(Path(cfg.out) / pair),
+                test_episodes=cfg.test_episodes,
+            )
         )
     return jobs
 
@@ -122,6 +124,4 @@ def to_json(data) -> str:
 
 
 def write(path: Path, text: str) -> None:
-    from dle_sumo.files.atomic import write_text_atomic
-
     write_text_atomic(path, text)

@@ -11,29 +11,40 @@ from pathlib import Path
 
 import numpy as np
 
+from dle_sumo.experiments.common.runner import run_episode
+from dle_sumo.experiments.common.setup import make_env
+from dle_sumo.experiments.evaluate import EVAL_SEED_BASE, evaluate, load_policy
+from dle_sumo.experiments.region_check import compare_policies
+from dle_sumo.experiments.study.jobs import Job
 from dle_sumo.experiments.study.plan import CASE_SEED, to_json, write
+from dle_sumo.experiments.train import TrainConfig, train
 
 
-def run_job(job: dict) -> dict:
+def run_job(job: Job) -> dict:
     """Trains (or resumes) one run, tests it, records the case-study episode."""
-    run_dir = Path(job["dir"])
+    run_dir = Path(job.dir)
     done = finished(run_dir / "test.json")
     if done is not None:
         return done
-    if job.get("kind") == "scripted":
+    if job.kind == "scripted":
         return run_scripted(job)
     start = time.perf_counter()
     env = job_env(job)
     try:
         train_run(job, run_dir, env)
         tests = _test(job, run_dir, env)
-        if job["case_study"]:
-            case = case_study(run_dir, job["regions"][-1], env)
+        if job.case_study:
+            case = case_study(run_dir, job.regions[-1], env)
             write(run_dir / "case_study.json", json.dumps(case))
     finally:
         env.close()
     result = {
-        **{k: job[k] for k in ("pair", "policy", "agent", "train_regions", "seed", "steps")},
+        "pair": job.pair,
+        "policy": job.policy,
+        "agent": job.agent,
+        "train_regions": list(job.train_regions),
+        "seed": job.seed,
+        "steps": job.steps,
         "params": tests["default"]["params"],
         "best_step": tests["default"]["trained_steps"],
         "wall_s": time.perf_counter() - start,
@@ -47,17 +58,13 @@ def run_job(job: dict) -> dict:
     return result
 
 
-def job_env(job: dict):
+def job_env(job: Job):
     """The env a job trains and tests in: all the regions it is tested on."""
-    from dle_sumo.experiments.setup import make_env
-
-    return make_env(job["regions"], _train_config(job, Path(job["dir"])).env_config)
+    return make_env(list(job.regions), _train_config(job, Path(job.dir)).env_config)
 
 
-def train_run(job: dict, run_dir: Path, env) -> None:
+def train_run(job: Job, run_dir: Path, env) -> None:
     """Trains a job's run, or resumes it from its checkpoint."""
-    from dle_sumo.experiments.train import train
-
     cfg = _train_config(job, run_dir)
     resume = (run_dir / "checkpoint.pt").is_file()
     if run_dir.exists() and not resume:
@@ -80,36 +87,33 @@ def finished(done_file: Path) -> dict | None:
     return result
 
 
-def _train_config(job: dict, run_dir: Path):
-    from dle_sumo.experiments.train import TrainConfig
-
+def _train_config(job: Job, run_dir: Path) -> TrainConfig:
     return TrainConfig(
-        agent=job["agent"],
-        regions=tuple(job["train_regions"]),
-        steps=job["steps"],
+        agent=job.agent,
+        regions=job.train_regions,
+        steps=job.steps,
         out=str(run_dir),
-        seed=job["seed"],
-        eval_every=job["eval_every"],
-        eval_episodes=job["eval_episodes"],
-        select_episodes=job.get("select_episodes", 0),
-        checkpoint_every=job["eval_every"],
+        seed=job.seed,
+        eval_every=job.eval_every,
+        eval_episodes=job.eval_episodes,
+        select_episodes=job.select_episodes,
+        checkpoint_every=job.eval_every,
         progress=False,
     )
 
 
-def _test(job: dict, run_dir: Path, env) -> dict[str, dict]:
+def _test(job: Job, run_dir: Path, env) -> dict[str, dict]:
     """The policy of the best validation evaluation on the test seeds, and the final
     weights beside it (so the selection can be judged); a policy that uses local data
     also without (its ``nolocal`` variant)."""
-    from dle_sumo.experiments.evaluate import evaluate
 
     def test(which: str, local: bool | None = None) -> dict:
-        return evaluate(run_dir, job["regions"], job["test_episodes"], local, env=env, which=which)
+        return evaluate(run_dir, list(job.regions), job.test_episodes, local, env=env, which=which)
 
     tests = {"default": test("best")}
-    selected_final = tests["default"]["trained_steps"] == job["steps"]
+    selected_final = tests["default"]["trained_steps"] == job.steps
     tests["final"] = tests["default"] if selected_final else test("final")
-    if "nolocal" in job["variants"]:
+    if "nolocal" in job.variants:
         tests["nolocal"] = test("best", local=False)
     return tests
 
@@ -139,27 +143,22 @@ def summary(region_result: dict) -> dict:
     return {k: region_result[k] for k in keys}
 
 
-def run_scripted(job: dict) -> dict:
+def run_scripted(job: Job) -> dict:
     """The region check's scripted policies on the study's test seeds: the safety bar
     the learned drivers are held to."""
-    from dle_sumo.experiments.evaluate import EVAL_SEED_BASE
-    from dle_sumo.experiments.region_check import compare_policies
-    from dle_sumo.experiments.setup import make_env
-
-    path = Path(job["dir"]) / "scripted.json"
+    path = Path(job.dir) / "scripted.json"
     if path.is_file():
         return json.loads(path.read_text())
     start = time.perf_counter()
-    env = make_env(job["regions"])
+    env = make_env(list(job.regions))
     try:
         found = [
-            compare_policies(r, job["test_episodes"], EVAL_SEED_BASE, env=env)
-            for r in job["regions"]
+            compare_policies(r, job.test_episodes, EVAL_SEED_BASE, env=env) for r in job.regions
         ]
     finally:
         env.close()
     result = {
-        "pair": job["pair"],
+        "pair": job.pair,
         "policy": "scripted",
         "regions": {r["region"]: r for r in found},
         "wall_s": time.perf_counter() - start,
@@ -171,9 +170,6 @@ def run_scripted(job: dict) -> dict:
 
 def case_study(run_dir: Path, region: str, env) -> dict:
     """One greedy episode on a fixed seed, step by step: the ego's path and decisions."""
-    from dle_sumo.experiments.evaluate import load_policy
-    from dle_sumo.experiments.runner import run_episode
-
     agent, _ = load_policy(run_dir)
     steps = []
 

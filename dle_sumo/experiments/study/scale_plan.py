@@ -16,8 +16,13 @@ from pathlib import Path
 from typing import Any, ClassVar
 
 from dle_sumo.errors import DLEError, check_fields
-from dle_sumo.experiments.executors import EXECUTORS
+from dle_sumo.experiments.evaluate import evaluate
+from dle_sumo.experiments.make_regions import GenerateConfig
+from dle_sumo.experiments.study.executors import EXECUTORS
+from dle_sumo.experiments.study.jobs import Job
+from dle_sumo.experiments.study.plan import to_json, write
 from dle_sumo.experiments.study.policies import SCALE, Policy, learners, the_reference
+from dle_sumo.experiments.study.runs import curve_end, finished, job_env, summary, train_run
 from dle_sumo.regions.registry import FAMILIES
 
 
@@ -40,7 +45,7 @@ class ScaleConfig:
     collect_runs: int = 8  # local data of each region: seeded SUMO runs ...
     collect_seconds: float = 900.0  # ... of this many simulated seconds
     jobs: int = 0  # parallel processes; 0: one per CPU core
-    executor: str = "pool"  # or "ray" (experiments/executors.py)
+    executor: str = "pool"  # or "ray" (experiments/study/executors.py)
     address: str | None = None  # Ray: an existing cluster's address; none: a local Ray
     out: str = "results/scale"  # results folder (results/scale_quick with --quick)
     quick: bool = False  # the tiny preset (noise, not findings)
@@ -98,35 +103,33 @@ def eval_episodes_for(cfg: ScaleConfig, n: int) -> int:
 
 def region_folders(cfg: ScaleConfig) -> tuple[list[str], list[str]]:
     """(training regions, held-out regions): folders under ``<out>/regions``."""
-    from dle_sumo.experiments.make_regions import GenerateConfig
-
     ids = GenerateConfig(cfg.family, max(cfg.n_s) + cfg.held_out, cfg.region_seed).ids
     folders = [str(Path(cfg.out) / "regions" / i) for i in ids]
     return folders[: max(cfg.n_s)], folders[max(cfg.n_s) :]
 
 
-def jobs_of_scale(cfg: ScaleConfig) -> list[dict[str, Any]]:
+def jobs_of_scale(cfg: ScaleConfig) -> list[Job]:
     train, held = region_folders(cfg)
     jobs = []
 
-    def job(policy: Policy, n, train_regions, tested, where, seed):
-        return {
-            "study": "scale",
-            "pair": f"n_s={n}",
-            "n_s": n,
-            "policy": policy.name,
-            "agent": policy.agent,
-            "variants": policy.variants,
-            "train_regions": train_regions,
-            "regions": tested,
-            "held_out": [r for r in tested if r in held],
-            "seed": seed,
-            "dir": str(Path(cfg.out) / where / policy.name / f"seed_{seed}"),
-            "steps": steps_for(cfg, n),
-            "test_episodes": cfg.test_episodes,
-            "eval_every": cfg.eval_every,
-            "eval_episodes": eval_episodes_for(cfg, n),
-        }
+    def job(policy: Policy, n, train_regions, tested, where, seed) -> Job:
+        return Job(
+            kind="train",
+            pair=f"n_s={n}",
+            n_s=n,
+            policy=policy.name,
+            agent=policy.agent,
+            variants=policy.variants,
+            train_regions=tuple(train_regions),
+            regions=tuple(tested),
+            held_out=tuple(r for r in tested if r in held),
+            seed=seed,
+            dir=str(Path(cfg.out) / where / policy.name / f"seed_{seed}"),
+            steps=steps_for(cfg, n),
+            test_episodes=cfg.test_episodes,
+            eval_every=cfg.eval_every,
+            eval_episodes=eval_episodes_for(cfg, n),
+        )
 
     for n in sorted(cfg.n_s, reverse=True):  # the longest runs first: better packing
         for policy in learners(SCALE):
@@ -139,14 +142,11 @@ def jobs_of_scale(cfg: ScaleConfig) -> list[dict[str, Any]]:
     return jobs
 
 
-def run_scale_job(job: dict) -> dict:
+def run_scale_job(job: Job) -> dict:
     """Trains (or resumes) one run and tests it on its training and held-out regions;
     a policy that uses local data also with none and with the held-out regions' swapped
     (its variants)."""
-    from dle_sumo.experiments.study.plan import to_json, write
-    from dle_sumo.experiments.study.runs import curve_end, finished, job_env, summary, train_run
-
-    run_dir = Path(job["dir"])
+    run_dir = Path(job.dir)
     done = finished(run_dir / "test.json")
     if done is not None:
         return done
@@ -158,9 +158,14 @@ def run_scale_job(job: dict) -> dict:
     finally:
         env.close()
     result = {
-        **{k: job[k] for k in ("pair", "n_s", "policy", "agent", "train_regions", "seed")},
-        "steps": job["steps"],
-        "held_out": job["held_out"],
+        "pair": job.pair,
+        "n_s": job.n_s,
+        "policy": job.policy,
+        "agent": job.agent,
+        "train_regions": list(job.train_regions),
+        "seed": job.seed,
+        "steps": job.steps,
+        "held_out": list(job.held_out),
         "params": tests["default"]["params"],
         "best_step": tests["default"]["trained_steps"],
         "wall_s": time.perf_counter() - start,
@@ -178,16 +183,14 @@ def swapped(held: list[str]) -> dict[str, str]:
     return {h: held[(i + 1) % len(held)] for i, h in enumerate(held)} if len(held) > 1 else {}
 
 
-def _scale_tests(job: dict, run_dir: Path, env) -> dict[str, dict]:
-    from dle_sumo.experiments.evaluate import evaluate
-
+def _scale_tests(job: Job, run_dir: Path, env) -> dict[str, dict]:
     def test(regions, **kw) -> dict:
-        return evaluate(run_dir, regions, job["test_episodes"], env=env, **kw)
+        return evaluate(run_dir, regions, job.test_episodes, env=env, **kw)
 
-    held = job["held_out"]
-    tests = {"default": test(job["regions"])}
-    if "nolocal" in job["variants"] and held:
+    held = list(job.held_out)
+    tests = {"default": test(list(job.regions))}
+    if "nolocal" in job.variants and held:
         tests["nolocal"] = test(held, local=False)
-    if "swapped" in job["variants"] and swapped(held):
+    if "swapped" in job.variants and swapped(held):
         tests["swapped"] = test(held, local=True, local_from=swapped(held))
     return tests

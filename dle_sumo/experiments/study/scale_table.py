@@ -11,7 +11,8 @@ from pathlib import Path
 
 import numpy as np
 
-from dle_sumo.experiments.metrics import CI_LEVEL, apr, mean_ci
+from dle_sumo.env.crashes import KINDS
+from dle_sumo.experiments.common.metrics import CI_LEVEL, apr, mean_ci
 from dle_sumo.experiments.study.policies import SCALE, VARIANT_NAMES, learners, the_reference
 from dle_sumo.experiments.study.scale_plan import ScaleConfig, region_folders, steps_for
 from dle_sumo.experiments.study.table import _fmt, _kinds, _sum_tallies
@@ -234,8 +235,6 @@ def _params_table(summary: dict) -> list[str]:
 
 
 def _crash_table(summary: dict) -> list[str]:
-    from dle_sumo.env.crashes import KINDS
-
     lines = [
         "",
         "Crashes by kind (SUMO's collision records, summed over seeds and regions; origin "

@@ -8,7 +8,8 @@ from dataclasses import asdict
 
 import numpy as np
 
-from dle_sumo.experiments.metrics import CI_LEVEL, apr
+from dle_sumo.env.crashes import KINDS
+from dle_sumo.experiments.common.metrics import CI_LEVEL, apr, mean_ci
 from dle_sumo.experiments.study.plan import StudyConfig, pair_regions
 from dle_sumo.experiments.study.policies import STUDY, Policy, the_reference
 
@@ -46,8 +47,6 @@ def _per_seed(runs: list[dict], policy: str, test: str = "default") -> list[dict
 def _pair(cfg: StudyConfig, pair: str, runs: list[dict]) -> tuple[list[dict], list[dict]]:
     """The table's rows of one pair (each policy tested on both regions and on each) and
     its crash taxonomy, summed over seeds."""
-    from dle_sumo.experiments.metrics import mean_ci
-
     regions = pair_regions(pair)
     own = {r: np.mean([t[r]["mean_reward"] for t in _per_seed(runs, _own_of(i).name)])
            for i, r in enumerate(regions)}  # fmt: skip
@@ -119,8 +118,6 @@ def _scripted_taxonomy(pair: str, scripted: dict) -> list[dict]:
 def _curves(cfg: StudyConfig, results: list[dict]) -> list[dict]:
     """Each policy's training curve's end, over seeds (in seed order, not the order the
     runs finished in)."""
-    from dle_sumo.experiments.metrics import mean_ci
-
     results = sorted(results, key=lambda r: r["seed"])
 
     return [
@@ -247,8 +244,6 @@ def _fmt(value: tuple[float, float | None], percent: bool = False) -> str:
 
 def _kinds(crashes: dict) -> list[str]:
     """One cell per crash kind: the count, and by the other vehicle's origin."""
-    from dle_sumo.env.crashes import KINDS
-
     cells = []
     for kind in KINDS:
         by_origin = crashes.get(kind, {})
@@ -313,8 +308,6 @@ def _results_table(summary: dict) -> list[str]:
 
 
 def _taxonomy_table(taxonomy: list[dict]) -> list[str]:
-    from dle_sumo.env.crashes import KINDS
-
     lines = [
         "",
         "Crashes by kind (SUMO's collision records; summed over seeds), with the other "

@@ -12,7 +12,11 @@ import uuid
 from pathlib import Path
 from typing import Any
 
+import matplotlib
 import numpy as np
+from matplotlib import animation
+from matplotlib.backends.backend_agg import FigureCanvasAgg
+from matplotlib.figure import Figure
 
 from dle_sumo.errors import DLEError, writable_file
 
@@ -57,11 +61,6 @@ class VideoWriter:
         return self
 
     def _start(self, frame: np.ndarray) -> None:
-        import matplotlib
-        from matplotlib import animation
-        from matplotlib.backends.backend_agg import FigureCanvasAgg
-        from matplotlib.figure import Figure
-
         height, width = frame.shape[:2]
         dpi = 100
         fig = Figure(figsize=(width / dpi, height / dpi), dpi=dpi)

@@ -11,7 +11,10 @@ import resource
 import sys
 from typing import Any
 
+import gymnasium as gym
 import numpy as np
+
+from dle_sumo.env import ENV_ID
 
 CHECKPOINTS = (1, 10, 50, 100, 200, 500, 1000)
 
@@ -28,10 +31,6 @@ def rss_mb() -> float:
 
 
 def bench_memory(region: str, episodes: int, seed: int) -> dict:
-    import gymnasium as gym
-
-    from dle_sumo.env import ENV_ID
-
     env = gym.make(ENV_ID, region=region)
     env.action_space.seed(seed)
     rng = np.random.default_rng(seed)

@@ -2,7 +2,7 @@
 (gymnasium's ``AsyncVectorEnv``) feeding one learner, against the training loop as it
 runs today (one env in the learner's process).
 
-``python -m dle_sumo.experiments.bench_vector --agent dle --envs 1,2,4`` prints one JSON
+``python -m dle_sumo.experiments.bench.vector --agent dle --envs 1,2,4`` prints one JSON
 line per setting: env steps per second during learning (one update of 64 samples every
 ``train_every`` env steps, as in training), with the in-process loop measured in the same
 run as the baseline. With N workers the learner's updates run while the workers step
@@ -24,14 +24,16 @@ import json
 import os
 import time
 
+import gymnasium
 import numpy as np
+from gymnasium.vector import AsyncVectorEnv, AutoresetMode
 
 from dle_sumo import spec
 from dle_sumo.agents.config import AgentConfig
 from dle_sumo.agents.factory import make_agent
 from dle_sumo.agents.replay import ReplayBuffer
-from dle_sumo.experiments.bench_train import benchmark
-from dle_sumo.experiments.setup import episode_seed, make_env, set_threads
+from dle_sumo.experiments.bench.train import benchmark
+from dle_sumo.experiments.common.setup import episode_seed, make_env, set_threads
 from dle_sumo.experiments.train import learning_step
 
 
@@ -39,7 +41,6 @@ def _make(region: str):
     """A worker's env. Its infos stay in the worker: gymnasium's batching of infos
     cannot stack the env's nested ones (crash records, reward terms), and the learner
     does not read them."""
-    import gymnasium
 
     class NoInfo(gymnasium.Wrapper):
         def reset(self, **kwargs):
@@ -67,8 +68,6 @@ def _learning_steps(total, cfg, wall, steps):
 def vector(agent, cfg, region: str, steps: int, seed: int, n_envs: int) -> float:
     """N workers in an AsyncVectorEnv (autoreset off: each worker is reset alone, with
     its episode's own seed and local-data draw); the learner updates while they step."""
-    from gymnasium.vector import AsyncVectorEnv, AutoresetMode
-
     rng = np.random.default_rng(seed)
     venv = AsyncVectorEnv(
         [lambda: _make(region)] * n_envs, context="spawn", autoreset_mode=AutoresetMode.DISABLED

@@ -18,9 +18,9 @@ import numpy as np
 
 from dle_sumo.agents.config import AgentConfig
 from dle_sumo.agents.factory import make_agent
+from dle_sumo.experiments.common.runner import run_episode
+from dle_sumo.experiments.common.setup import episode_seed, make_env, set_threads
 from dle_sumo.experiments.evaluate import evaluate_agent
-from dle_sumo.experiments.runner import run_episode
-from dle_sumo.experiments.setup import episode_seed, make_env, set_threads
 from dle_sumo.experiments.train import learning_step
 
 

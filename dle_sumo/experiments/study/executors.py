@@ -19,18 +19,21 @@ import threading
 import time
 from collections.abc import Callable, Generator
 from concurrent.futures import ProcessPoolExecutor, as_completed
+from dataclasses import replace
 from multiprocessing import get_context
 from pathlib import Path
+from typing import Any
 
 from dle_sumo.errors import DLEError
+from dle_sumo.experiments.study.jobs import Job
 
 EXECUTORS = ("pool", "ray")
 RAY_INSTALL = 'pip install -c constraints.txt -e ".[ray]"'
 
 
 def run_jobs(
-    fn: Callable[[dict], dict],
-    jobs: list[dict],
+    fn: Callable[[Any], dict],
+    jobs: list[Any],  # Job records (study/jobs.py); any picklable job for the pool,
     executor: str = "pool",
     workers: int = 0,
     address: str | None = None,
@@ -50,7 +53,7 @@ def run_jobs(
     raise DLEError(f"--executor: unknown executor '{executor}' (choose from pool, ray)")
 
 
-def _pool(fn, jobs: list[dict], workers: int) -> Generator[dict, None, None]:
+def _pool(fn, jobs: list[Any], workers: int) -> Generator[dict, None, None]:
     pool = ProcessPoolExecutor(
         max_workers=workers,
         mp_context=get_context("spawn"),
@@ -84,7 +87,7 @@ def import_ray():
     return ray
 
 
-def _ray(fn, jobs: list[dict], workers: int, address: str | None) -> Generator[dict, None, None]:
+def _ray(fn, jobs: list[Any], workers: int, address: str | None) -> Generator[dict, None, None]:
     ray = import_ray()
     started = not ray.is_initialized()
     if started:
@@ -113,21 +116,23 @@ def _ray(fn, jobs: list[dict], workers: int, address: str | None) -> Generator[d
             ray.shutdown()
 
 
-REGION_KEYS = ("regions", "train_regions", "held_out")  # a job's region names or folders
-
-
-def _absolute(job: dict) -> dict:
+def _absolute(job):
     """A Ray worker does not run in the driver's folder: run directories and region
     folders go as absolute paths (on a cluster, a folder every node mounts at the same
     place); shipped region names stay names."""
-    if not isinstance(job, dict) or "dir" not in job:
+    if not isinstance(job, Job):
         return job
 
-    def folder(r: str) -> str:
-        return str(Path(r).absolute()) if Path(r).is_dir() else r
+    def folders(regions: tuple[str, ...]) -> tuple[str, ...]:
+        return tuple(str(Path(r).absolute()) if Path(r).is_dir() else r for r in regions)
 
-    regions = {k: [folder(r) for r in job[k]] for k in REGION_KEYS if k in job}
-    return {**job, **regions, "dir": str(Path(job["dir"]).absolute())}
+    return replace(
+        job,
+        dir=str(Path(job.dir).absolute()),
+        regions=folders(job.regions),
+        train_regions=folders(job.train_regions),
+        held_out=folders(job.held_out),
+    )
 
 
 def exit_with_parent(parent: int, every: float = 1.0) -> None:

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import re
 
+import gymnasium
 import numpy as np
 import torch
 
@@ -32,8 +33,6 @@ def make_env(regions, config: EnvConfig | None = None, render_mode: str | None =
     """The real env over the given regions (one per process: libsumo's limit); a region
     whose timing under ``config`` would not finish is refused before SUMO starts (by the
     env, ``EnvConfig.check_region``)."""
-    import gymnasium
-
     regions, config = list(regions), config or EnvConfig()
     try:
         return gymnasium.make(ENV_ID, region=regions, config=config, render_mode=render_mode)

@@ -1,10 +1,10 @@
 """``dle-sumo bench env|train``: speed figures as ratios against a baseline run alongside.
 
 ``graph NET``: the lane graph of a net file (or a region's): build time, peak memory,
-time to the first LCS row (``bench_graph.py``).
+time to the first LCS row (``bench/graph.py``).
 
 ``memory``: the env process's resident memory over ``--episodes`` episodes
-(``bench_memory.py``).
+(``bench/memory.py``).
 
 ``env``: env decision steps per second under random actions (resets included) against
 the bare SUMO loop the env drives (the same resets through the same session, the same
@@ -17,12 +17,17 @@ from __future__ import annotations
 import argparse
 import json
 import time
+from pathlib import Path
 from typing import Any, cast
 
+import gymnasium as gym
 import numpy as np
 
+from dle_sumo.env import ENV_ID
 from dle_sumo.errors import DLEError, nonneg_int, positive_int
-from dle_sumo.regions import shipped_regions
+from dle_sumo.experiments.bench.graph import bench_graph
+from dle_sumo.experiments.bench.memory import bench_memory
+from dle_sumo.regions import load_region, shipped_regions
 from dle_sumo.sim.session import EGO
 
 
@@ -89,17 +94,12 @@ def highway_merge(steps: int, seed: int) -> float | None:
         import highway_env  # noqa: F401
     except ImportError:
         return None
-    import gymnasium as gym
 
     env = gym.make("merge-v0")
     return steps / env_loop(env, steps, seed)[0]
 
 
 def bench_env(region_name: str, steps: int, seed: int, highway: float | None) -> dict:
-    import gymnasium as gym
-
-    from dle_sumo.env import ENV_ID
-
     env = gym.make(ENV_ID, region=region_name)
     env.reset(seed=seed)  # builds the warm-state pool outside the timing
     # alternate short rounds of both loops so that load from other processes hits both alike
@@ -145,15 +145,14 @@ def main(args: argparse.Namespace) -> int:
     if args.what == "graph":
         return _graph(args)
     if args.what == "memory":
-        from dle_sumo.experiments.bench_memory import bench_memory
-
         for name in names_of(args):
             print(json.dumps(bench_memory(name, args.episodes, args.seed)), flush=True)
         return 0
     names = names_of(args)
     if args.what == "train":
+        # torch only here: 'bench env|graph|memory' and 'bench --help' do not load it
         from dle_sumo.agents.factory import AGENTS
-        from dle_sumo.experiments.bench_train import compare
+        from dle_sumo.experiments.bench.train import compare
 
         agents = args.agent.split(",")
         unknown = [a for a in agents if a not in AGENTS]
@@ -174,11 +173,6 @@ def names_of(args: argparse.Namespace) -> list[str]:
 
 
 def _graph(args: argparse.Namespace) -> int:
-    from pathlib import Path
-
-    from dle_sumo.experiments.bench_graph import bench_graph
-    from dle_sumo.regions import load_region
-
     if not args.net:
         raise DLEError("bench graph: name a .net.xml file or a region (dle-sumo bench graph NET)")
     net = Path(args.net)
