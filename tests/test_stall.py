@@ -42,8 +42,8 @@ def test_a_parked_ego_on_a_free_road_fails_its_drive(road_region):
     assert all(type(i["stalled"]) is bool for i in infos)
 
 
-def test_off_by_default_the_parked_ego_reaches_the_horizon(road_region):
-    infos = park(road_region, StallConfig())
+def test_switched_off_the_parked_ego_reaches_the_horizon(road_region):
+    infos = park(road_region, StallConfig(decisions=0))
     assert infos[-1]["truncated"] and not any(i["stalled"] for i in infos)
     assert len(infos) - 1 == 40  # the test region's horizon
 
@@ -52,7 +52,8 @@ def test_the_watch_counts_consecutive_standing_decisions():
     watch = StallWatch(StallConfig(decisions=2, speed=0.5))
     assert watch.standing(8.0, 20.0) and not watch.standing(10.0, 20.0)
     assert [watch.update(s) for s in (True, False, True, True)] == [False, False, False, True]
-    assert not StallWatch(StallConfig()).standing(0.0, 20.0)  # off
+    assert not StallWatch(StallConfig(decisions=0)).standing(0.0, 20.0)  # off
+    assert StallConfig().decisions == 5  # on by default: five standing decisions end it
 
 
 @pytest.mark.parametrize(

@@ -62,7 +62,7 @@ class EnvConfig(Config):
     }  # fmt: skip
     WHERE: ClassVar[str] = "env config"
     # fields added after the first saved runs, with the value that behaves as before them
-    OLD_VALUES: ClassVar[dict] = {"stall": StallConfig()}  # off: standing never ended it
+    OLD_VALUES: ClassVar[dict] = {"stall": StallConfig(decisions=0)}  # standing never ended it
 
     def check_region(self, region: Region) -> None:
         """Refuses a region whose timing, under these settings, would make one decision

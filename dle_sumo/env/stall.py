@@ -22,7 +22,7 @@ from dle_sumo.errors import Config
 
 @dataclass(frozen=True)
 class StallConfig(Config):
-    decisions: int = 0  # consecutive standing decisions that end the episode; 0: never
+    decisions: int = 5  # consecutive standing decisions that end the episode; 0: never
     speed: float = 0.5  # "standing": below this fraction of the region's speed limit
     gap: float = 50.0  # m: a leader on the ego's lanes closer than this excuses standing
 

@@ -138,6 +138,8 @@ def summary(region_result: dict) -> dict:
         "rear_end_rate",
         "crashes",
         "mean_speed",
+        "distance",
+        "pass_rate",
         "lane_changes_per_episode",
     )
     return {k: region_result[k] for k in keys}
