@@ -33,7 +33,7 @@ def run(script: str, *args: str) -> None:
 def main() -> None:
     path = results_dir(sys.argv)
     pairs = json.loads((path / "results.json").read_text())["config"]["pairs"]
-    for script in ("plot_training_curves.py", "plot_table.py", "plot_params.py"):
+    for script in ("plot_training_curves.py", "plot_table.py", "plot_driving.py", "plot_params.py"):
         run(script, str(path))
     for pair in pairs:  # the paper's case study: LM_12 against DLE, on the pair's region 2
         runs = [run_dirs(path, pair, policy) for policy in case_policies()]

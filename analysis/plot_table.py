@@ -12,6 +12,8 @@ from _common import figures_of, load_results, plt, results_dir, save
 
 def cell(value, percent=False):
     mean, half = value
+    if mean is None:  # a metric the study's runs predate
+        return "n/a"
     half = float("nan") if half is None else half
     if percent:
         return f"{100 * mean:.0f}%" + ("" if half != half else f" ±{100 * half:.0f}")
@@ -21,10 +23,11 @@ def cell(value, percent=False):
 def main() -> None:
     path = results_dir(sys.argv)
     summary = load_results(path)
-    header = ["pair", "policy", "trained", "tested", "APR (own opt.)", "APR (GM)", "R_c"]
+    header = ["pair", "policy", "trained", "tested", "APR (own opt.)", "APR (GM)", "R_c", "D"]
     rows = [
         [r["pair"], r["policy"], r["trained_on"], r["tested_on"], cell(r["apr_own"]),
-         cell(r["apr_gm"]), cell(r["collision_rate"], percent=True)]
+         cell(r["apr_gm"]), cell(r["collision_rate"], percent=True),
+         cell(r.get("D", (None, None)))]
         for r in summary["rows"]
     ]  # fmt: skip
     fig, ax = plt.subplots(figsize=(10, 0.3 * len(rows) + 1))

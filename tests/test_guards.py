@@ -27,6 +27,7 @@ from dle_sumo.agents.config import AgentConfig
 from dle_sumo.env import ENV_ID
 from dle_sumo.env.config import EnvConfig
 from dle_sumo.env.dle_env import DLESumoEnv
+from dle_sumo.env.stall import StallConfig
 from dle_sumo.errors import DLEError
 from dle_sumo.experiments.train import TrainConfig, train
 from dle_sumo.files.atomic import write_text_atomic
@@ -35,6 +36,7 @@ from dle_sumo.sim.session import EGO, STATE_DIR_PREFIX, SimConfig, SumoSession, 
 torch.set_num_threads(1)
 REGIONS = ("fake_1", "fake_2")
 ONE_STATE = EnvConfig(sim=SimConfig(warm_states=1))  # quick resets where traffic is moot
+NO_STALL = EnvConfig(stall=StallConfig(decisions=0))  # an ego may stand for as long as it likes
 
 
 def edit_manifest(folder: Path, old: str, new: str) -> None:
@@ -96,7 +98,7 @@ def stop_until_lost(env, seeds: int = 4):
 )
 def test_an_ego_sumo_takes_away_truncates_the_episode_with_a_flag(region_copy, options, lost):
     edit_manifest(region_copy, "warmup = 20.0", f"warmup = 20.0\nsumo_options = [{options}]")
-    with opened(region_copy) as env:
+    with opened(region_copy, NO_STALL) as env:  # the stall rule would end it first
         obs, _, terminated, truncated, info = stop_until_lost(env)
         assert info["ego_lost"] == lost and truncated and not terminated
         assert not info["passed"] and not info["crashed"]  # a removal is no arrival

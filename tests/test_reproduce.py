@@ -51,9 +51,10 @@ def test_table_is_written_and_well_formed(study):
     by_width: dict[int, list[str]] = {}
     for line in lines:
         by_width.setdefault(line.count("|"), []).append(line)
-    # the main table (12 columns), the crash taxonomy (5 + one per kind), the safety
-    # checks (7), the curves' end (5)
-    assert len(by_width[13]) == len(saved["rows"])
+    # the main table (15 columns), the scripted references (9: two rules and the parked
+    # car per region), the crash taxonomy (5 + one per kind), the checks (7), the curves' end (5)
+    assert len(by_width[16]) == len(saved["rows"])
+    assert len(by_width[10]) == 2 * 3
     assert len(by_width[6 + len(crashes.KINDS)]) == len(saved["taxonomy"])
     assert len(by_width[6]) == len(saved["curves"]) == len(POLICIES)
     assert len(by_width[8]) == len(
@@ -72,7 +73,59 @@ def test_table_is_written_and_well_formed(study):
         assert row["late_mean"][0] == pytest.approx(np.mean(rewards[-q:]))
     # the final weights are tested beside the selected ones
     lm1 = next(r for r in saved["rows"] if r["policy"] == "LM_1" and r["tested_on"] == "1")
-    assert set(lm1["final"]) >= {"apr_own", "collision_rate", "rear_end_rate"}
+    assert set(lm1["final"]) >= {"apr_own", "collision_rate", "rear_end_rate", "D"}
+    # D from the run's own test return and the scripted references on the same seeds
+    test = json.loads((out / "merge" / "LM_1" / "seed_0" / "test.json").read_text())
+    refs = json.loads((out / "merge" / "scripted.json").read_text())["regions"]["merge_1"]
+    g_rule = max(p["mean_return"] for p in refs["policies"].values())
+    g, g_park = test["tests"]["default"]["merge_1"]["mean_reward"], refs["park"]["mean_return"]
+    assert lm1["D"][0] == pytest.approx((g - g_park) / (g_rule - g_park))
+    assert lm1["mean_speed"][0] == test["tests"]["default"]["merge_1"]["mean_speed"] >= 0
+    checks = {c["check"] for c in saved["checks"] if c["policy"] == "LM_1"}
+    assert {"D", "D pooled", "R_c vs the better rule"} <= checks
+
+
+def test_driving_checks_hold_the_own_region_models_to_the_rule():
+    """D per seed (bar 0.85) and pooled (0.95) and R_c against the better rule's + 2
+    points: constructed scripted references and runs with known answers."""
+    from dle_sumo.experiments.study.table import references, summarise
+
+    cfg = StudyConfig(pairs=("merge",), seeds=2)
+
+    def summary(g, rc=0.0):
+        return {"mean_reward": g, "collision_rate": rc, "rear_end_rate": 0.0, "crashes": {},
+                "mean_speed": 10.0, "distance": 500.0, "pass_rate": 1.0}  # fmt: skip
+
+    def run(policy, seed, g1, g2, rc=0.0):
+        t = {"merge_1": summary(g1, rc), "merge_2": summary(g2, rc)}
+        return {"pair": "merge", "policy": policy, "seed": seed, "params": 1,
+                "train_regions": ["merge_1"], "tests": {"default": t, "final": t, "nolocal": t},
+                "curve": {"late_mean": 1.0, "late_change": 0.0}}  # fmt: skip
+
+    def rule(g, rc):
+        return {"mean_return": g, "collision_rate": rc, "crashes": {}, "episodes": 100}
+
+    scripted = {"pair": "merge", "policy": "scripted", "regions": {
+        r: {"policies": {"A": rule(50.0, 0.02), "B": rule(40.0, 0.0)}, "park": rule(10.0, 0.0)}
+        for r in ("merge_1", "merge_2")}}  # fmt: skip
+    assert references(scripted, ["merge_1"])["merge_1"]["rule_name"] == "A"
+    # LM_1: D 0.95 and 0.90 (pooled 0.925 fails), R_c 3 % (bar 2 + 2: passes);
+    # LM_2: D 1.0 twice, R_c 5 % (fails)
+    results = [run("LM_1", 0, 48.0, 0.0, 0.03), run("LM_1", 1, 46.0, 0.0, 0.03),
+               run("LM_2", 0, 0.0, 50.0, 0.05), run("LM_2", 1, 0.0, 50.0, 0.05)]  # fmt: skip
+    for policy in ("LM_12", "GM", "DLE"):
+        results += [run(policy, 0, 45.0, 45.0), run(policy, 1, 45.0, 45.0)]
+    summary_ = summarise(cfg, [*results, scripted])
+    got = {(c["policy"], c["check"], c["seed"]): c for c in summary_["checks"]}
+    assert got[("LM_1", "D", 0)]["value"] == pytest.approx(0.95) and got[("LM_1", "D", 1)]["ok"]
+    assert not got[("LM_1", "D pooled", None)]["ok"]
+    assert got[("LM_1", "D pooled", None)]["value"] == pytest.approx(0.925)
+    assert got[("LM_1", "R_c vs the better rule", 0)]["ok"]
+    assert got[("LM_2", "D pooled", None)]["ok"]
+    assert not got[("LM_2", "R_c vs the better rule", 1)]["ok"]
+    row = next(r for r in summary_["rows"] if r["policy"] == "GM" and r["tested_on"] == "1&2")
+    assert row["D"][0] == pytest.approx((90 - 20) / (100 - 20))  # pooled over the regions
+    assert "| merge | merge_1 | park | 10.00" in markdown(summary_)
 
 
 def test_safety_checks_hold_the_learners_to_the_scripted_bar():
@@ -150,7 +203,13 @@ def test_figures_are_drawn_from_the_written_results(study):
     )  # fmt: skip
     assert done.returncode == 0, done.stderr
     figures = Path(cfg.out) / "figures"
-    for name in ("training_curves", "results_table", "params_vs_regions", "case_study_merge"):
+    for name in (
+        "training_curves",
+        "results_table",
+        "driving",
+        "params_vs_regions",
+        "case_study_merge",
+    ):
         png = matplotlib.image.imread(figures / f"{name}.png")
         assert png.shape[0] > 100 and png.shape[1] > 100 and png.std() > 0
         assert (figures / f"{name}.pdf").read_bytes().startswith(b"%PDF")

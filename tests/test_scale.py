@@ -39,8 +39,11 @@ def test_plan_trains_on_nested_regions_and_never_on_the_held_out_ones(tmp_path):
     train, held = region_folders(cfg)
     assert len(train) == 8 and len(held) == 2 and not set(train) & set(held)
     jobs = jobs_of_scale(cfg)
-    assert len(jobs) == 3 * 3 * 3 + 2 * 3
     assert len({j.dir for j in jobs}) == len(jobs)
+    scripted = [j for j in jobs if j.kind == "scripted"]  # D's references, one per region
+    assert sorted(r for j in scripted for r in j.regions) == sorted(train + held)
+    jobs = [j for j in jobs if j.kind == "train"]
+    assert len(jobs) == 3 * 3 * 3 + 2 * 3
     for job in jobs:
         if job.policy == OWN:
             assert job.train_regions == job.regions == job.held_out
@@ -135,7 +138,7 @@ def _fake_results(cfg: ScaleConfig) -> list[dict]:
     train, held = region_folders(cfg)
     reward = {"GM": 50.0, "DLE": 55.0, "LM_all": 45.0, OWN: 40.0}
     results = []
-    for job in jobs_of_scale(cfg):
+    for job in (j for j in jobs_of_scale(cfg) if j.kind == "train"):
 
         def test(regions, r=reward[job.policy], seed=job.seed):
             return {g: {"mean_reward": r + seed, "collision_rate": 0.01 * seed,
@@ -176,6 +179,27 @@ def test_table_normalises_by_gm_on_training_and_own_lm_on_held_out(tmp_path):
     assert summary["gm_fallback"]["4"][Path(held[0]).name]["expert"] == last
     text = markdown_scale(summary)
     assert "another held-out region's local data" in text and "| 4 | GM | 40 |" in text
+    assert row(2, "DLE", "held-out")["D"][0] != row(2, "DLE", "held-out")["D"][0]  # no refs
+
+
+def test_d_in_the_scale_tables_comes_from_each_regions_scripted_references(tmp_path):
+    """The rules and a parked car per region (the scripted jobs): D = (G - G_park) /
+    (G_rule - G_park), pooled over the tested regions as APR is."""
+    cfg = ScaleConfig(n_s=(2,), held_out=2, seeds=3, out=str(tmp_path))
+    train, held = region_folders(cfg)
+
+    def rule(g):
+        return {"mean_return": g, "collision_rate": 0.0, "crashes": {}, "episodes": 50}
+
+    scripted = [{"pair": "scripted", "policy": "scripted", "regions": {
+        g: {"policies": {"A": rule(60.0), "B": rule(55.0)}, "park": rule(10.0)}}}
+        for g in train[:2] + held]  # fmt: skip
+    positions = {g: (float(i), 0.0) for i, g in enumerate(train + held)}
+    summary = summarise_scale(cfg, _fake_results(cfg) + scripted, positions)
+    dle = next(r for r in summary["rows"] if r["n_s"] == 2 and r["policy"] == "DLE"
+               and r["tested"] == "held-out" and r["variant"] == "default")  # fmt: skip
+    assert dle["per_seed"]["D"] == pytest.approx([(55 + k - 10) / 50 for k in range(3)])
+    assert "| D | speed | passes |" in markdown_scale(summary)
 
 
 @pytest.mark.slow

@@ -20,6 +20,7 @@ LOSSES = ("mse", "huber")
 # gamma below 1 (at 1 nothing bounds the Q-values): 1 / (1 - 0.999) = 1,000 decisions
 MAX_GAMMA = 0.999
 MAX_N_STEP = 100  # n_step and window: steps each sampled transition walks, per batch
+MAX_HISTORY = 16  # history: observations stacked (each one more encoder pass per state)
 
 
 @dataclass(frozen=True)
@@ -58,6 +59,8 @@ class AgentConfig(Config):
     window: int = 4  # h: y = [s_{t-h}, a_{t-h}, ..., s_t]
     mine_hidden: int = 64  # width of the MINE statistics networks
     mine_ema: float = 0.01  # MINE's moving average of e^T (its bias correction)
+    # LM_hist: the last this many observations stacked, the network's in-episode memory
+    history: int = 4
     # network
     size: NetSize = field(default_factory=NetSize)
 
@@ -84,6 +87,7 @@ class AgentConfig(Config):
         "window": (1, MAX_N_STEP),
         "mine_hidden": (1, None),
         "mine_ema": (0.0, 1.0, True),
+        "history": (1, MAX_HISTORY),
     }
     CHOICES: ClassVar[dict] = {"loss": LOSSES}
     LIMITS: ClassVar[dict] = {
@@ -93,8 +97,9 @@ class AgentConfig(Config):
 
     WHERE: ClassVar[str] = "agent config"
     # the fields added after the first saved runs, at the values that replay the code
-    # before them: uniform replay (30d2e46); its importance exponent is then unused
-    OLD_VALUES: ClassVar[dict] = {"priority_alpha": 0.0, "priority_beta": 0.4}
+    # before them: uniform replay (30d2e46); its importance exponent is then unused;
+    # history: only LM_hist, which came after it, reads it (the default: no old run differs)
+    OLD_VALUES: ClassVar[dict] = {"priority_alpha": 0.0, "priority_beta": 0.4, "history": 4}
 
     def epsilon(self, step: int, total: int) -> float:
         span = max(1, int(self.eps_fraction * total))

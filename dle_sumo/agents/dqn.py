@@ -13,6 +13,7 @@ from typing import Any
 import numpy as np
 import torch
 import torch.nn.functional as F
+from gymnasium import spaces
 
 from dle_sumo import spec
 from dle_sumo.agents.base import Agent
@@ -25,12 +26,24 @@ from dle_sumo.spec import Observation, StepInfo
 
 
 class DQNLearner:
-    def __init__(self, net: QNetwork, cfg: AgentConfig, capacity: int, device: torch.device):
+    def __init__(
+        self,
+        net: QNetwork,
+        cfg: AgentConfig,
+        capacity: int,
+        device: torch.device,
+        space: spaces.Dict | None = None,
+    ):
+        """``space``: what the buffer stores per slot (default: the env's observation
+        space; LM_oracle adds its region one-hot)."""
         self.net, self.cfg, self.device = net, cfg, device
         self.target = copy.deepcopy(net).requires_grad_(False)
         self._online_params: list[torch.Tensor] = list(net.parameters())
         self._target_params: list[torch.Tensor] = list(self.target.parameters())
-        self.buffer = ReplayBuffer(capacity, spec.observation_space(), cfg.priority_alpha)
+        space = spec.observation_space() if space is None else space
+        self.buffer = ReplayBuffer(capacity, space, cfg.priority_alpha)
+        if net.frames > 1:  # a stacked state reads its slot's frames - 1 predecessors
+            self.window = max(self.window or 0, net.frames - 1)
         self.updates = 0
         # fused: one kernel for all parameters (several times faster than the per-tensor
         # loop for these many small tensors)
@@ -57,7 +70,8 @@ class DQNLearner:
             )
         else:
             idx = self.buffer.sample_indices(self.cfg.batch_size, rng, self.window)
-        raw = self.buffer.batch(idx, self.cfg.n_step, self.cfg.gamma, self.net.input_keys)
+        keys, frames = self.net.input_keys, self.net.frames
+        raw = self.buffer.batch(idx, self.cfg.n_step, self.cfg.gamma, keys, frames)
         pair = [to_torch(raw[k], self.device) for k in ("obs", "next_obs")]
         if self.net.use_local:
             pair = with_road_inputs(*pair)
@@ -156,7 +170,10 @@ class DQNAgent(Agent):
 
     def __init__(self, cfg: AgentConfig, regions: list[str], device: torch.device):
         self.cfg, self.regions, self.device = cfg, list(regions), device
-        self.learner = self.make_learner(QNetwork(cfg.size, self.use_local).to(device))
+        self.learner = self.make_learner(self.make_net().to(device))
+
+    def make_net(self) -> QNetwork:
+        return QNetwork(self.cfg.size, self.use_local)
 
     def make_learner(self, net: QNetwork) -> DQNLearner:
         return DQNLearner(net, self.cfg, self.cfg.buffer_size, self.device)

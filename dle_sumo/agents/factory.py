@@ -1,4 +1,5 @@
-"""``make_agent("dle" | "lm" | "gm", ...)``: the one place agent names map to classes."""
+"""``make_agent("dle" | "lm" | "gm" | "oracle" | "hist", ...)``: the one place agent names
+map to classes."""
 
 from __future__ import annotations
 
@@ -6,12 +7,19 @@ import torch
 
 from dle_sumo.agents.base import Agent
 from dle_sumo.agents.config import AgentConfig
+from dle_sumo.agents.context import HistoryAgent, OracleAgent
 from dle_sumo.agents.dle import DLEAgent
 from dle_sumo.agents.dqn import DQNAgent
 from dle_sumo.agents.gm import GMAgent
 from dle_sumo.errors import DLEError
 
-AGENTS: dict[str, type[Agent]] = {"dle": DLEAgent, "lm": DQNAgent, "gm": GMAgent}
+AGENTS: dict[str, type[Agent]] = {
+    "dle": DLEAgent,
+    "lm": DQNAgent,
+    "gm": GMAgent,
+    "oracle": OracleAgent,  # LM_oracle: LM told its training region (agents/context.py)
+    "hist": HistoryAgent,  # LM_hist: LM on its last AgentConfig.history observations
+}
 
 
 def make_agent(
@@ -19,7 +27,7 @@ def make_agent(
 ) -> Agent:
     """A fresh agent; its weights come from torch's RNG, seeded here from ``seed``.
 
-    :param kind: ``"dle"``, ``"lm"`` or ``"gm"`` (the keys of ``AGENTS``).
+    :param kind: a key of ``AGENTS``.
     :param cfg: the learner's hyperparameters.
     :param regions: the regions it trains on (GM: one expert each).
     :param device: ``"cpu"`` or ``"cuda[:N]"``.

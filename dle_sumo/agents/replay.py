@@ -141,18 +141,30 @@ class ReplayBuffer:
             ok &= np.minimum(self.ep_step[idx], window) <= room
         return ok
 
-    def observations(self, idx: np.ndarray, keys=None) -> dict[str, np.ndarray]:
-        """The observations of the slots ``idx``: every key, or only ``keys``."""
+    def observations(self, idx: np.ndarray, keys=None, frames: int = 1) -> dict[str, np.ndarray]:
+        """The observations of the slots ``idx``: every key, or only ``keys``. With
+        ``frames`` > 1 each key gets a frame axis after the batch one: the slot's
+        ``frames - 1`` predecessors in its episode and itself, oldest first, the
+        episode's first observation repeated before its start (LM_hist's stack, read
+        off the ring: no second copy of any state)."""
         keys = self.obs if keys is None else keys
-        return {key: self.obs[key][idx].astype(self.dtypes[key]) for key in keys}
+        if frames == 1:
+            return {key: self.obs[key][idx].astype(self.dtypes[key]) for key in keys}
+        back = np.arange(frames - 1, -1, -1)  # (frames,): how far each frame lies back
+        offset = np.minimum(back[None, :], self.ep_step[idx][:, None])
+        slots = (idx[:, None] - offset) % self.capacity  # (n, frames)
+        return {key: self.obs[key][slots].astype(self.dtypes[key]) for key in keys}
 
-    def batch(self, idx: np.ndarray, n_step: int = 1, gamma: float = 1.0, keys=None) -> Batch:
+    def batch(
+        self, idx: np.ndarray, n_step: int = 1, gamma: float = 1.0, keys=None, frames: int = 1
+    ) -> Batch:
         """Transitions from the slots ``idx`` with n-step returns: ``reward`` is
         sum_i gamma^i r_{k+i} over up to ``n_step`` steps, cut short where the episode
         ends; ``next_obs`` is the state to bootstrap from and ``discount`` its factor
         gamma^m, 0 after a termination (a truncated episode still bootstraps).
         ``keys``: the observation keys to return (default all): a network that reads
-        only the vehicles need not pay for converting the lane-node block."""
+        only the vehicles need not pay for converting the lane-node block; ``frames``:
+        stacked observations for s and s' (``observations``)."""
         ret = np.zeros(len(idx), dtype=np.float64)
         discount = np.ones(len(idx), dtype=np.float64)  # gamma^m, m the steps summed
         last = idx.copy()  # the last slot whose step is summed
@@ -169,8 +181,8 @@ class ReplayBuffer:
                 last = np.where(live, nxt, last)
         boot = (last + 1) % self.capacity
         return {
-            "obs": self.observations(idx, keys),
-            "next_obs": self.observations(boot, keys),
+            "obs": self.observations(idx, keys, frames),
+            "next_obs": self.observations(boot, keys, frames),
             "action": self.action[idx],
             "reward": ret.astype(np.float32),
             "discount": discount.astype(np.float32),

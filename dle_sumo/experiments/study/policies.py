@@ -1,20 +1,21 @@
-"""The studies' policies, described by what they are: the paper study's (Table II) and
-the scaling study's. Plans, runs, tables and the analysis figures branch on these
-properties, never on a policy's name, so a new policy is its agent (``agents/factory.py``)
-plus one entry here.
+"""The studies' policies, described by what they are: the paper study's (Table II), the
+scaling study's and the hidden-style pair study's (``HIDDEN``). Plans, runs, tables and
+the analysis figures branch on these properties, never on a policy's name, so a new
+policy is its agent (``agents/factory.py``) plus one entry here.
 
 A policy's ``variants`` are the tests it gets beyond ``default`` (the weights as trained,
 with the local data of the region driven): ``nolocal`` (no local data) and ``swapped``
-(the scaling study: another held-out region's data); only a policy that uses local data
-has them. Its ``apr_reference`` makes its mean return a denominator of APR: ``own`` for
-the region(s) it trains on alone (the own-region optimum: LM_1, LM_2; LM_own on each
-held-out region), ``all`` over all the regions it trains on (GM: the paper's second
-normalisation; the scaling study's on its training regions).
+(another region's data: a held-out one in the scaling study, the pair's other region in
+``HIDDEN``); only a policy that uses local data has them. Its ``apr_reference`` makes
+its mean return a denominator of APR: ``own`` for the region(s) it trains on alone (the
+own-region optimum: LM_1, LM_2; LM_own on each held-out region), ``all`` over all the
+regions it trains on (GM: the paper's second normalisation; the scaling study's on its
+training regions).
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Literal
 
 from dle_sumo.errors import DLEError
@@ -94,6 +95,19 @@ SCALE: dict[str, Policy] = registry(
 )
 
 
+# the hidden-style pair study (issue 24; not yet run by ``reproduce``): Table II's policies
+# bracketed by two context baselines, LM told the region (LM_oracle: an upper bound for
+# what knowing the region is worth) and LM with in-episode memory (LM_hist: what four
+# observations reveal without local data); DLE also gets the other region's data
+HIDDEN: dict[str, Policy] = registry(
+    *(STUDY[name] for name in ("LM_1", "LM_2", "LM_12")),
+    Policy("LM_oracle", "oracle", "tab:olive"),
+    Policy("LM_hist", "hist", "tab:cyan"),
+    GM,
+    replace(STUDY["DLE"], variants=("default", "nolocal", "swapped")),
+)
+
+
 def the_reference(policies: dict[str, Policy], kind: str, trains_on: tuple | None = None):
     """The one policy whose mean return is APR's ``kind`` reference (of those trained on
     ``trains_on``, if given)."""
@@ -129,5 +143,5 @@ def case_policies() -> tuple[str, ...]:
 
 
 def colours() -> dict[str, str]:
-    """Policy name -> colour in the figures, of both studies."""
-    return {p.name: p.colour for p in (*STUDY.values(), *SCALE.values())}
+    """Policy name -> colour in the figures, of every study."""
+    return {p.name: p.colour for p in (*STUDY.values(), *SCALE.values(), *HIDDEN.values())}

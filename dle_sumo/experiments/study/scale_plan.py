@@ -22,7 +22,14 @@ from dle_sumo.experiments.study.executors import EXECUTORS
 from dle_sumo.experiments.study.jobs import Job
 from dle_sumo.experiments.study.plan import to_json, write
 from dle_sumo.experiments.study.policies import SCALE, Policy, learners, the_reference
-from dle_sumo.experiments.study.runs import curve_end, finished, job_env, summary, train_run
+from dle_sumo.experiments.study.runs import (
+    curve_end,
+    finished,
+    job_env,
+    run_scripted,
+    summary,
+    train_run,
+)
 from dle_sumo.regions.registry import FAMILIES
 
 
@@ -139,13 +146,18 @@ def jobs_of_scale(cfg: ScaleConfig) -> list[Job]:
     for h in held:
         for seed in range(cfg.seeds):
             jobs.append(job(own, 1, [h], [h], f"own/{Path(h).name}", seed))
+    for g in train + held:  # the rules and a parked car on the test seeds: D's two ends
+        where = str(Path(cfg.out) / "scripted" / Path(g).name)
+        jobs.append(Job("scripted", "scripted", (g,), where, cfg.test_episodes))
     return jobs
 
 
 def run_scale_job(job: Job) -> dict:
     """Trains (or resumes) one run and tests it on its training and held-out regions;
     a policy that uses local data also with none and with the held-out regions' swapped
-    (its variants)."""
+    (its variants). A scripted job: the region check's rules and the parked car."""
+    if job.kind == "scripted":
+        return run_scripted(job)
     run_dir = Path(job.dir)
     done = finished(run_dir / "test.json")
     if done is not None:

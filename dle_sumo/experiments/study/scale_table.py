@@ -15,7 +15,14 @@ from dle_sumo.env.crashes import KINDS
 from dle_sumo.experiments.common.metrics import CI_LEVEL, apr, mean_ci
 from dle_sumo.experiments.study.policies import SCALE, VARIANT_NAMES, learners, the_reference
 from dle_sumo.experiments.study.scale_plan import ScaleConfig, region_folders, steps_for
-from dle_sumo.experiments.study.table import _fmt, _kinds, _sum_tallies
+from dle_sumo.experiments.study.table import (
+    _fmt,
+    _kinds,
+    _sum_tallies,
+    mean_over,
+    pooled_d,
+    references,
+)
 
 VARIANTS = {  # test name -> what the policy got on the held-out regions
     "default": "as trained",
@@ -34,19 +41,24 @@ def _mean_reward(runs: list[dict], region: str, test: str = "default") -> float:
     return float(np.mean([_by_name(r["tests"][test])[region]["mean_reward"] for r in runs]))
 
 
-def _row(runs: list[dict], regions: list[str], reference: dict, test: str) -> dict:
+def _row(runs: list[dict], regions: list[str], reference: dict, test: str, refs: dict) -> dict:
     """Scores over seeds of one policy on one set of regions (folder names), with one
-    test's weights."""
+    test's weights; D against ``refs`` (``table.references``: the scripted rules and the
+    parked car on the same test seeds, by folder name)."""
     tests = [_by_name(r["tests"][test]) for r in sorted(runs, key=lambda r: r["seed"])]
 
     def over(key):
-        return [float(np.mean([t[g][key] for g in regions])) for t in tests]
+        return mean_over(tests, regions, key)
 
     per_seed = {
         "apr": [apr({g: t[g]["mean_reward"] for g in regions}, reference) for t in tests],
         "collision_rate": over("collision_rate"),
         "rear_end_rate": over("rear_end_rate"),
         "mean_reward": over("mean_reward"),
+        "D": [pooled_d(t, regions, refs) for t in tests],
+        "mean_speed": over("mean_speed"),
+        "distance": over("distance"),
+        "pass_rate": over("pass_rate"),
     }
     return {
         "seeds": len(tests),
@@ -58,9 +70,13 @@ def _row(runs: list[dict], regions: list[str], reference: dict, test: str) -> di
 
 def summarise_scale(cfg: ScaleConfig, results: list[dict], positions: dict) -> dict:
     """All of the study's tables as data; ``positions``: region folder -> global (x, y)."""
-    # in a fixed order, not the order the runs finished in: the same runs, the same table
-    results = sorted(results, key=lambda r: (r["n_s"], r["policy"], r["train_regions"], r["seed"]))
     train, held = ([Path(g).name for g in f] for f in region_folders(cfg))
+    scripted = [r for r in results if r["policy"] == "scripted"]
+    found = {Path(g).name: v for r in scripted for g, v in r["regions"].items()}
+    refs = references({"regions": found}, train + held)
+    # in a fixed order, not the order the runs finished in: the same runs, the same table
+    results = [r for r in results if r["policy"] != "scripted"]
+    results = sorted(results, key=lambda r: (r["n_s"], r["policy"], r["train_regions"], r["seed"]))
     own_name = the_reference(SCALE, "own").name
     own = {h: [r for r in results
                if r["policy"] == own_name and Path(r["train_regions"][0]).name == h]
@@ -68,7 +84,7 @@ def summarise_scale(cfg: ScaleConfig, results: list[dict], positions: dict) -> d
     own_ref = {h: _mean_reward(own[h], h) for h in held}
     rows = [
         {"n_s": None, "policy": own_name, "tested": "held-out", "variant": "default",
-         **_row(own[h], [h], own_ref, "default"), "region": h}
+         **_row(own[h], [h], own_ref, "default", refs), "region": h}
         for h in held
     ]  # fmt: skip
     names = [p.name for p in learners(SCALE)]
@@ -81,16 +97,19 @@ def summarise_scale(cfg: ScaleConfig, results: list[dict], positions: dict) -> d
             mine = [r for r in runs if r["policy"] == policy]
             base = {"n_s": n, "policy": policy, "params": mine[0]["params"]}
             rows.append({**base, "tested": "training", "variant": "default",
-                         **_row(mine, train[:n], gm_ref, "default")})  # fmt: skip
+                         **_row(mine, train[:n], gm_ref, "default", refs)})  # fmt: skip
             for test in VARIANTS:
                 if test in mine[0]["tests"]:
                     rows.append({**base, "tested": "held-out", "variant": test,
-                                 **_row(mine, held, own_ref, test)})  # fmt: skip
+                                 **_row(mine, held, own_ref, test, refs)})  # fmt: skip
     return {
         "config": asdict(cfg),
         "ci_level": CI_LEVEL,
         "steps": {n: steps_for(cfg, n) for n in (1, *cfg.n_s)},
         "rows": rows,
+        "scripted": {
+            g: {k: v for k, v in found[g].items() if k in ("policies", "park")} for g in found
+        },  # fmt: skip
         "gm_fallback": gm_fallback(cfg, positions),
         "curves": _curves(results),
     }
@@ -164,10 +183,13 @@ def _main_table(summary: dict) -> list[str]:
     lines = [
         "",
         "APR on the training regions is normalised by GM's mean return there (GM = 1); on "
-        "the held-out regions by the own-region LM's (LM_own = 1).",
+        "the held-out regions by the own-region LM's (LM_own = 1). D: 0 a parked car, 1 the "
+        "better scripted rule, per region on the same test seeds, pooled over the regions; "
+        "speed in m/s; passes: episodes past the conflict zone without a collision.",
         "",
-        "| n_s | policy | params | tested on | APR | R_c | rear-ends | mean reward |",
-        "|---|---|---|---|---|---|---|---|",
+        "| n_s | policy | params | tested on | APR | R_c | rear-ends | mean reward | D "
+        "| speed | passes |",
+        "|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     for row in summary["rows"]:
         if row["variant"] != "default" or SCALE[row["policy"]].apr_reference == "own":
@@ -175,9 +197,19 @@ def _main_table(summary: dict) -> list[str]:
         lines.append(
             f"| {row['n_s']} | {row['policy']} | {row['params']:,} | {row['tested']} "
             f"| {_fmt(row['apr'])} | {_fmt(row['collision_rate'], percent=True)} "
-            f"| {_fmt(row['rear_end_rate'], percent=True)} | {_fmt(row['mean_reward'])} |"
+            f"| {_fmt(row['rear_end_rate'], percent=True)} | {_fmt(row['mean_reward'])} "
+            f"{_driving_cells(row)}"
         )
     return lines
+
+
+def _driving_cells(row: dict) -> str:
+    """D, speed and passes: the last three cells of a row of the main and zero-shot tables."""
+    missing = (None, None)
+    return (
+        f"| {_fmt(row.get('D', missing))} | {_fmt(row.get('mean_speed', missing), digits=1)} "
+        f"| {_fmt(row.get('pass_rate', missing), percent=True)} |"
+    )
 
 
 def _zero_shot_table(summary: dict) -> list[str]:
@@ -188,8 +220,9 @@ def _zero_shot_table(summary: dict) -> list[str]:
         "this road by lane id), and with none; GM drives with the expert of the training "
         "region nearest by global position; LM_all uses nothing.",
         "",
-        "| n_s | policy | given | APR (LM_own = 1) | R_c | rear-ends | mean reward |",
-        "|---|---|---|---|---|---|---|",
+        "| n_s | policy | given | APR (LM_own = 1) | R_c | rear-ends | mean reward | D "
+        "| speed | passes |",
+        "|---|---|---|---|---|---|---|---|---|---|",
     ]
     for row in summary["rows"]:
         if row["tested"] != "held-out":
@@ -199,7 +232,8 @@ def _zero_shot_table(summary: dict) -> list[str]:
         lines.append(
             f"| {n} | {row['policy']} | {given} | {_fmt(row['apr'])} "
             f"| {_fmt(row['collision_rate'], percent=True)} "
-            f"| {_fmt(row['rear_end_rate'], percent=True)} | {_fmt(row['mean_reward'])} |"
+            f"| {_fmt(row['rear_end_rate'], percent=True)} | {_fmt(row['mean_reward'])} "
+            f"{_driving_cells(row)}"
         )
     fallback = summary["gm_fallback"]
     picks = "; ".join(

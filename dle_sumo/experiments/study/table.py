@@ -1,6 +1,7 @@
-"""The study's results: APR (two normalisations), R_c, rear-ends and the crash taxonomy
-per policy and test set with CIs over seeds, the issue's safety checks per seed, and the
-markdown table."""
+"""The study's results: APR (two normalisations), R_c, rear-ends, the driving score D,
+speed, distance and passes, and the crash taxonomy per policy and test set with CIs over
+seeds; the scripted references (rules and a parked car) on the same seeds; the safety
+and driving checks per seed; and the markdown tables."""
 
 from __future__ import annotations
 
@@ -9,7 +10,7 @@ from dataclasses import asdict
 import numpy as np
 
 from dle_sumo.env.crashes import KINDS
-from dle_sumo.experiments.common.metrics import CI_LEVEL, apr, mean_ci
+from dle_sumo.experiments.common.metrics import CI_LEVEL, apr, driving_score, mean_ci
 from dle_sumo.experiments.study.plan import StudyConfig, pair_regions
 from dle_sumo.experiments.study.policies import STUDY, Policy, the_reference
 
@@ -24,7 +25,7 @@ def summarise(cfg: StudyConfig, results: list[dict]) -> dict:
     rows, taxonomy = [], []
     for pair in cfg.pairs:
         runs = [r for r in results if r["pair"] == pair]
-        pair_rows, pair_taxonomy = _pair(cfg, pair, runs)
+        pair_rows, pair_taxonomy = _pair(cfg, pair, runs, scripted.get(pair, {}))
         rows += pair_rows
         taxonomy += pair_taxonomy + _scripted_taxonomy(pair, scripted.get(pair, {}))
     return {
@@ -44,10 +45,13 @@ def _per_seed(runs: list[dict], policy: str, test: str = "default") -> list[dict
     return [r["tests"][test] for r in chosen]
 
 
-def _pair(cfg: StudyConfig, pair: str, runs: list[dict]) -> tuple[list[dict], list[dict]]:
+def _pair(
+    cfg: StudyConfig, pair: str, runs: list[dict], scripted: dict
+) -> tuple[list[dict], list[dict]]:
     """The table's rows of one pair (each policy tested on both regions and on each) and
     its crash taxonomy, summed over seeds."""
     regions = pair_regions(pair)
+    refs = references(scripted, regions)
     own = {r: np.mean([t[r]["mean_reward"] for t in _per_seed(runs, _own_of(i).name)])
            for i, r in enumerate(regions)}  # fmt: skip
     gm_name = the_reference(STUDY, "all").name
@@ -58,7 +62,7 @@ def _pair(cfg: StudyConfig, pair: str, runs: list[dict]) -> tuple[list[dict], li
         per_seed = _per_seed(runs, policy, test)
         trained = next(r["train_regions"] for r in runs if r["policy"] == policy)
         for tested in (regions, *([r] for r in regions)):
-            values = _scores(per_seed, tested, own, gm)
+            values = _scores(per_seed, tested, own, gm, refs)
             row = {
                 "pair": pair,
                 "policy": name,
@@ -70,7 +74,7 @@ def _pair(cfg: StudyConfig, pair: str, runs: list[dict]) -> tuple[list[dict], li
                 "params": next(r["params"] for r in runs if r["policy"] == policy),
             }
             if test == "default":  # the final weights, for judging the selection
-                final = _scores(_per_seed(runs, policy, "final"), tested, own, gm)
+                final = _scores(_per_seed(runs, policy, "final"), tested, own, gm, refs)
                 row["final"] = {k: mean_ci(v, CI_LEVEL) for k, v in final.items()}
             rows.append(row)
         taxonomy += [
@@ -134,12 +138,57 @@ def _curves(cfg: StudyConfig, results: list[dict]) -> list[dict]:
     ]
 
 
-def _scores(tests: list[dict], tested: list[str], own: dict, gm: dict) -> dict:
-    """Per seed: APR (both normalisations), R_c, rear-end rate and mean reward over the
-    tested regions."""
+def references(scripted: dict, regions: list[str]) -> dict[str, dict]:
+    """Per region, D's two ends on the test seeds: the parked car's mean return (0) and
+    the better scripted rule's (1), with that rule's name and collision rate; a region
+    whose scripted results are missing (or predate the parked car) has none."""
+    out = {}
+    for region in regions:
+        found = scripted.get("regions", {}).get(region) or {}
+        rules = found.get("policies", {})
+        if "park" not in found or not rules:
+            continue
+        best = max(rules, key=lambda name: rules[name]["mean_return"])
+        out[region] = {
+            "park": found["park"]["mean_return"],
+            "rule": rules[best]["mean_return"],
+            "rule_name": best,
+            "rule_collision_rate": rules[best]["collision_rate"],
+        }
+    return out
+
+
+def pooled_d(test: dict, tested: list[str], refs: dict) -> float:
+    """D over the tested regions, pooled as APR is (sums of the regions' mean returns);
+    NaN without references."""
+    if not all(r in refs for r in tested):
+        return float("nan")
+    d = driving_score(
+        sum(test[r]["mean_reward"] for r in tested),
+        sum(refs[r]["park"] for r in tested),
+        sum(refs[r]["rule"] for r in tested),
+    )
+    return float("nan") if d is None else d
+
+
+def mean_over(tests: list[dict], regions: list[str], key: str) -> list[float]:
+    """Per seed (a test: region -> summary), ``key``'s mean over ``regions``; NaN where a
+    summary lacks it (a run recorded before the metric existed, a region with no zone)."""
+
+    def value(summary: dict) -> float:
+        v = summary.get(key)
+        return float("nan") if v is None else v
+
+    return [float(np.mean([value(t[r]) for r in regions])) for t in tests]
+
+
+def _scores(tests: list[dict], tested: list[str], own: dict, gm: dict, refs: dict) -> dict:
+    """Per seed: APR (both normalisations), R_c, rear-end rate, mean reward, D, mean
+    speed, distance and pass rate over the tested regions (NaN where a run's summaries
+    predate a metric)."""
 
     def over(key):
-        return [float(np.mean([t[r][key] for r in tested])) for t in tests]
+        return mean_over(tests, tested, key)
 
     return {
         "apr_own": [apr({r: t[r]["mean_reward"] for r in tested}, own) for t in tests],
@@ -147,6 +196,10 @@ def _scores(tests: list[dict], tested: list[str], own: dict, gm: dict) -> dict:
         "collision_rate": over("collision_rate"),
         "rear_end_rate": over("rear_end_rate"),
         "mean_reward": over("mean_reward"),
+        "D": [pooled_d(t, tested, refs) for t in tests],
+        "mean_speed": over("mean_speed"),
+        "distance": over("distance"),
+        "pass_rate": over("pass_rate"),
     }
 
 
@@ -162,13 +215,58 @@ OWN_APR_BAR = 0.9  # no seed's own-region APR below this
 CI_BAR = 0.06  # APR half-width for the policies trained on both regions
 
 
+# the learned drivers against the rule (issue "Learned drivers that drive"): LM_i in its
+# own region reaches D >= D_POOLED_BAR over the seeds, no seed below D_SEED_BAR, and
+# collides at most DRIVER_MARGIN more often than the better rule (the one D's 1 is)
+D_POOLED_BAR, D_SEED_BAR, DRIVER_MARGIN = 0.95, 0.85, 0.02
+
+LOWER_BOUNDS = ("own-region APR", "D", "D pooled")  # checks whose value must reach the bar
+
+
+def _seed_checks(pair, policy, tested, what, values, bar) -> list[dict]:
+    """One check per seed: ``values[seed]`` against ``bar`` (from below for the checks of
+    LOWER_BOUNDS, else from above)."""
+    upper = what not in LOWER_BOUNDS
+    return [
+        {"pair": pair, "policy": policy, "tested_on": tested, "check": what, "seed": seed,
+         "value": value, "bar": bar,
+         "ok": bool(value <= bar + 1e-9 if upper else value >= bar - 1e-9)}
+        for seed, value in enumerate(values)
+    ]  # fmt: skip
+
+
+def _pooled_check(pair, policy, tested, what, value, bar, seeds) -> dict:
+    """One check of a value over the seeds (a mean, an interval's half-width); ``ok``
+    None where there is none (no interval from one seed: not judged, so not failed)."""
+    upper = what not in LOWER_BOUNDS
+    known = value is not None and value == value
+    ok = (value <= bar + 1e-9 if upper else value >= bar - 1e-9) if known else None
+    return {"pair": pair, "policy": policy, "tested_on": tested, "check": what,
+            "seed": None, "value": value if known else None, "bar": bar,
+            "seeds": seeds, "ok": None if ok is None else bool(ok)}  # fmt: skip
+
+
+def _driver_checks(pair, policy, tested, row, ref: dict | None) -> list[dict]:
+    """LM_i in its own region against the rule: D per seed and pooled, and R_c against
+    the better rule's (none without the scripted references)."""
+    if ref is None:
+        return []
+    return [
+        *_seed_checks(pair, policy, tested, "D", row["per_seed"]["D"], D_SEED_BAR),
+        _pooled_check(pair, policy, tested, "D pooled", row["D"][0], D_POOLED_BAR,
+                      row.get("seeds")),
+        *_seed_checks(pair, policy, tested, "R_c vs the better rule",
+                      row["per_seed"]["collision_rate"],
+                      ref["rule_collision_rate"] + DRIVER_MARGIN),
+    ]  # fmt: skip
+
+
 def safety_checks(cfg: StudyConfig, rows: list[dict], scripted: dict) -> list[dict]:
     """The learned drivers against the bars of the study's acceptance criteria, per seed:
     LM_i and GM in their own regions collide at most SAFETY_MARGIN more often than the
     safer scripted policy there and rear-end a leader in at most REAR_END_BAR of the
     episodes; no seed's own-region APR is below OWN_APR_BAR; LM_12, GM and DLE have an
-    APR half-width of at most CI_BAR (``ok`` None where there is no interval, as with
-    one seed: not judged, so not counted as failed)."""
+    APR half-width of at most CI_BAR; LM_i drives as well as the rule (``_driver_checks``)."""
     checks = []
 
     def row_of(pair, policy, tested):
@@ -177,16 +275,9 @@ def safety_checks(cfg: StudyConfig, rows: list[dict], scripted: dict) -> list[di
             if r["pair"] == pair and r["policy"] == policy and r["tested_on"] == tested
         )  # fmt: skip
 
-    def add(pair, policy, tested, what, values, bar, upper=True):
-        for seed, value in enumerate(values):
-            ok = value <= bar + 1e-9 if upper else value >= bar - 1e-9
-            checks.append(
-                {"pair": pair, "policy": policy, "tested_on": tested, "check": what,
-                 "seed": seed, "value": value, "bar": bar, "ok": bool(ok)}
-            )  # fmt: skip
-
     for pair in cfg.pairs:
         regions = pair_regions(pair)
+        refs = references(scripted.get(pair, {}), regions)
         for i, region in enumerate(regions):
             tested = _short(region, regions)
             found = scripted.get(pair, {}).get("regions", {}).get(region)
@@ -196,27 +287,24 @@ def safety_checks(cfg: StudyConfig, rows: list[dict], scripted: dict) -> list[di
             )
             own = _own_of(i).name
             for policy in (own, the_reference(STUDY, "all").name):
-                row = row_of(pair, policy, tested)
-                add(pair, policy, tested, "R_c", row["per_seed"]["collision_rate"],
-                    safest + SAFETY_MARGIN)  # fmt: skip
-                add(pair, policy, tested, "rear-end rate", row["per_seed"]["rear_end_rate"],
-                    REAR_END_BAR)  # fmt: skip
+                per_seed = row_of(pair, policy, tested)["per_seed"]
+                checks += _seed_checks(pair, policy, tested, "R_c", per_seed["collision_rate"],
+                                       safest + SAFETY_MARGIN)  # fmt: skip
+                checks += _seed_checks(pair, policy, tested, "rear-end rate",
+                                       per_seed["rear_end_rate"], REAR_END_BAR)  # fmt: skip
             own_row = row_of(pair, own, tested)
-            add(pair, own, tested, "own-region APR", own_row["per_seed"]["apr_own"],
-                OWN_APR_BAR, upper=False)  # fmt: skip
+            checks += _seed_checks(pair, own, tested, "own-region APR",
+                                   own_row["per_seed"]["apr_own"], OWN_APR_BAR)  # fmt: skip
+            checks += _driver_checks(pair, own, tested, own_row, refs.get(region))
         both = "&".join(_short(r, regions) for r in regions)
         for policy in [p.name for p in STUDY.values() if len(p.trains_on) == len(regions)]:
             row = row_of(pair, policy, both)
-            add(pair, policy, both, "own-region APR", row["per_seed"]["apr_own"], OWN_APR_BAR,
-                upper=False)  # fmt: skip
+            checks += _seed_checks(pair, policy, both, "own-region APR",
+                                   row["per_seed"]["apr_own"], OWN_APR_BAR)  # fmt: skip
             half = row["apr_own"][1]
-            known = half is not None and half == half  # no interval from one seed
             checks.append(
-                {"pair": pair, "policy": policy, "tested_on": both, "check": "APR half-width",
-                 "seed": None, "value": half if known else None, "bar": CI_BAR,
-                 "seeds": row.get("seeds"),
-                 "ok": bool(half <= CI_BAR + 1e-9) if known else None}
-            )  # fmt: skip
+                _pooled_check(pair, policy, both, "APR half-width", half, CI_BAR, row.get("seeds"))
+            )
     return checks
 
 
@@ -234,12 +322,43 @@ def _short(region: str, regions: list[str]) -> str:
     return str(regions.index(region) + 1)
 
 
-def _fmt(value: tuple[float, float | None], percent: bool = False) -> str:
+def _fmt(value, percent: bool = False, digits: int = 2) -> str:
+    """(mean, half-width) as "m ± h"; "n/a" without a mean (a metric older runs lack)."""
     mean, half = value
+    if mean is None or mean != mean:
+        return "n/a"
     half = float("nan") if half is None else half
     if percent:
         return f"{100 * mean:.0f}%" + ("" if np.isnan(half) else f" ± {100 * half:.0f}")
-    return f"{mean:.2f}" + ("" if np.isnan(half) else f" ± {half:.2f}")
+    return f"{mean:.{digits}f}" + ("" if np.isnan(half) else f" ± {half:.{digits}f}")
+
+
+def _references_table(pairs: list[str], scripted: dict) -> list[str]:
+    """The scripted rules and the parked car on the test seeds: D's two ends."""
+    lines = [
+        "",
+        "Scripted references on the same test seeds (no training; ± one standard error over "
+        "episodes): the better rule is D = 1, the parked car (the action 'slower' at every "
+        "decision) D = 0.",
+        "",
+        "| pair | region | policy | mean return | R_c | speed | distance (m) | passes | D |",
+        "|---|---|---|---|---|---|---|---|---|",
+    ]
+    for pair in pairs:
+        for region, res in scripted.get(pair, {}).get("regions", {}).items():
+            named = {**res.get("policies", {}), **({"park": res["park"]} if "park" in res else {})}
+            for name, r in named.items():
+                d = r.get("D")
+                lines.append(
+                    f"| {pair} | {region} | {name} "
+                    f"| {r['mean_return']:.2f} ± {r.get('se_return', float('nan')):.2f} "
+                    f"| {100 * r['collision_rate']:.0f}% "
+                    f"| {_fmt((r.get('mean_speed'), None), digits=1)} "
+                    f"| {_fmt((r.get('distance'), None), digits=0)} "
+                    f"| {_fmt((r.get('pass_rate'), None), percent=True)} "
+                    f"| {'n/a' if d is None else f'{d:.2f}'} |"
+                )
+    return lines
 
 
 def _kinds(crashes: dict) -> list[str]:
@@ -260,6 +379,7 @@ def markdown(summary: dict, brief: str | None = None) -> str:
     parts = [_results_table(summary)]
     if brief is None:
         parts += [
+            _references_table(summary["config"]["pairs"], summary.get("scripted", {})),
             _taxonomy_table(summary.get("taxonomy", [])),
             _checks_table(summary.get("checks", [])),
             _curves_table(summary.get("curves", [])),
@@ -286,13 +406,17 @@ def _results_table(summary: dict) -> list[str]:
         f"{cfg['test_episodes']} test episodes per policy, region and seed; "
         f"± is the {int(100 * summary['ci_level'])}% confidence half-width over seeds "
         "(none with one seed). Each run is tested with the weights of its best validation "
-        "evaluation; the final weights' scores are in the last two columns.\n"
+        "evaluation; the final weights' scores are in the last two columns. D = (G - G_park) "
+        "/ (G_rule - G_park): 0 drives as well as a parked car, 1 as well as the better "
+        "scripted rule on the same test seeds; speed is the mean over decisions (m/s), "
+        "passes the share of episodes that pass the conflict zone without a collision.\n"
     )
     lines = [
         head,
         "| pair | policy | trained on | tested on | APR (own-optimal) | APR (GM) | R_c "
-        "| rear-ends | mean reward | params | final weights: APR (own) | final weights: R_c |",
-        "|---|---|---|---|---|---|---|---|---|---|---|---|",
+        "| rear-ends | mean reward | D | speed | passes | params "
+        "| final weights: APR (own) | final weights: R_c |",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     for row in summary["rows"]:
         final = row.get("final")
@@ -301,6 +425,9 @@ def _results_table(summary: dict) -> list[str]:
             f"| {_fmt(row['apr_own'])} | {_fmt(row['apr_gm'])} "
             f"| {_fmt(row['collision_rate'], percent=True)} "
             f"| {_fmt(row['rear_end_rate'], percent=True)} | {_fmt(row['mean_reward'])} "
+            f"| {_fmt(row.get('D', (None, None)))} "
+            f"| {_fmt(row.get('mean_speed', (None, None)), digits=1)} "
+            f"| {_fmt(row.get('pass_rate', (None, None)), percent=True)} "
             f"| {row['params']:,} | {_fmt(final['apr_own']) if final else ''} "
             f"| {_fmt(final['collision_rate'], percent=True) if final else ''} |"
         )
@@ -331,8 +458,10 @@ def _checks_table(checks: list[dict]) -> list[str]:
         return []
     lines = [
         "",
-        "Safety checks (per seed; the bar for R_c is the safer scripted policy's rate "
-        f"in that region + {100 * SAFETY_MARGIN:.0f} points):",
+        "Safety and driving checks (per seed; the bar for R_c is the safer scripted "
+        f"policy's rate in that region + {100 * SAFETY_MARGIN:.0f} points, for 'R_c vs "
+        f"the better rule' the rate of the rule D's 1 is + {100 * DRIVER_MARGIN:.0f}; "
+        "'D pooled' is the mean over the seeds):",
         "",
         "| pair | policy | tested on | check | values per seed | bar | passed |",
         "|---|---|---|---|---|---|---|",
@@ -341,7 +470,7 @@ def _checks_table(checks: list[dict]) -> list[str]:
     for c in checks:
         groups.setdefault((c["pair"], c["policy"], c["tested_on"], c["check"]), []).append(c)
     for (pair, policy, tested, what), found in groups.items():
-        percent = what in ("R_c", "rear-end rate")
+        percent = what in ("R_c", "rear-end rate", "R_c vs the better rule")
         values = ", ".join(
             "n/a" if c["value"] is None or c["value"] != c["value"]
             else (f"{100 * c['value']:.0f}%" if percent else f"{c['value']:.2f}")
@@ -349,7 +478,7 @@ def _checks_table(checks: list[dict]) -> list[str]:
         )  # fmt: skip
         bar = found[0]["bar"]
         bar_text = f"{100 * bar:.0f}%" if percent else f"{bar:.2f}"
-        bound = "<=" if what != "own-region APR" else ">="
+        bound = ">=" if what in LOWER_BOUNDS else "<="
         lines.append(
             f"| {pair} | {policy} | {tested} | {what} | {values} | {bound} {bar_text} "
             f"| {_passed(found)} |"
