@@ -31,14 +31,14 @@ def panel(ax, rows: list[dict], key: str, label: str) -> None:
     for j, policy in enumerate(policies):
         for i, region in enumerate(regions):
             row = next(r for r in rows if r["policy"] == policy and r["tested_on"] == region)
-            mean, half = row[key]
-            if mean is None:
+            mean, half = row.get(key, (None, None))  # None: results older than the metric
+            if mean is None or mean != mean:
                 continue
             x = i + (j - (len(policies) - 1) / 2) * width
             err = None if half is None else [[half], [half]]
             ax.bar(x, mean, width, yerr=err, color=colour(policy), alpha=0.7,
                    label=policy if i == 0 else None)  # fmt: skip
-            seeds = [v for v in row["per_seed"][key] if v is not None and np.isfinite(v)]
+            seeds = [v for v in row["per_seed"].get(key, []) if v is not None and np.isfinite(v)]
             ax.plot([x] * len(seeds), seeds, "k.", markersize=3)
     ax.set_xticks(range(len(regions)), [f"region {r}" for r in regions])
     ax.set_ylabel(label)

@@ -5,6 +5,8 @@ import libsumo
 
 from dle_sumo import spec
 from dle_sumo.env import ENV_ID, crashes
+from dle_sumo.env.config import EnvConfig
+from dle_sumo.env.stall import StallConfig
 from dle_sumo.sim.session import EGO
 
 
@@ -125,7 +127,8 @@ def test_a_car_driving_into_the_ego_is_hit_from_behind(road_region):
 
 
 def test_a_normal_episode_has_no_crash_record(road_region):
-    env = gym.make(ENV_ID, region=str(road_region))
+    no_stall = EnvConfig(stall=StallConfig(decisions=0))  # it stands, free road or not
+    env = gym.make(ENV_ID, region=str(road_region), config=no_stall)
     try:
         _, info = env.reset(seed=0)
         assert "crash" not in info

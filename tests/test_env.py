@@ -12,13 +12,18 @@ from gymnasium.utils.passive_env_checker import env_render_passive_checker
 
 from dle_sumo import spec
 from dle_sumo.env import ENV_ID
+from dle_sumo.env.config import EnvConfig
 from dle_sumo.env.dle_env import nearest_others
 from dle_sumo.env.reward import TERMS
+from dle_sumo.env.stall import StallConfig
 
 
 @pytest.fixture(scope="module")
 def env(road_region):
-    env = gym.make(ENV_ID, region=str(road_region), render_mode="rgb_array")
+    # an ego told "slower" must reach the horizon here: the stall rule, which would end
+    # such an episode first, has its own tests (test_stall.py)
+    config = EnvConfig(stall=StallConfig(decisions=0))
+    env = gym.make(ENV_ID, region=str(road_region), render_mode="rgb_array", config=config)
     yield env
     env.close()
 

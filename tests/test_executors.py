@@ -108,7 +108,8 @@ def test_ray_jobs_carry_absolute_folders_and_shipped_names(tmp_path, monkeypatch
 
     (tmp_path / "regions" / "r0").mkdir(parents=True)
     monkeypatch.chdir(tmp_path)
-    job = Job("train", "p", ("regions/r0", "merge_1"), "out/run", 1, train_regions=("merge_1",))
+    job = Job("train", "p", ("regions/r0", "merge_1"), "out/run", 1, policy="LM_1", agent="lm",
+              train_regions=("merge_1",))  # fmt: skip
     sent = _absolute(job)
     assert sent.dir == str(tmp_path / "out" / "run")
     assert sent.regions == (str(tmp_path / "regions" / "r0"), "merge_1")

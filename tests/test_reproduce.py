@@ -51,9 +51,9 @@ def test_table_is_written_and_well_formed(study):
     by_width: dict[int, list[str]] = {}
     for line in lines:
         by_width.setdefault(line.count("|"), []).append(line)
-    # the main table (15 columns), the scripted references (9: two rules and the parked
+    # the main table (16 columns), the scripted references (9: two rules and the parked
     # car per region), the crash taxonomy (5 + one per kind), the checks (7), the curves' end (5)
-    assert len(by_width[16]) == len(saved["rows"])
+    assert len(by_width[17]) == len(saved["rows"])
     assert len(by_width[10]) == 2 * 3
     assert len(by_width[6 + len(crashes.KINDS)]) == len(saved["taxonomy"])
     assert len(by_width[6]) == len(saved["curves"]) == len(POLICIES)
@@ -106,25 +106,32 @@ def test_driving_checks_hold_the_own_region_models_to_the_rule():
         return {"mean_return": g, "collision_rate": rc, "crashes": {}, "episodes": 100}
 
     scripted = {"pair": "merge", "policy": "scripted", "regions": {
-        r: {"policies": {"A": rule(50.0, 0.02), "B": rule(40.0, 0.0)}, "park": rule(10.0, 0.0)}
-        for r in ("merge_1", "merge_2")}}  # fmt: skip
+        "merge_1": {"policies": {"A": rule(50.0, 0.02), "B": rule(40.0, 0.0)},
+                    "park": rule(10.0, 0.0)},
+        "merge_2": {"policies": {"A": rule(30.0, 0.02), "B": rule(40.0, 0.0)},
+                    "park": rule(20.0, 0.0)},
+    }}  # fmt: skip
     assert references(scripted, ["merge_1"])["merge_1"]["rule_name"] == "A"
-    # LM_1: D 0.95 and 0.90 (pooled 0.925 fails), R_c 3 % (bar 2 + 2: passes);
-    # LM_2: D 1.0 twice, R_c 5 % (fails)
-    results = [run("LM_1", 0, 48.0, 0.0, 0.03), run("LM_1", 1, 46.0, 0.0, 0.03),
-               run("LM_2", 0, 0.0, 50.0, 0.05), run("LM_2", 1, 0.0, 50.0, 0.05)]  # fmt: skip
+    assert references(scripted, ["merge_2"])["merge_2"]["rule_name"] == "B"
+    # LM_1: D 0.95 and 0.80 (pooled 0.875 fails, the second seed fails), R_c 3 % (bar 2 + 2:
+    # passes); LM_2: D 1.0 twice, R_c 5 % (bar 0 + 2: fails)
+    results = [run("LM_1", 0, 48.0, 0.0, 0.03), run("LM_1", 1, 42.0, 0.0, 0.03),
+               run("LM_2", 0, 0.0, 40.0, 0.05), run("LM_2", 1, 0.0, 40.0, 0.05)]  # fmt: skip
     for policy in ("LM_12", "GM", "DLE"):
         results += [run(policy, 0, 45.0, 45.0), run(policy, 1, 45.0, 45.0)]
     summary_ = summarise(cfg, [*results, scripted])
     got = {(c["policy"], c["check"], c["seed"]): c for c in summary_["checks"]}
-    assert got[("LM_1", "D", 0)]["value"] == pytest.approx(0.95) and got[("LM_1", "D", 1)]["ok"]
+    assert got[("LM_1", "D", 0)]["value"] == pytest.approx(0.95) and got[("LM_1", "D", 0)]["ok"]
+    assert got[("LM_1", "D", 1)]["value"] == pytest.approx(0.8) and not got[("LM_1", "D", 1)]["ok"]
     assert not got[("LM_1", "D pooled", None)]["ok"]
-    assert got[("LM_1", "D pooled", None)]["value"] == pytest.approx(0.925)
+    assert got[("LM_1", "D pooled", None)]["value"] == pytest.approx(0.875)
     assert got[("LM_1", "R_c vs the better rule", 0)]["ok"]
     assert got[("LM_2", "D pooled", None)]["ok"]
     assert not got[("LM_2", "R_c vs the better rule", 1)]["ok"]
     row = next(r for r in summary_["rows"] if r["policy"] == "GM" and r["tested_on"] == "1&2")
-    assert row["D"][0] == pytest.approx((90 - 20) / (100 - 20))  # pooled over the regions
+    # pooled over the regions as APR is: (45 + 45 - 30) / (50 + 40 - 30), not the mean of
+    # the regions' D (0.875 and 2.5)
+    assert row["D"][0] == pytest.approx(60 / 60)
     assert "| merge | merge_1 | park | 10.00" in markdown(summary_)
 
 

@@ -191,15 +191,18 @@ def test_d_in_the_scale_tables_comes_from_each_regions_scripted_references(tmp_p
     def rule(g):
         return {"mean_return": g, "collision_rate": 0.0, "crashes": {}, "episodes": 50}
 
-    scripted = [{"pair": "scripted", "policy": "scripted", "regions": {
-        g: {"policies": {"A": rule(60.0), "B": rule(55.0)}, "park": rule(10.0)}}}
-        for g in train[:2] + held]  # fmt: skip
+    # keyed by region id, as run_scripted writes them (a generated region's id is its
+    # folder's name); the held-out regions' references differ from each other
+    scripted = [{"pair": Path(g).name, "policy": "scripted", "regions": {
+        Path(g).name: {"policies": {"A": rule(60.0), "B": rule(55.0)}, "park": rule(park)}}}
+        for g, park in zip(train[:2] + held, (10.0, 10.0, 10.0, 30.0), strict=True)]  # fmt: skip
     positions = {g: (float(i), 0.0) for i, g in enumerate(train + held)}
     summary = summarise_scale(cfg, _fake_results(cfg) + scripted, positions)
     dle = next(r for r in summary["rows"] if r["n_s"] == 2 and r["policy"] == "DLE"
                and r["tested"] == "held-out" and r["variant"] == "default")  # fmt: skip
-    assert dle["per_seed"]["D"] == pytest.approx([(55 + k - 10) / 50 for k in range(3)])
-    assert "| D | speed | passes |" in markdown_scale(summary)
+    # seed k scores 55 + k on both held-out regions: pooled (110 + 2k - 40) / (120 - 40)
+    assert dle["per_seed"]["D"] == pytest.approx([(70 + 2 * k) / 80 for k in range(3)])
+    assert "| D | speed | distance (m) | passes |" in markdown_scale(summary)
 
 
 @pytest.mark.slow
@@ -215,6 +218,8 @@ def test_quick_scale_study_runs_and_resumes_to_the_same_table(tmp_path):
     assert {r["n_s"] for r in summary["rows"]} == {None, *cfg.n_s}
     regions = sorted(p.name for p in (out / "regions").iterdir() if p.is_dir())
     assert len(regions) == max(cfg.n_s) + cfg.held_out
+    # D from the scripted jobs' references, on every row (the rules beat a parked car)
+    assert all(r["D"][0] is not None for r in summary["rows"] if r["variant"] == "default")
     (out / "results.md").unlink()
     again = subprocess.run(command, capture_output=True, text=True, timeout=900)
     assert again.returncode == 0, again.stderr[-2000:]

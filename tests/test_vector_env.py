@@ -19,8 +19,11 @@ import pytest
 from dle_sumo import spec
 from dle_sumo.env import ENV_ID, crashes
 from dle_sumo.env.config import EnvConfig, SimConfig
+from dle_sumo.env.stall import StallConfig
 
 ONE_STATE = EnvConfig(sim=SimConfig(warm_states=1))
+# an ego that only slows down reaches the horizon (the stall rule would end it first)
+ONE_STATE_NO_STALL = EnvConfig(sim=SimConfig(warm_states=1), stall=StallConfig(decisions=0))
 
 
 def make(region: str, config: EnvConfig | None = None) -> gym.Env:
@@ -68,7 +71,8 @@ def test_a_sync_vector_env_of_one_env_ends_each_way(ending, road_region, blocked
     else:
         region = blocked_region if ending == "crash" else road_region
     action = spec.SLOWER if ending == "truncated" else spec.FASTER
-    vec = gym.vector.SyncVectorEnv([partial(make, str(region), ONE_STATE)])
+    config = ONE_STATE_NO_STALL if ending == "truncated" else ONE_STATE
+    vec = gym.vector.SyncVectorEnv([partial(make, str(region), config)])
     try:
         vec.reset(seed=0)
         ends = drive(vec, lambda: np.array([action]), 200)  # several episodes, autoreset

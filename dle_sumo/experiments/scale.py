@@ -6,7 +6,9 @@ generated regions with several seeds, a budget growing with log2(n_s), and teste
 those regions and on ``--held-out`` regions no policy trained on: DLE there with the
 region's collected local data only (no retraining), with another held-out region's
 data, and with none; GM with its nearest expert by global position; LM_all as is. An LM
-trained on each held-out region alone is the reference its APR is normalised by.
+trained on each held-out region alone is the reference its APR is normalised by; the
+scripted rules and a parked car on each region's test seeds are the two ends of the
+driving score D (one scripted job per region).
 
 The regions are written first by ``make-regions`` into ``<out>/regions`` (reused when
 there). Runs go through the same executors as ``reproduce`` (process pool or Ray), each

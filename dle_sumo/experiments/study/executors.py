@@ -33,7 +33,7 @@ RAY_INSTALL = 'pip install -c constraints.txt -e ".[ray]"'
 
 def run_jobs(
     fn: Callable[[Any], dict],
-    jobs: list[Any],  # Job records (study/jobs.py); any picklable job for the pool,
+    jobs: list[Any],  # Job records (study/jobs.py), or any picklable payload,
     executor: str = "pool",
     workers: int = 0,
     address: str | None = None,

@@ -6,6 +6,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from dle_sumo.errors import DLEError
+
 
 @dataclass(frozen=True)
 class Job:
@@ -14,7 +16,7 @@ class Job:
     regions: tuple[str, ...]  # the regions it is tested on
     dir: str  # its run folder (a scripted job: the pair's folder)
     test_episodes: int  # per region, on the test seeds
-    policy: str = "scripted"  # the study's name for it (``study/policies.py``)
+    policy: str = ""  # a train job: the study's name for it (``study/policies.py``)
     agent: str = ""  # the learner (``agents/factory.py``)
     variants: tuple[str, ...] = ()  # the extra tests its policy record asks for
     case_study: bool = False  # record the case-study episode
@@ -29,4 +31,6 @@ class Job:
 
     def __post_init__(self):
         if self.kind not in ("train", "scripted"):
-            raise ValueError(f"job kind '{self.kind}': 'train' or 'scripted'")
+            raise DLEError(f"study job: kind '{self.kind}' is neither 'train' nor 'scripted'")
+        if self.kind == "train" and not (self.policy and self.agent and self.train_regions):
+            raise DLEError(f"study job {self.dir}: a train job needs a policy, agent and regions")

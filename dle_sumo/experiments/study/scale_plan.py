@@ -148,7 +148,7 @@ def jobs_of_scale(cfg: ScaleConfig) -> list[Job]:
             jobs.append(job(own, 1, [h], [h], f"own/{Path(h).name}", seed))
     for g in train + held:  # the rules and a parked car on the test seeds: D's two ends
         where = str(Path(cfg.out) / "scripted" / Path(g).name)
-        jobs.append(Job("scripted", "scripted", (g,), where, cfg.test_episodes))
+        jobs.append(Job("scripted", Path(g).name, (g,), where, cfg.test_episodes))
     return jobs
 
 

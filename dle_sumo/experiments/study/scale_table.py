@@ -185,11 +185,12 @@ def _main_table(summary: dict) -> list[str]:
         "APR on the training regions is normalised by GM's mean return there (GM = 1); on "
         "the held-out regions by the own-region LM's (LM_own = 1). D: 0 a parked car, 1 the "
         "better scripted rule, per region on the same test seeds, pooled over the regions; "
-        "speed in m/s; passes: episodes past the conflict zone without a collision.",
+        "speed in m/s; distance: the ego's progress along its route per episode; passes: "
+        "episodes past the conflict zone without a collision.",
         "",
         "| n_s | policy | params | tested on | APR | R_c | rear-ends | mean reward | D "
-        "| speed | passes |",
-        "|---|---|---|---|---|---|---|---|---|---|---|",
+        "| speed | distance (m) | passes |",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     for row in summary["rows"]:
         if row["variant"] != "default" or SCALE[row["policy"]].apr_reference == "own":
@@ -204,10 +205,12 @@ def _main_table(summary: dict) -> list[str]:
 
 
 def _driving_cells(row: dict) -> str:
-    """D, speed and passes: the last three cells of a row of the main and zero-shot tables."""
+    """D, speed, distance and passes: the last cells of a row of the main and zero-shot
+    tables ("n/a" for a results file that predates them)."""
     missing = (None, None)
     return (
         f"| {_fmt(row.get('D', missing))} | {_fmt(row.get('mean_speed', missing), digits=1)} "
+        f"| {_fmt(row.get('distance', missing), digits=0)} "
         f"| {_fmt(row.get('pass_rate', missing), percent=True)} |"
     )
 
@@ -221,8 +224,8 @@ def _zero_shot_table(summary: dict) -> list[str]:
         "region nearest by global position; LM_all uses nothing.",
         "",
         "| n_s | policy | given | APR (LM_own = 1) | R_c | rear-ends | mean reward | D "
-        "| speed | passes |",
-        "|---|---|---|---|---|---|---|---|---|---|",
+        "| speed | distance (m) | passes |",
+        "|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     for row in summary["rows"]:
         if row["tested"] != "held-out":

@@ -141,7 +141,8 @@ def _curves(cfg: StudyConfig, results: list[dict]) -> list[dict]:
 def references(scripted: dict, regions: list[str]) -> dict[str, dict]:
     """Per region, D's two ends on the test seeds: the parked car's mean return (0) and
     the better scripted rule's (1), with that rule's name and collision rate; a region
-    whose scripted results are missing (or predate the parked car) has none."""
+    whose scripted results are missing (or predate the parked car), or whose rule does no
+    better than parking (no scale to read D on), has none."""
     out = {}
     for region in regions:
         found = scripted.get("regions", {}).get(region) or {}
@@ -149,6 +150,8 @@ def references(scripted: dict, regions: list[str]) -> dict[str, dict]:
         if "park" not in found or not rules:
             continue
         best = max(rules, key=lambda name: rules[name]["mean_return"])
+        if rules[best]["mean_return"] <= found["park"]["mean_return"]:
+            continue
         out[region] = {
             "park": found["park"]["mean_return"],
             "rule": rules[best]["mean_return"],
@@ -409,14 +412,15 @@ def _results_table(summary: dict) -> list[str]:
         "evaluation; the final weights' scores are in the last two columns. D = (G - G_park) "
         "/ (G_rule - G_park): 0 drives as well as a parked car, 1 as well as the better "
         "scripted rule on the same test seeds; speed is the mean over decisions (m/s), "
-        "passes the share of episodes that pass the conflict zone without a collision.\n"
+        "distance the ego's progress along its route per episode, passes the share of "
+        "episodes that pass the conflict zone without a collision.\n"
     )
     lines = [
         head,
         "| pair | policy | trained on | tested on | APR (own-optimal) | APR (GM) | R_c "
-        "| rear-ends | mean reward | D | speed | passes | params "
+        "| rear-ends | mean reward | D | speed | distance (m) | passes | params "
         "| final weights: APR (own) | final weights: R_c |",
-        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     for row in summary["rows"]:
         final = row.get("final")
@@ -427,6 +431,7 @@ def _results_table(summary: dict) -> list[str]:
             f"| {_fmt(row['rear_end_rate'], percent=True)} | {_fmt(row['mean_reward'])} "
             f"| {_fmt(row.get('D', (None, None)))} "
             f"| {_fmt(row.get('mean_speed', (None, None)), digits=1)} "
+            f"| {_fmt(row.get('distance', (None, None)), digits=0)} "
             f"| {_fmt(row.get('pass_rate', (None, None)), percent=True)} "
             f"| {row['params']:,} | {_fmt(final['apr_own']) if final else ''} "
             f"| {_fmt(final['collision_rate'], percent=True) if final else ''} |"
