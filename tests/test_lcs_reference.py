@@ -10,12 +10,16 @@ import pytest
 from lcs_reference import FLOAT_TOL, REFERENCE, compare, episodes, table_arrays
 
 from dle_sumo.env import ENV_ID
+from dle_sumo.env.config import EnvConfig
+from dle_sumo.env.stall import StallConfig
 from dle_sumo.regions import load_region
 from dle_sumo.road.lane_graph import build_lane_graph
 
 with np.load(REFERENCE) as _file:
     RECORDED = dict(_file)
 REGIONS = sorted({key.split("/")[0] for key in RECORDED})
+# recorded by code that had no stall rule: its episodes run to their horizon without it
+RECORDED_CONFIG = EnvConfig(stall=StallConfig(decisions=0))
 
 
 def part(region_id: str, kind: str) -> dict[str, np.ndarray]:
@@ -34,7 +38,7 @@ def test_lcs_offsets_within_the_radius_are_the_dense_tables(region_id):
 
 
 def test_observations_are_the_dense_tables():
-    env = gym.make(ENV_ID, region=REGIONS)
+    env = gym.make(ENV_ID, region=REGIONS, config=RECORDED_CONFIG)
     try:
         for region_id in REGIONS:
             assert compare(episodes(env.unwrapped, region_id), part(region_id, "episodes")) == []
