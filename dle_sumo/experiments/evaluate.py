@@ -35,6 +35,7 @@ from dle_sumo.env.config import EnvConfig, differences
 from dle_sumo.errors import DLEError, positive_int, region_list, writable_dir
 from dle_sumo.experiments.common.metrics import (
     CI_LEVEL,
+    better_rule,
     driving,
     driving_scores,
     mean_ci,
@@ -399,7 +400,7 @@ def summary_lines(result: dict) -> list[str]:
         )
         scripted = s.get("scripted")
         if scripted:
-            rule = max(POLICIES, key=lambda p: scripted[p]["mean_return"])
+            rule = better_rule(scripted, POLICIES)
             lines.append(
                 f"    for scale, same seeds: scripted rule {rule} "
                 f"{scripted[rule]['mean_return']:.3f} (D 1), parked car "

@@ -50,6 +50,7 @@ from dle_sumo.env.reward import REWARD_MODES, RewardConfig
 from dle_sumo.errors import DLEError, nonneg_int, positive_int
 from dle_sumo.experiments.common.metrics import (
     CI_LEVEL,
+    better_rule,
     driving,
     driving_scores,
     paired_winner,
@@ -267,7 +268,7 @@ def compare_policies(
     (name_a, res_a), (name_b, res_b) = ((n, results[n]) for n in POLICIES)
     paired = paired_winner(res_a.returns - res_b.returns, (name_a, name_b))
     park_summary = summaries.pop(PARK)
-    ahead = max(POLICIES, key=lambda name: summaries[name]["mean_return"])
+    ahead = better_rule(summaries, POLICIES)
     return {
         "region": region.id,
         "policies": summaries,

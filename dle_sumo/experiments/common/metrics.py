@@ -65,6 +65,12 @@ def driving_score(g: float, g_park: float, g_rule: float) -> float | None:
     return (g - g_park) / span
 
 
+def better_rule(summaries: dict[str, dict], rules) -> str:
+    """Of the scripted ``rules``, the one whose summary has the higher mean return: D's 1
+    and the collision bar the learned drivers are held to (the first of a tie)."""
+    return max(rules, key=lambda name: summaries[name]["mean_return"])
+
+
 def driving_scores(returns: dict[str, float], rules, park: str) -> dict[str, float | None]:
     """D of every policy in ``returns`` (mean returns on the same seeds), against the
     parked car ``park`` and the best of the scripted ``rules`` there (whose D is 1)."""

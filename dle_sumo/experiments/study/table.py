@@ -10,7 +10,13 @@ from dataclasses import asdict
 import numpy as np
 
 from dle_sumo.env.crashes import KINDS
-from dle_sumo.experiments.common.metrics import CI_LEVEL, apr, driving_score, mean_ci
+from dle_sumo.experiments.common.metrics import (
+    CI_LEVEL,
+    apr,
+    better_rule,
+    driving_score,
+    mean_ci,
+)
 from dle_sumo.experiments.study.plan import StudyConfig, pair_regions
 from dle_sumo.experiments.study.policies import STUDY, Policy, the_reference
 
@@ -149,7 +155,7 @@ def references(scripted: dict, regions: list[str]) -> dict[str, dict]:
         rules = found.get("policies", {})
         if "park" not in found or not rules:
             continue
-        best = max(rules, key=lambda name: rules[name]["mean_return"])
+        best = better_rule(rules, rules)
         if rules[best]["mean_return"] <= found["park"]["mean_return"]:
             continue
         out[region] = {
@@ -226,14 +232,19 @@ D_POOLED_BAR, D_SEED_BAR, DRIVER_MARGIN = 0.95, 0.85, 0.02
 LOWER_BOUNDS = ("own-region APR", "D", "D pooled")  # checks whose value must reach the bar
 
 
+def _meets(what: str, value: float, bar: float) -> bool:
+    """Whether check ``what``'s value meets its bar: from below for the checks of
+    LOWER_BOUNDS, else from above (NaN meets neither)."""
+    if what in LOWER_BOUNDS:
+        return bool(value >= bar - 1e-9)
+    return bool(value <= bar + 1e-9)
+
+
 def _seed_checks(pair, policy, tested, what, values, bar) -> list[dict]:
-    """One check per seed: ``values[seed]`` against ``bar`` (from below for the checks of
-    LOWER_BOUNDS, else from above)."""
-    upper = what not in LOWER_BOUNDS
+    """One check per seed: ``values[seed]`` against ``bar``."""
     return [
         {"pair": pair, "policy": policy, "tested_on": tested, "check": what, "seed": seed,
-         "value": value, "bar": bar,
-         "ok": bool(value <= bar + 1e-9 if upper else value >= bar - 1e-9)}
+         "value": value, "bar": bar, "ok": _meets(what, value, bar)}
         for seed, value in enumerate(values)
     ]  # fmt: skip
 
@@ -241,12 +252,10 @@ def _seed_checks(pair, policy, tested, what, values, bar) -> list[dict]:
 def _pooled_check(pair, policy, tested, what, value, bar, seeds) -> dict:
     """One check of a value over the seeds (a mean, an interval's half-width); ``ok``
     None where there is none (no interval from one seed: not judged, so not failed)."""
-    upper = what not in LOWER_BOUNDS
     known = value is not None and value == value
-    ok = (value <= bar + 1e-9 if upper else value >= bar - 1e-9) if known else None
     return {"pair": pair, "policy": policy, "tested_on": tested, "check": what,
             "seed": None, "value": value if known else None, "bar": bar,
-            "seeds": seeds, "ok": None if ok is None else bool(ok)}  # fmt: skip
+            "seeds": seeds, "ok": _meets(what, value, bar) if known else None}  # fmt: skip
 
 
 def _driver_checks(pair, policy, tested, row, ref: dict | None) -> list[dict]:
