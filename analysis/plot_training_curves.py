@@ -13,7 +13,7 @@ import numpy as np
 from _common import figures_of, load_results, plt, results_dir, run_dirs, save
 
 from dle_sumo.experiments.common.metrics import mean_ci
-from dle_sumo.experiments.study.policies import STUDY
+from dle_sumo.experiments.study.plan import StudyConfig, study_policies
 
 
 def curves(path, pair, policy):
@@ -34,8 +34,9 @@ def main() -> None:
     summary = load_results(path)
     pairs = summary["config"]["pairs"]
     fig, axes = plt.subplots(1, len(pairs), figsize=(6 * len(pairs), 4), squeeze=False)
+    policies = study_policies(StudyConfig(policies=summary["config"].get("policies", "paper")))
     for ax, pair in zip(axes[0], pairs, strict=True):
-        for policy, colour in ((p.name, p.colour) for p in STUDY.values()):
+        for policy, colour in ((p.name, p.colour) for p in policies.values()):
             steps, rewards = curves(path, pair, policy)
             if steps is None:
                 continue

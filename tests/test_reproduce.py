@@ -191,6 +191,24 @@ def test_a_run_recorded_without_its_curve_end_gets_it_on_reuse(study):
     assert any(row["policy"] == "GM" for row in summary["curves"])
 
 
+def test_a_study_folder_from_before_the_policy_sets_resumes_and_tabulates(study):
+    """Settings and results written before ``policies`` existed: Table II's set, the runs
+    reused, the same tables and no context gap (the paper set has no oracle)."""
+    cfg, _ = study
+    out = Path(cfg.out)
+    table = (out / "results.md").read_text()
+    saved = json.loads((out / "results.json").read_text())
+    assert saved["config"].pop("policies") == "paper" and "gaps" not in saved
+    assert markdown(saved) == table
+    settings = json.loads((out / "study.json").read_text())
+    settings.pop("policies")
+    (out / "study.json").write_text(json.dumps(settings))
+    marks = {p: p.stat().st_mtime_ns for p in out.glob("merge/*/seed_0/test.json")}
+    summary = reproduce(cfg)
+    assert {p: p.stat().st_mtime_ns for p in marks} == marks
+    assert markdown(summary) == table == (out / "results.md").read_text()
+
+
 def test_a_study_folder_with_other_learner_settings_is_refused(study, tmp_path):
     cfg, _ = study
     other = tmp_path / "other"

@@ -4,9 +4,12 @@
 Every policy of Table II (LM_1, LM_2, LM_12, GM, DLE) is trained on a pair's regions with
 several seeds, in parallel processes (libsumo holds one simulation per process), then
 tested on each region of the pair on fixed test seeds shared by all policies. DLE is
-tested with local data and, to show what the data adds, without. Each finished run
-writes ``test.json``; an interrupted study reuses finished runs and resumes the others
-from their checkpoints.
+tested with local data and, to show what the data adds, without. A pair whose regions'
+manifests say ``hidden_context`` (or ``--policies hidden``) gets the hidden set instead:
+Table II's policies with LM_oracle and LM_hist, DLE also tested with the other region's
+data, and the context-gap table (``study/gap.py``). Each finished run writes
+``test.json``; an interrupted study reuses finished runs and resumes the others from
+their checkpoints.
 
 Output folder: ``<pair>/<policy>/seed_<k>/`` run directories, ``results.json``,
 ``results.md`` (the table), ``params.json`` (parameter count against n_s), and at the end
@@ -32,10 +35,12 @@ from dle_sumo.experiments.study.plan import (
     StudyConfig,
     jobs_of,
     pair_regions,
+    policy_set_name,
+    study_policies,
     to_json,
     write,
 )
-from dle_sumo.experiments.study.policies import STUDY, size_policies
+from dle_sumo.experiments.study.policies import Policy, size_policies
 from dle_sumo.experiments.study.runs import run_job
 from dle_sumo.experiments.study.table import markdown, summarise
 from dle_sumo.files.lock import FolderLock
@@ -43,15 +48,15 @@ from dle_sumo.files.paths import outside_regions
 from dle_sumo.regions import shipped_pairs
 
 
-def params_against_regions(max_regions: int = 8) -> dict:
-    """Parameter counts of each learner of the study for n_s = 1..max_regions, by its
-    ``Policy.model`` label (GM grows with n_s, DLE does not)."""
-    policies = size_policies(STUDY)
-    counts: dict[str, list[int]] = {"n_s": [], **{p.model: [] for p in policies}}
+def params_against_regions(policies: dict[str, Policy], max_regions: int = 8) -> dict:
+    """Parameter counts of each learner of the study's ``policies`` for n_s =
+    1..max_regions, by its ``Policy.model`` label (GM grows with n_s, DLE does not)."""
+    learners = size_policies(policies)
+    counts: dict[str, list[int]] = {"n_s": [], **{p.model: [] for p in learners}}
     for n in range(1, max_regions + 1):
         regions = [f"region_{i}" for i in range(n)]
         counts["n_s"].append(n)
-        for p in policies:
+        for p in learners:
             counts[p.model].append(make_agent(p.agent, AgentConfig(), regions).n_params())
     return counts
 
@@ -59,6 +64,7 @@ def params_against_regions(max_regions: int = 8) -> dict:
 def reproduce(cfg: StudyConfig) -> dict:
     if not cfg.pairs:
         cfg = replace(cfg, pairs=tuple(shipped_pairs()))
+    cfg = replace(cfg, policies=policy_set_name(cfg))  # as its settings and results record
     out = Path(cfg.out)
     out.mkdir(parents=True, exist_ok=True)
     with FolderLock(out, "study folder"):  # a second study on --out is refused
@@ -70,7 +76,7 @@ def reproduce(cfg: StudyConfig) -> dict:
         summary = {**summarise(cfg, results), **timing(cfg, results, start)}
         write(out / "results.json", to_json(summary))
         write(out / "results.md", markdown(summary))
-        write(out / "params.json", to_json(params_against_regions()))
+        write(out / "params.json", to_json(params_against_regions(study_policies(cfg))))
     return summary
 
 

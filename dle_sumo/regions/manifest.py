@@ -59,6 +59,10 @@ class Region:
     sumo_options: tuple[str, ...] = field(default_factory=tuple)
     begin: float = 0.0  # s: SUMO's start time; warm-up counts from it
     study: bool = True  # one of the paper study's pairs (shipped_pairs)
+    # the pair's regions differ in what the ego's observation does not show (only local
+    # data or in-episode history tell them apart): the study brackets its context methods
+    # with an oracle told the region and an LM with memory (issue 24)
+    hidden_context: bool = False
 
     @property
     def local_data_file(self) -> Path:
@@ -108,7 +112,7 @@ def _printable(text: str, what: str, path: Path) -> None:
 FIELDS = (
     "id", "name", "pair", "global_position", "net", "routes", "speed_limit", "horizon",
     "decision_period", "step_length", "warmup", "netconvert", "sumo_options", "begin",
-    "study", "ego",
+    "study", "hidden_context", "ego",
 )  # fmt: skip
 EGO_FIELDS = (
     "route", "origin", "destination", "depart_pos", "depart_lanes", "depart_speed", "vtype",
@@ -410,6 +414,7 @@ def load_region(name_or_path: str | Path) -> Region:
             f"{path}: field 'begin'", _get(data, "begin", float, path, 0.0), 0.0, MAX_BEGIN
         ),
         study=_get(data, "study", bool, path, True),
+        hidden_context=_get(data, "hidden_context", bool, path, False),
     )
     for kind, file in (("net", region.net_file), ("routes", region.route_file)):
         if not file.is_file():

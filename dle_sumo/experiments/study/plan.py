@@ -1,5 +1,6 @@
-"""What the study runs: Table II's policies per region pair, seeds and budgets, as jobs;
-and how its files are written (strict JSON, atomically)."""
+"""What the study runs: a policy set's policies (Table II's, or the hidden-style pairs'
+with the context baselines) per region pair, seeds and budgets, as jobs; and how its
+files are written (strict JSON, atomically)."""
 
 from __future__ import annotations
 
@@ -8,18 +9,22 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, ClassVar
 
-from dle_sumo.errors import DLEError, check_fields
+from dle_sumo.errors import Config, DLEError
 from dle_sumo.experiments.study.executors import EXECUTORS
 from dle_sumo.experiments.study.jobs import Job
-from dle_sumo.experiments.study.policies import STUDY
+from dle_sumo.experiments.study.policies import HIDDEN, STUDY, Policy
 from dle_sumo.files.atomic import write_text_atomic
-from dle_sumo.regions import regions_of_pair
+from dle_sumo.regions import MANIFEST, regions_of_pair
 
 CASE_SEED = 3_000_000  # the case study's one fixed episode seed
 
 
+# the policy sets a study runs, by name; a pair's manifests pick one (hidden_context)
+POLICY_SETS = ("paper", "hidden")
+
+
 @dataclass(frozen=True)
-class StudyConfig:
+class StudyConfig(Config):
     """The full study's defaults; ``QUICK`` is the few-minutes preset."""
 
     pairs: tuple[str, ...] = ()  # region pairs to study, e.g. merge,tjunction; none: all
@@ -34,6 +39,9 @@ class StudyConfig:
     address: str | None = None  # Ray: an existing cluster's address; none: a local Ray
     out: str = "results/study"  # results folder (results/quick with --quick)
     quick: bool = False  # the few-minutes preset (one seed, tiny budget: noise, not findings)
+    # the policies: paper (Table II), hidden (Table II, LM_oracle, LM_hist, DLE also with
+    # the other region's data; the context-gap table); auto: as the pairs' manifests say
+    policies: str = "auto"
 
     RANGES: ClassVar[dict] = {
         "seeds": (1, None),
@@ -45,10 +53,9 @@ class StudyConfig:
         "jobs": (0, None),
     }
     ALIASES: ClassVar[dict] = {"pairs": ("--pair",), "test_episodes": ("--episodes",)}
-    CHOICES: ClassVar[dict] = {"executor": EXECUTORS}
-
-    def __post_init__(self):
-        check_fields(self, "study config")
+    CHOICES: ClassVar[dict] = {"executor": EXECUTORS, "policies": ("auto", *POLICY_SETS)}
+    OLD_VALUES: ClassVar[dict] = {"policies": "paper"}  # a study saved before: Table II's
+    WHERE: ClassVar[str] = "study config"
 
 
 QUICK: dict[str, Any] = {
@@ -68,11 +75,36 @@ def pair_regions(pair: str) -> list[str]:
     return regions
 
 
+def policy_set_name(cfg: StudyConfig) -> str:
+    """The study's policy set: as given, else (auto) the one its pairs' manifests ask for
+    (``hidden_context``: the hidden set); pairs that ask for different sets are refused."""
+    if cfg.policies != "auto":
+        return cfg.policies
+    asked: dict[str, list[str]] = {}
+    for pair in cfg.pairs:
+        for region in regions_of_pair(pair):
+            name = "hidden" if region.hidden_context else "paper"
+            asked.setdefault(name, []).append(str(region.folder / MANIFEST))
+    if len(asked) > 1:
+        named = "; ".join(f"{name}: {', '.join(files)}" for name, files in asked.items())
+        raise DLEError(
+            f"pairs {','.join(cfg.pairs)}: their manifests' hidden_context ask for different "
+            f"policy sets ({named}); study them apart or give --policies"
+        )
+    return next(iter(asked), "paper")
+
+
+def study_policies(cfg: StudyConfig) -> dict[str, Policy]:
+    """The registry of the study's policy set (``policies.py``), in table order."""
+    return {"paper": STUDY, "hidden": HIDDEN}[policy_set_name(cfg)]
+
+
 def jobs_of(cfg: StudyConfig) -> list[Job]:
+    policies = study_policies(cfg)
     jobs: list[Job] = []
     for pair in cfg.pairs:
         regions = tuple(pair_regions(pair))
-        for policy in STUDY.values():
+        for policy in policies.values():
             for seed in range(cfg.seeds):
                 jobs.append(
                     Job(
@@ -94,7 +126,7 @@ def jobs_of(cfg: StudyConfig) -> list[Job]:
                     )
                 )
     # the slowest runs (several regions, bigger models) first: better packing on few cores
-    jobs = sorted(jobs, key=lambda j: (-len(j.train_regions), STUDY[j.policy].plain))
+    jobs = sorted(jobs, key=lambda j: (-len(j.train_regions), policies[j.policy].plain))
     for pair in cfg.pairs:  # the scripted policies: no training, 400 episodes a pair
         jobs.append(
             Job(

@@ -10,7 +10,12 @@ with the local data of the region driven): ``nolocal`` (no local data) and ``swa
 its mean return a denominator of APR: ``own`` for the region(s) it trains on alone (the
 own-region optimum: LM_1, LM_2; LM_own on each held-out region), ``all`` over all the
 regions it trains on (GM: the paper's second normalisation; the scaling study's on its
-training regions).
+training regions). Its ``context`` is what it is told of the region beyond the
+observation: ``region`` (the region's one-hot: the oracle, the context gap's top; issue
+24), ``history`` (its last observations); a policy that uses local data infers it too. A
+set with an oracle gets the context-gap table (``study/gap.py``): G against its one
+context-free LM over all regions (``gap_policies``), and the share each context method
+closes.
 """
 
 from __future__ import annotations
@@ -23,6 +28,7 @@ from dle_sumo.errors import DLEError
 VARIANTS = ("default", "swapped", "nolocal")
 VARIANT_NAMES = {"nolocal": "no local data", "swapped": "another region's local data"}
 REFERENCES = (None, "own", "all")
+CONTEXTS = (None, "region", "history")
 
 
 @dataclass(frozen=True)
@@ -38,11 +44,14 @@ class Policy:
     apr_reference: Literal["own", "all"] | None = None  # the module's docstring
     variants: tuple[str, ...] = ("default",)  # its tests, of VARIANTS
     case_study: bool = False  # the paper study records its case-study episode
+    context: Literal["region", "history"] | None = None  # the module's docstring
 
     def __post_init__(self):
         where = f"policy {self.name}"
         if self.apr_reference not in REFERENCES:
             raise DLEError(f"{where}: apr_reference must be one of {REFERENCES}")
+        if self.context not in CONTEXTS:
+            raise DLEError(f"{where}: context must be one of {CONTEXTS}")
         if not self.variants or self.variants[0] != "default" or set(self.variants) - set(VARIANTS):
             raise DLEError(f"{where}: variants must be 'default' then some of {VARIANTS[1:]}")
         if len(self.variants) > 1 and not self.uses_local:
@@ -52,6 +61,17 @@ class Policy:
     def plain(self) -> bool:
         """One network, no experts and no local data (an LM): the smallest, fastest model."""
         return not (self.uses_local or self.experts_per_region)
+
+    @property
+    def oracle(self) -> bool:
+        """Told the region: what knowing it is worth, the context gap's top."""
+        return self.context == "region"
+
+    @property
+    def infers_context(self) -> bool:
+        """Infers the region from what it sees (local data, its history): a context method,
+        whose share of the gap is reported."""
+        return self.uses_local or self.context == "history"
 
     @property
     def model(self) -> str:
@@ -95,14 +115,15 @@ SCALE: dict[str, Policy] = registry(
 )
 
 
-# the hidden-style pair study (issue 24; not yet run by ``reproduce``): Table II's policies
-# bracketed by two context baselines, LM told the region (LM_oracle: an upper bound for
-# what knowing the region is worth) and LM with in-episode memory (LM_hist: what four
-# observations reveal without local data); DLE also gets the other region's data
+# the hidden-style pair study (issue 24; ``reproduce --policies hidden``, or a pair whose
+# manifests say hidden_context): Table II's policies bracketed by two context baselines,
+# LM told the region (LM_oracle: an upper bound for what knowing the region is worth) and
+# LM with in-episode memory (LM_hist: what four observations reveal without local data);
+# DLE also gets the pair's other region's data
 HIDDEN: dict[str, Policy] = registry(
     *(STUDY[name] for name in ("LM_1", "LM_2", "LM_12")),
-    Policy("LM_oracle", "oracle", "tab:olive"),
-    Policy("LM_hist", "hist", "tab:cyan"),
+    Policy("LM_oracle", "oracle", "tab:olive", context="region"),
+    Policy("LM_hist", "hist", "tab:cyan", context="history"),
     GM,
     replace(STUDY["DLE"], variants=("default", "nolocal", "swapped")),
 )
@@ -137,9 +158,25 @@ def size_policies(policies: dict[str, Policy]) -> list[Policy]:
     return sorted(widest.values(), key=lambda p: p.plain)
 
 
-def case_policies() -> tuple[str, ...]:
-    """The paper study's case study compares these (in table order)."""
-    return tuple(p.name for p in STUDY.values() if p.case_study)
+def gap_policies(policies: dict[str, Policy]) -> tuple[Policy, Policy, list[Policy]] | None:
+    """(the context-free LM over all the regions, the oracle, the context methods): the
+    context gap's terms; None in a set without an oracle (no gap to measure)."""
+    oracles = [p for p in policies.values() if p.oracle]
+    if not oracles:
+        return None
+    bases = [p for p in policies.values()
+             if p.plain and p.context is None and len(p.trains_on) > 1]  # fmt: skip
+    if len(oracles) != 1 or len(bases) != 1:
+        raise DLEError(
+            f"study policies: {len(oracles)} oracles and {len(bases)} context-free LMs over "
+            "all the regions; the context gap needs one of each"
+        )
+    return bases[0], oracles[0], [p for p in policies.values() if p.infers_context]
+
+
+def case_policies(policies: dict[str, Policy] = STUDY) -> tuple[str, ...]:
+    """A study's case study compares these (in table order)."""
+    return tuple(p.name for p in policies.values() if p.case_study)
 
 
 def colours() -> dict[str, str]:

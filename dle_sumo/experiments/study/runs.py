@@ -105,17 +105,31 @@ def _train_config(job: Job, run_dir: Path) -> TrainConfig:
 def _test(job: Job, run_dir: Path, env) -> dict[str, dict]:
     """The policy of the best validation evaluation on the test seeds, and the final
     weights beside it (so the selection can be judged); a policy that uses local data
-    also without (its ``nolocal`` variant)."""
+    also without (its ``nolocal`` variant) and with each region given the pair's other
+    region's data (``swapped``: what the right region's data adds over any region's)."""
 
-    def test(which: str, local: bool | None = None) -> dict:
-        return evaluate(run_dir, list(job.regions), job.test_episodes, local, env=env, which=which)
+    def test(which: str, local: bool | None = None, local_from=None) -> dict:
+        return evaluate(
+            run_dir, list(job.regions), job.test_episodes, local, env=env, which=which,
+            local_from=local_from,
+        )  # fmt: skip
 
     tests = {"default": test("best")}
     selected_final = tests["default"]["trained_steps"] == job.steps
     tests["final"] = tests["default"] if selected_final else test("final")
     if "nolocal" in job.variants:
         tests["nolocal"] = test("best", local=False)
+    if "swapped" in job.variants:
+        tests["swapped"] = test("best", local=True, local_from=swapped(list(job.regions)))
     return tests
+
+
+def swapped(regions: list[str]) -> dict[str, str]:
+    """Each region given the next one's local data (the wrong region's; in a pair, the
+    other one's); none with a single region."""
+    if len(regions) < 2:
+        return {}
+    return {r: regions[(i + 1) % len(regions)] for i, r in enumerate(regions)}
 
 
 def curve_end(evals_path: Path) -> dict:

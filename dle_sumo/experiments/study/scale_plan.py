@@ -28,6 +28,7 @@ from dle_sumo.experiments.study.runs import (
     job_env,
     run_scripted,
     summary,
+    swapped,
     train_run,
 )
 from dle_sumo.regions.registry import FAMILIES
@@ -188,11 +189,6 @@ def run_scale_job(job: Job) -> dict:
     }
     write(run_dir / "test.json", to_json(result))
     return result
-
-
-def swapped(held: list[str]) -> dict[str, str]:
-    """Each held-out region given the next one's local data (the wrong region's)."""
-    return {h: held[(i + 1) % len(held)] for i, h in enumerate(held)} if len(held) > 1 else {}
 
 
 def _scale_tests(job: Job, run_dir: Path, env) -> dict[str, dict]:

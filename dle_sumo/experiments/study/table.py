@@ -1,7 +1,8 @@
 """The study's results: APR (two normalisations), R_c, rear-ends, the driving score D,
 speed, distance and passes, and the crash taxonomy per policy and test set with CIs over
 seeds; the scripted references (rules and a parked car) on the same seeds; the safety
-and driving checks per seed; and the markdown tables."""
+and driving checks per seed; a set with an oracle's context gap (``gap.py``); and the
+markdown tables. The policies are the study's set (``plan.study_policies``)."""
 
 from __future__ import annotations
 
@@ -17,8 +18,9 @@ from dle_sumo.experiments.common.metrics import (
     driving_score,
     mean_ci,
 )
-from dle_sumo.experiments.study.plan import StudyConfig, pair_regions
-from dle_sumo.experiments.study.policies import STUDY, Policy, the_reference
+from dle_sumo.experiments.study.gap import gap_table, pair_gap
+from dle_sumo.experiments.study.plan import StudyConfig, pair_regions, study_policies
+from dle_sumo.experiments.study.policies import Policy, gap_policies, the_reference
 
 
 # -- the table ---------------------------------------------------------------------------
@@ -26,23 +28,55 @@ def summarise(cfg: StudyConfig, results: list[dict]) -> dict:
     """APR (two normalisations), R_c, rear-ends and the crash taxonomy per policy and
     test set, with CIs over seeds; the final weights' scores beside the selected ones;
     the scripted policies' results; and the issue's safety checks per seed."""
+    policies = study_policies(cfg)
     scripted = {r["pair"]: r for r in results if r.get("policy") == "scripted"}
     results = [r for r in results if r.get("policy") != "scripted"]
     rows, taxonomy = [], []
     for pair in cfg.pairs:
         runs = [r for r in results if r["pair"] == pair]
-        pair_rows, pair_taxonomy = _pair(cfg, pair, runs, scripted.get(pair, {}))
+        pair_rows, pair_taxonomy = _pair(cfg, policies, pair, runs, scripted.get(pair, {}))
         rows += pair_rows
         taxonomy += pair_taxonomy + _scripted_taxonomy(pair, scripted.get(pair, {}))
+    gaps = context_gaps(cfg, policies, rows)
     return {
         "config": asdict(cfg),
         "ci_level": CI_LEVEL,
         "rows": rows,
-        "curves": _curves(cfg, results),
+        **({"gaps": gaps} if gaps else {}),  # a set with an oracle
+        "curves": _curves(cfg, policies, results),
         "taxonomy": taxonomy,
         "scripted": scripted,
         "checks": safety_checks(cfg, rows, scripted),
     }
+
+
+def context_gaps(cfg: StudyConfig, policies: dict[str, Policy], rows: list[dict]) -> list[dict]:
+    """Per pair, the context gap and the shares closed (``gap.pair_gap``), from the rows
+    tested on both regions; none where the set has no oracle."""
+    roles = gap_policies(policies)
+    if roles is None:
+        return []
+    base, oracle, methods = roles
+    labels = [p.label(v) for p in methods for v in p.variants]
+    out = []
+    for pair in cfg.pairs:
+        regions = pair_regions(pair)
+        both = "&".join(_short(r, regions) for r in regions)
+        scores = {label: _row(rows, pair, label, both)["per_seed"]
+                  for label in (base.name, oracle.name, *labels)}  # fmt: skip
+        found = pair_gap(
+            scores[base.name], scores[oracle.name], {k: scores[k] for k in labels}, CI_LEVEL
+        )
+        out.append({"pair": pair, "base": base.name, "oracle": oracle.name, **found})
+    return out
+
+
+def _row(rows: list[dict], pair: str, policy: str, tested: str) -> dict:
+    """The table's row of a policy (its label) tested on ``tested``."""
+    return next(
+        r for r in rows
+        if r["pair"] == pair and r["policy"] == policy and r["tested_on"] == tested
+    )  # fmt: skip
 
 
 def _per_seed(runs: list[dict], policy: str, test: str = "default") -> list[dict]:
@@ -52,18 +86,18 @@ def _per_seed(runs: list[dict], policy: str, test: str = "default") -> list[dict
 
 
 def _pair(
-    cfg: StudyConfig, pair: str, runs: list[dict], scripted: dict
+    cfg: StudyConfig, policies: dict[str, Policy], pair: str, runs: list[dict], scripted: dict
 ) -> tuple[list[dict], list[dict]]:
     """The table's rows of one pair (each policy tested on both regions and on each) and
     its crash taxonomy, summed over seeds."""
     regions = pair_regions(pair)
     refs = references(scripted, regions)
-    own = {r: np.mean([t[r]["mean_reward"] for t in _per_seed(runs, _own_of(i).name)])
+    own = {r: np.mean([t[r]["mean_reward"] for t in _per_seed(runs, _own_of(policies, i).name)])
            for i, r in enumerate(regions)}  # fmt: skip
-    gm_name = the_reference(STUDY, "all").name
+    gm_name = the_reference(policies, "all").name
     gm = {r: np.mean([t[r]["mean_reward"] for t in _per_seed(runs, gm_name)]) for r in regions}
     rows, taxonomy = [], []
-    for p, test in _row_tests():
+    for p, test in _row_tests(policies):
         policy, name = p.name, p.label(test)
         per_seed = _per_seed(runs, policy, test)
         trained = next(r["train_regions"] for r in runs if r["policy"] == policy)
@@ -96,16 +130,16 @@ def _pair(
     return rows, taxonomy
 
 
-def _row_tests() -> list[tuple[Policy, str]]:
+def _row_tests(policies: dict[str, Policy]) -> list[tuple[Policy, str]]:
     """The table's rows in order: every policy as tested, then the variants beyond."""
-    return [(p, "default") for p in STUDY.values()] + [
-        (p, v) for p in STUDY.values() for v in p.variants[1:]
+    return [(p, "default") for p in policies.values()] + [
+        (p, v) for p in policies.values() for v in p.variants[1:]
     ]
 
 
-def _own_of(i: int) -> Policy:
+def _own_of(policies: dict[str, Policy], i: int) -> Policy:
     """The pair's region i's own-optimal policy (trained there alone)."""
-    return the_reference(STUDY, "own", (i,))
+    return the_reference(policies, "own", (i,))
 
 
 def _scripted_taxonomy(pair: str, scripted: dict) -> list[dict]:
@@ -125,7 +159,7 @@ def _scripted_taxonomy(pair: str, scripted: dict) -> list[dict]:
     ]
 
 
-def _curves(cfg: StudyConfig, results: list[dict]) -> list[dict]:
+def _curves(cfg: StudyConfig, policies: dict[str, Policy], results: list[dict]) -> list[dict]:
     """Each policy's training curve's end, over seeds (in seed order, not the order the
     runs finished in)."""
     results = sorted(results, key=lambda r: r["seed"])
@@ -139,7 +173,7 @@ def _curves(cfg: StudyConfig, results: list[dict]) -> list[dict]:
             "best_steps": [r.get("best_step") for r in chosen],
         }
         for pair in cfg.pairs
-        for policy in STUDY
+        for policy in policies
         if (chosen := [r for r in results if r["pair"] == pair and r["policy"] == policy])
     ]
 
@@ -279,14 +313,7 @@ def safety_checks(cfg: StudyConfig, rows: list[dict], scripted: dict) -> list[di
     safer scripted policy there and rear-end a leader in at most REAR_END_BAR of the
     episodes; no seed's own-region APR is below OWN_APR_BAR; LM_12, GM and DLE have an
     APR half-width of at most CI_BAR; LM_i drives as well as the rule (``_driver_checks``)."""
-    checks = []
-
-    def row_of(pair, policy, tested):
-        return next(
-            r for r in rows
-            if r["pair"] == pair and r["policy"] == policy and r["tested_on"] == tested
-        )  # fmt: skip
-
+    policies, checks = study_policies(cfg), []
     for pair in cfg.pairs:
         regions = pair_regions(pair)
         refs = references(scripted.get(pair, {}), regions)
@@ -297,20 +324,20 @@ def safety_checks(cfg: StudyConfig, rows: list[dict], scripted: dict) -> list[di
                 (p["collision_rate"] for p in (found or {}).get("policies", {}).values()),
                 default=float("nan"),
             )
-            own = _own_of(i).name
-            for policy in (own, the_reference(STUDY, "all").name):
-                per_seed = row_of(pair, policy, tested)["per_seed"]
+            own = _own_of(policies, i).name
+            for policy in (own, the_reference(policies, "all").name):
+                per_seed = _row(rows, pair, policy, tested)["per_seed"]
                 checks += _seed_checks(pair, policy, tested, "R_c", per_seed["collision_rate"],
                                        safest + SAFETY_MARGIN)  # fmt: skip
                 checks += _seed_checks(pair, policy, tested, "rear-end rate",
                                        per_seed["rear_end_rate"], REAR_END_BAR)  # fmt: skip
-            own_row = row_of(pair, own, tested)
+            own_row = _row(rows, pair, own, tested)
             checks += _seed_checks(pair, own, tested, "own-region APR",
                                    own_row["per_seed"]["apr_own"], OWN_APR_BAR)  # fmt: skip
             checks += _driver_checks(pair, own, tested, own_row, refs.get(region))
         both = "&".join(_short(r, regions) for r in regions)
-        for policy in [p.name for p in STUDY.values() if len(p.trains_on) == len(regions)]:
-            row = row_of(pair, policy, both)
+        for policy in [p.name for p in policies.values() if len(p.trains_on) == len(regions)]:
+            row = _row(rows, pair, policy, both)
             checks += _seed_checks(pair, policy, both, "own-region APR",
                                    row["per_seed"]["apr_own"], OWN_APR_BAR)  # fmt: skip
             half = row["apr_own"][1]
@@ -385,28 +412,35 @@ def _kinds(crashes: dict) -> list[str]:
 
 
 def markdown(summary: dict, brief: str | None = None) -> str:
-    """The study's tables: results, crashes by kind, safety checks, curves' ends.
-    ``brief`` (the results file's path): the results table only, then where the rest is
-    (what ``reproduce --quick`` prints, under 60 lines)."""
-    parts = [_results_table(summary)]
+    """The study's tables: results, the context gap (a set with an oracle), crashes by
+    kind, safety checks, curves' ends. ``brief`` (the results file's path): the results
+    table only (with a context gap: its rows tested on both regions, and the gap), then
+    where the rest is (what ``reproduce --quick`` prints, under 60 lines)."""
+    gaps = gap_table(summary.get("gaps", []), summary["ci_level"])
     if brief is None:
-        parts += [
+        parts = [
+            _results_table(summary, summary["rows"]),
+            gaps,
             _references_table(summary["config"]["pairs"], summary.get("scripted", {})),
             _taxonomy_table(summary.get("taxonomy", [])),
             _checks_table(summary.get("checks", [])),
             _curves_table(summary.get("curves", [])),
         ]
     else:
+        rows = [r for r in summary["rows"] if "&" in r["tested_on"] or not gaps]
         judged = [c for c in summary.get("checks", []) if c["ok"] is not None]
         failed = sum(not c["ok"] for c in judged)
-        parts.append(
-            ["", f"Safety checks: {failed} of {len(judged)} judged failed; they, the crashes "
-             f"by kind and the training curves' ends are in {brief}"]
-        )  # fmt: skip
+        rest = "the rows tested on one region, " if gaps else ""
+        parts = [
+            _results_table(summary, rows),
+            gaps,
+            ["", f"Safety checks: {failed} of {len(judged)} judged failed; they, {rest}the "
+             f"crashes by kind and the training curves' ends are in {brief}"],
+        ]  # fmt: skip
     return "\n".join(line for part in parts for line in part) + "\n"
 
 
-def _results_table(summary: dict) -> list[str]:
+def _results_table(summary: dict, rows: list[dict]) -> list[str]:
     cfg = summary["config"]
     head = (
         "QUICK PRESET: tiny budget, one seed - the numbers are noise, not findings.\n"
@@ -431,7 +465,7 @@ def _results_table(summary: dict) -> list[str]:
         "| final weights: APR (own) | final weights: R_c |",
         "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|",
     ]
-    for row in summary["rows"]:
+    for row in rows:
         final = row.get("final")
         lines.append(
             f"| {row['pair']} | {row['policy']} | {row['trained_on']} | {row['tested_on']} "
