@@ -26,6 +26,10 @@ SUBCOMMANDS = {
         "dle_sumo.experiments.region_check",
         "scripted ego policies per region: the ranking flip between regions of a pair",
     ),
+    "check-context": (
+        "dle_sumo.experiments.context_check",
+        "a classifier: does one observation, or its local data, tell a pair's regions apart",
+    ),
     "collect": ("dle_sumo.local.collect", "build a region's local-data container"),
     "train": ("dle_sumo.experiments.train", "train a DLE, LM or GM policy"),
     "evaluate": ("dle_sumo.experiments.evaluate", "evaluate a trained policy"),

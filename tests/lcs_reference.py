@@ -112,7 +112,7 @@ def record() -> dict[str, np.ndarray]:
     from dle_sumo.regions import shipped_regions
     from dle_sumo.road.lane_graph import build_lane_graph
 
-    regions = [r for r in shipped_regions() if r.id.startswith(("merge_", "tjunction_"))]
+    regions = [r for r in shipped_regions() if r.study]  # the paper's pairs, not urban_1
     result = {}
     for region in regions:
         tables = table_arrays(build_lane_graph(region.net_file))

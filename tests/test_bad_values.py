@@ -39,7 +39,8 @@ def one_line(excinfo, *parts: str) -> str:
 # -- manifest ---------------------------------------------------------------------------------
 def test_shipped_regions_still_load():
     assert [r.id for r in shipped_regions()] == [
-        "merge_1", "merge_2", "tjunction_1", "tjunction_2", "urban_1",
+        "merge_1", "merge_2", "tjunction_1", "tjunction_2", "tjunction_hidden_1",
+        "tjunction_hidden_2", "urban_1",
     ]  # fmt: skip
 
 
@@ -119,7 +120,10 @@ def test_env_refuses_windows_past_the_net(region_copy):
 def test_shipped_netconvert_lines_are_accepted():
     # urban_1 has none: its net is cut from a generated city (networks/make_urban_example.py)
     built = [r for r in shipped_regions() if r.netconvert]
-    assert [r.id for r in built] == ["merge_1", "merge_2", "tjunction_1", "tjunction_2"]
+    assert [r.id for r in built] == [
+        "merge_1", "merge_2", "tjunction_1", "tjunction_2", "tjunction_hidden_1",
+        "tjunction_hidden_2",
+    ]  # fmt: skip
     for region in built:
         words = netconvert_words(region.netconvert, region.folder, region.folder / "x")
         assert "--output-file" in words

@@ -19,6 +19,10 @@ Policies (functions of ``(obs, info, sumo, region=None) -> action``):
   leftmost lane when the gaps there allow it, then drive as A.
 - ``park``: the action "slower" at every decision (down to a standstill and staying
   there): what a learner that learned nothing but caution would score.
+- ``cautious`` (policy C, compared only when ``--rules`` names it, e.g. ``--rules A C``
+  for the hidden-style pair tjunction_hidden): as A, but near a junction whose side road
+  holds a car at its stop line approach at V_CAUTIOUS, and brake to stop before the
+  junction while one pulls out (networks/README.md, "A hidden-style pair").
 
 Both rules read ``info["speed"]``, ``info["ego_lane"]``, ``info["ego_route_pos"]`` and the
 region's manifest: ``region`` where the caller has it (a generated region's id names no
@@ -133,9 +137,84 @@ def park(obs, info: dict, sumo=libsumo, region: Region | None = None) -> int:
     return SLOWER
 
 
+# -- policy C: the cautious rule of the hidden-style pair -------------------------------
+APPROACH = 80.0  # m: C heeds the next junction's minor roads from this far before it
+WAIT_RANGE = 20.0  # m: a minor-road car this close to its stop line waits (or arrives)
+# m/s: C's approach speed while one waits: a speed level (8.3) from which the ego, one
+# level a second, stops within the distance a car pulling out leaves it
+V_CAUTIOUS = 8.4
+STOP_MARGIN = 3.0  # m: C stops this far before the junction when one pulls out
+PULL_OUT = (8.0, 0.3)  # a car this close (m) to its stop line, accelerating (m/s^2)
+
+
+def _side_traffic(sumo=libsumo) -> tuple[float, bool, bool] | None:
+    """(the ego's distance to the junction its lane ends in, a car waits at a minor
+    (yielding) approach's stop line, a car from one is on the junction), the ego being
+    within APPROACH of it; else None. Read from SUMO's links, not from the region."""
+    lane, edge = sumo.vehicle.getLaneID(EGO), sumo.vehicle.getRoadID(EGO)
+    if not lane or edge.startswith(":"):
+        return None
+    dist = sumo.lane.getLength(lane) - sumo.vehicle.getLanePosition(EGO)
+    if dist > APPROACH:
+        return None
+    waiting = crossing = False
+    for side in sumo.junction.getIncomingEdges(sumo.edge.getToJunction(edge)):
+        for i in range(sumo.edge.getLaneNumber(side) if side != edge else 0):
+            minor = f"{side}_{i}"
+            links = [link for link in sumo.lane.getLinks(minor) if not link[1]]
+            if not links:
+                continue
+            length = sumo.lane.getLength(minor)
+            to_line = {
+                v: length - sumo.vehicle.getLanePosition(v)
+                for v in sumo.lane.getLastStepVehicleIDs(minor)
+            }
+            waiting = waiting or any(d < WAIT_RANGE for d in to_line.values())
+            crossing = (
+                crossing
+                or any(sumo.lane.getLastStepVehicleNumber(link[4]) for link in links)
+                or any(
+                    d < PULL_OUT[0] and sumo.vehicle.getAcceleration(v) > PULL_OUT[1]
+                    for v, d in to_line.items()
+                )
+            )
+    return dist, waiting, crossing
+
+
+def cautious(obs, info: dict, sumo=libsumo, region: Region | None = None) -> int:
+    """Policy C: as A, but approach a junction at V_CAUTIOUS while a side-road car waits
+    at its stop line, and brake to stop before it while one pulls out: what expecting
+    drivers who do not yield means."""
+    action = follow_leader(info, sumo, region)
+    found = _side_traffic(sumo)
+    if action == SLOWER or found is None:
+        return action
+    dist, waiting, crossing = found
+    v = float(info["speed"])
+    if crossing and v + v * v / (2 * BRAKE) + STOP_MARGIN > dist:
+        return SLOWER  # to a stop if need be: the crossing car clears within the stall rule's 5 s
+    if (waiting or crossing) and v > V_CAUTIOUS:
+        return SLOWER
+    if (waiting or crossing) and action == FASTER and v >= V_CAUTIOUS - SPEED_BAND:
+        return IDLE
+    return action
+
+
 POLICIES = {"A keep_lane": keep_lane, "B anticipate": anticipate}  # the rules compared
 PARK = "park"
 SCRIPTED = {**POLICIES, PARK: park}  # what each region is driven by
+# every rule --rules may name (by its letter); C only for the hidden-style pair, whose
+# comparison is A against C: adding it to POLICIES would change every region's report
+RULES = {**POLICIES, "C cautious": cautious}
+DEFAULT_RULES = ("A keep_lane", "B anticipate")  # POLICIES, the comparison of every pair
+
+
+def rules_named(letters) -> tuple[str, str]:
+    """The two RULES named by their letters (``["A", "C"]``)."""
+    by_letter = {name.split()[0]: name for name in RULES}
+    if len(letters) != 2 or len(set(letters)) != 2 or not set(letters) <= set(by_letter):
+        raise DLEError(f"--rules: two different letters of {sorted(by_letter)}, got {letters}")
+    return by_letter[letters[0]], by_letter[letters[1]]
 
 
 # -- cut-ins: merging / turning vehicles that become the ego's leader -------------------
@@ -227,9 +306,15 @@ def run_policy(
 
 
 def compare_policies(
-    region: str | Region, episodes: int = 100, seed: int = 0, env=None, progress: bool = False
+    region: str | Region,
+    episodes: int = 100,
+    seed: int = 0,
+    env=None,
+    progress: bool = False,
+    rules: tuple[str, str] = DEFAULT_RULES,
 ) -> dict:
-    """Both rules and the parked car on the same seeds in one region.
+    """Both rules (names in RULES; A and B unless told) and the parked car on the same
+    seeds in one region.
 
     Returns ``{"region", "policies": {rule: summary}, "park": summary, "winner", "ahead",
     "diff", "diff_se", "diff_ci", "ci_level"}``: diff is the paired mean of return(A) -
@@ -243,8 +328,9 @@ def compare_policies(
     own = env is None
     if own:
         env = gymnasium.make("DLESumo-v0", region=str(region.folder))
+    driven = {**{name: RULES[name] for name in rules}, PARK: park}
     bar = tqdm(
-        total=len(SCRIPTED) * episodes,
+        total=len(driven) * episodes,
         desc=f"scripted {region.id}",
         unit="episode",
         disable=not progress,
@@ -252,7 +338,7 @@ def compare_policies(
     )
     try:
         results = {}
-        for name, policy in SCRIPTED.items():
+        for name, policy in driven.items():
             bar.set_postfix_str(name)
             results[name] = run_policy(env, region, policy, episodes, seed, lambda _: bar.update())
     finally:
@@ -260,20 +346,19 @@ def compare_policies(
         if own:
             env.close()
     summaries = {name: res.summary() for name, res in results.items()}
-    scores = driving_scores(
-        {name: s["mean_return"] for name, s in summaries.items()}, POLICIES, PARK
-    )
+    scores = driving_scores({name: s["mean_return"] for name, s in summaries.items()}, rules, PARK)
     for name, s in summaries.items():
         s["D"] = scores[name]
-    (name_a, res_a), (name_b, res_b) = ((n, results[n]) for n in POLICIES)
+    (name_a, res_a), (name_b, res_b) = ((n, results[n]) for n in rules)
     paired = paired_winner(res_a.returns - res_b.returns, (name_a, name_b))
     park_summary = summaries.pop(PARK)
-    ahead = better_rule(summaries, POLICIES)
+    ahead = better_rule(summaries, rules)
     return {
         "region": region.id,
         "policies": summaries,
         "park": park_summary,
         "ahead": ahead,
+        "compared": f"{name_a.split()[0]} - {name_b.split()[0]}",
         **paired,
     }
 
@@ -284,6 +369,7 @@ def check_regions(
     seed: int,
     config: EnvConfig | None = None,
     progress: bool = False,
+    rules: tuple[str, str] = DEFAULT_RULES,
 ) -> list[dict]:
     """compare_policies for each region, sharing one env (one SUMO)."""
 
@@ -291,7 +377,7 @@ def check_regions(
         "DLESumo-v0", region=[str(r.folder) for r in regions], config=config or EnvConfig()
     )
     try:
-        return [compare_policies(r, episodes, seed, env=env, progress=progress) for r in regions]
+        return [compare_policies(r, episodes, seed, env, progress, rules) for r in regions]
     finally:
         env.close()
 
@@ -334,16 +420,22 @@ def verdict_line(res: dict) -> str:
     """A region's paired comparison: the winner only outside the interval."""
     n = res["policies"][next(iter(res["policies"]))]["episodes"]
     level = f"{int(100 * res['ci_level'])} %"
+    compared = res.get("compared", "A - B")
     if res["diff_ci"] is None:
         return (
-            f"- {res['region']}: A - B = {res['diff']:+.3f} (1 episode: no interval, "
+            f"- {res['region']}: {compared} = {res['diff']:+.3f} (1 episode: no interval, "
             f"no winner named; give --episodes 2 or more)"
         )
     found = f"winner {res['winner']}" if res["winner"] else "no clear winner"
     return (
-        f"- {res['region']}: A - B = {res['diff']:+.3f} ± {res['diff_ci']:.3f} ({level} "
-        f"interval, paired, {n} episodes): {found}"
+        f"- {res['region']}: {compared} = {res['diff']:+.3f} ± {res['diff_ci']:.3f} ({level} "
+        f"interval, paired, {n} episodes{_in_se(res)}): {found}"
     )
+
+
+def _in_se(res: dict) -> str:
+    """The paired difference in standard errors (none where they are 0)."""
+    return f"; {abs(res['diff']) / res['diff_se']:.1f} s.e." if res["diff_se"] else ""
 
 
 def flip_verdict(found: list[dict]) -> str:
@@ -374,6 +466,13 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     )
     p.add_argument("--seed", type=nonneg_int, default=0, help="first seed; episode k uses seed + k")
     p.add_argument(
+        "--rules",
+        nargs=2,
+        default=[name.split()[0] for name in DEFAULT_RULES],
+        metavar="LETTER",
+        help="the two rules compared: A keep_lane, B anticipate or C cautious (default A B)",
+    )
+    p.add_argument(
         "--reward",
         choices=REWARD_MODES,
         default=RewardConfig.mode,
@@ -402,11 +501,12 @@ def main(args: argparse.Namespace) -> int:
     if args.episodes <= 0:
         raise DLEError(f"--episodes must be positive, got {args.episodes}")
     groups = groups_of(args)  # unknown regions or pairs fail before any episode
+    rules = rules_named(args.rules)
     results = []
     start = time.perf_counter()
     config = EnvConfig(reward=RewardConfig(mode=args.reward))
     for label, regions in groups:
-        found = check_regions(regions, args.episodes, args.seed, config, args.progress)
+        found = check_regions(regions, args.episodes, args.seed, config, args.progress, rules)
         results += found
         print(f"{label}: {flip_verdict(found)}")
     print()

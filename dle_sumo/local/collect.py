@@ -33,6 +33,7 @@ from dle_sumo.local.fcd import aggregate_fcd, check_fcd_files
 from dle_sumo.regions import MANIFEST, Region, load_region
 from dle_sumo.regions.routes import check_routes
 from dle_sumo.road.lane_graph import LaneGraph, build_lane_graph
+from dle_sumo.sim.behaviours import BehaviourRunner
 from dle_sumo.sim.session import sumo_args, sumo_reported
 
 DEFAULT_RUNS = 8
@@ -87,10 +88,8 @@ def collect_sumo(
     extra_sumo: tuple[str, ...] = (),
     progress: bool = True,
 ) -> tuple[Container, dict]:
-    """Runs ``runs`` seeded simulations (seeds seed, seed+1, ...) and aggregates them.
-
-    Returns the container and timing figures (vehicle-seconds per wall second).
-    """
+    """Runs ``runs`` seeded simulations (seeds seed, seed+1, ...) and aggregates them;
+    returns the container and timing figures (vehicle-seconds per wall second)."""
     _check_collection(region, runs, seconds, seed, every)
     # what SUMO would refuse mid-run (a disconnected route), first
     check_routes(region.route_file, region.net_file)
@@ -99,6 +98,7 @@ def collect_sumo(
     warmup = region.warmup if warmup is None else float(warmup)
     steps = int(round(seconds / region.step_length))
     seeds = [seed + r for r in range(runs)]
+    behaviour = BehaviourRunner(region) if region.behaviours else None
     wall = 0.0
     # leave=None: the bar stays when it is the only one, goes when nested (make-regions)
     bar = tqdm(
@@ -114,7 +114,9 @@ def collect_sumo(
                 if warmup > 0:
                     libsumo.simulationStep(region.begin + warmup)
                 agg.new_run()
-                wall += _run(agg, steps, every, region.step_length * every, bar)
+                if behaviour is not None:
+                    behaviour.new_run(s, libsumo)
+                wall += _run(agg, steps, every, region, bar, behaviour)
             finally:
                 libsumo.close()
     finally:
@@ -129,11 +131,17 @@ def collect_sumo(
         "step_length": region.step_length, "sumo_args": _portable_args(region),
         "extra_sumo": list(extra_sumo),
     }  # fmt: skip
-    source = {
+    return _container(region, graph, agg, _sumo_source(region, seeds, settings)), _timing(
+        agg, wall, runs * seconds
+    )
+
+
+def _sumo_source(region: Region, seeds: list[int], settings: dict) -> dict:
+    """What a container collected from SUMO runs records of them."""
+    return {
         "source": "sumo", "routes_sha256": region.route_checksum(), "seeds": seeds,
         "settings": settings,
     }  # fmt: skip
-    return _container(region, graph, agg, source), _timing(agg, wall, runs * seconds)
 
 
 def _timing(agg: Aggregator, wall: float, sim_seconds: float) -> dict:
@@ -175,12 +183,16 @@ def _check_collection(region: Region, runs: int, seconds: float, seed: int, ever
         )
 
 
-def _run(agg: Aggregator, steps: int, every: int, dt: float, bar) -> float:
-    """One started simulation's ``steps``, every ``every``-th a snapshot of dt seconds;
-    its wall time."""
+def _run(agg: Aggregator, steps: int, every: int, region: Region, bar, behaviour=None) -> float:
+    """One started simulation's ``steps``, every ``every``-th a snapshot, the region's
+    declared behaviours applied once a decision period as in the env; its wall time."""
     veh = libsumo.vehicle
+    dt = region.step_length * every
+    period = max(1, int(round(region.decision_period / region.step_length)))
     start = time.perf_counter()
     for step in range(steps):
+        if behaviour is not None and step % period == 0:
+            behaviour.apply(libsumo)
         libsumo.simulationStep()
         if step % every == 0:
             ids = veh.getIDList()

@@ -11,11 +11,12 @@ import hashlib
 import re
 import tomllib
 from collections.abc import Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 from dle_sumo.errors import DLEError, number
 from dle_sumo.files.paths import has_control, leaves, sealed, sumo_expands
+from dle_sumo.regions.behaviours import Behaviour, parse_behaviours
 from dle_sumo.regions.routes import CAR_FOLLOW_MODELS, check_route_file
 
 MANIFEST = "region.toml"
@@ -63,6 +64,9 @@ class Region:
     # data or in-episode history tell them apart): the study brackets its context methods
     # with an oracle told the region and an LM with memory (issue 24)
     hidden_context: bool = False
+    # driver behaviours SUMO's models lack, applied through TraCI ([[behaviour]] tables;
+    # dle_sumo/regions/behaviours.py)
+    behaviours: tuple[Behaviour, ...] = ()
 
     @property
     def local_data_file(self) -> Path:
@@ -112,7 +116,7 @@ def _printable(text: str, what: str, path: Path) -> None:
 FIELDS = (
     "id", "name", "pair", "global_position", "net", "routes", "speed_limit", "horizon",
     "decision_period", "step_length", "warmup", "netconvert", "sumo_options", "begin",
-    "study", "hidden_context", "ego",
+    "study", "hidden_context", "behaviour", "ego",
 )  # fmt: skip
 EGO_FIELDS = (
     "route", "origin", "destination", "depart_pos", "depart_lanes", "depart_speed", "vtype",
@@ -419,8 +423,13 @@ def load_region(name_or_path: str | Path) -> Region:
     for kind, file in (("net", region.net_file), ("routes", region.route_file)):
         if not file.is_file():
             raise DLEError(f"{path}: {kind} file {file} does not exist")
-    check_route_file(region.route_file, path, region.ego.vtype, _sublane(region.sumo_options, path))
+    routes = check_route_file(
+        region.route_file, path, region.ego.vtype, _sublane(region.sumo_options, path)
+    )
     check_timing(region, path)
+    if "behaviour" in data:
+        behaviours = parse_behaviours(data["behaviour"], path, routes, region.ego.vtype)
+        region = replace(region, behaviours=behaviours)
     return region
 
 

@@ -170,6 +170,15 @@ class RouteFile:
     commented: dict[str, int] = field(default_factory=dict)  # vType ids in comments
     members: dict[str, list[str]] = field(default_factory=dict)  # routeDistribution: routes
     ids: dict[tuple[str, str], int] = field(default_factory=dict)  # (id space, id): line
+    type_members: dict[str, list[str]] = field(default_factory=dict)  # vTypeDistribution:
+    # its vTypes, nested or named by its vTypes attribute
+
+    def vtypes_of(self, name: str) -> set[str]:
+        """The vType ids a vType or vTypeDistribution id stands for (what SUMO reports as
+        a vehicle's type); empty for an id the file does not define."""
+        if name not in self.vtypes:
+            return set()
+        return set(self.type_members.get(name, [name]))
 
     def at(self, line: int) -> str:
         return f"{self.path}:{line}"
@@ -188,6 +197,7 @@ class _Reader:
         self.parser.StartDoctypeDeclHandler = lambda *_args: self.entities()
         self.parser.EntityDeclHandler = lambda *_args: self.entities()
         self.distribution = ""  # the routeDistribution being read
+        self.type_distribution = ""  # the vTypeDistribution being read
 
     def entities(self) -> None:
         raise DLEError(
@@ -210,6 +220,11 @@ class _Reader:
             f.forbidden.append((f"<param key='{key}'>" if key else f"<{name}>", line))
         elif name in ("vType", "vTypeDistribution"):
             f.vtypes.setdefault(own, line)
+            if name == "vTypeDistribution":
+                self.type_distribution = own
+                f.type_members[own] = attrs.get("vTypes", "").split()
+            elif parent == "vTypeDistribution":
+                f.type_members[self.type_distribution].append(own)
             if "laneChangeModel" in attrs:
                 f.lane_changes.append((own, attrs["laneChangeModel"], line))
             who = f"vTypeDistribution '{own}'"

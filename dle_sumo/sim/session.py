@@ -26,6 +26,7 @@ import numpy as np
 
 from dle_sumo.errors import Config, DLEError
 from dle_sumo.regions import Region
+from dle_sumo.sim.behaviours import BehaviourRunner
 from dle_sumo.sim.binaries import sumo_binary, sumo_error
 
 EGO = "ego"
@@ -94,6 +95,8 @@ class SumoSession:
         self._remove_states = weakref.finalize(self, _remove_own_dir, self._state_dir, os.getpid())
         self._states: dict[Path, list[Path]] = {}
         self.region: Region | None = None
+        self._behaviours: dict[Path, BehaviourRunner] = {}  # per region with any
+        self.behaviour: BehaviourRunner | None = None  # the episode's region's
         self.collision = None  # SUMO's record of the ego's last collision
         self.lost: str | None = None  # "teleported" when SUMO teleported the ego
         _holder = (os.getpid(), weakref.ref(self))
@@ -166,6 +169,10 @@ class SumoSession:
         if steps:
             self.sumo.simulationStep(self.sumo.simulation.getTime() + steps * region.step_length)
         self._insert_ego(region, rng)
+        self.behaviour = None
+        if region.behaviours:  # drawn only here, so other regions' episodes are unchanged
+            self.behaviour = self._behaviours.setdefault(region.folder, BehaviourRunner(region))
+            self.behaviour.new_run(int(rng.integers(2**31 - 1)), self.sumo)
 
     def _insert_ego(self, region: Region, rng: np.random.Generator) -> None:
         spec = region.ego
@@ -226,6 +233,8 @@ class SumoSession:
         self.collision = self.lost = None
         assert self.region is not None, "advance() before reset()"
         steps = int(round(seconds / self.region.step_length))
+        if self.behaviour is not None:
+            self.behaviour.apply(self.sumo)
         for _ in range(steps):
             self.sumo.simulationStep()
             if sim.getCollidingVehiclesNumber() and EGO in sim.getCollidingVehiclesIDList():

@@ -1,0 +1,109 @@
+"""A region's declared behaviours (dle_sumo/regions/behaviours.py) applied to a running
+simulation, once a decision period, by the env's session and by ``dle-sumo collect``.
+
+``pull_out``: a driver of the listed vTypes, the first in line and standing within
+``wait_range`` of a minor (yielding) approach's stop line, draws once for each target
+that is the nearest vehicle on the junction's major approaches, ``within`` (a range of
+distances) from it; with probability ``prob`` it gets SUMO's speed mode without "regard
+right of way at intersections" (31 - 8) and enters as if the road were clear, until it
+has left its approach. Before it goes, nothing about such a driver differs from one who
+yields: that is what makes the style hidden.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from dle_sumo.regions import Region
+
+DEFAULT_SPEED_MODE = 31  # SUMO's: every check on
+PULL_OUT_SPEED_MODE = DEFAULT_SPEED_MODE - 8  # bit 3 off: right of way at junctions ignored
+# m/s: a driver slower than this at its stop line waits; one still rolling up to it does
+# not pull out (an ego then meets only drivers it could see standing from afar)
+STANDING = 0.5
+
+
+class BehaviourRunner:
+    """The behaviours of one region's simulation: its approach lanes, the draws made."""
+
+    def __init__(self, region: Region):
+        self.specs = region.behaviours
+        self.major: dict[str, list[tuple[str, float]]] = {}  # junction: (lane, length)
+        self.minor: dict[str, list[tuple[str, float]]] = {}
+        self.rng = np.random.default_rng(0)
+        self.drawn: dict[tuple[int, str, str], bool] = {}
+        self.going: dict[str, str] = {}  # driver -> the approach lane it pulls out of
+
+    def new_run(self, seed: int, sumo) -> None:
+        """A new episode or collection run: fresh draws, seeded."""
+        self.rng = np.random.default_rng(seed)
+        self.drawn.clear()
+        self.going.clear()
+        if not self.major and not self.minor:
+            self._approaches(sumo)
+
+    def _approaches(self, sumo) -> None:
+        """Each junction's incoming lanes, minor (only yielding links) or major, from SUMO."""
+        for lane in sumo.lane.getIDList():
+            links = sumo.lane.getLinks(lane) if not lane.startswith(":") else []
+            if not links:
+                continue
+            junction = sumo.edge.getToJunction(sumo.lane.getEdgeID(lane))
+            side = self.minor if not any(link[1] for link in links) else self.major
+            side.setdefault(junction, []).append((lane, sumo.lane.getLength(lane)))
+
+    def apply(self, sumo) -> None:
+        self._release(sumo)
+        for i, spec in enumerate(self.specs):
+            for junction, minors in self.minor.items():
+                near = self._approaching(sumo, junction, spec)
+                for lane, length in minors if near else []:
+                    driver = self._first_waiting(sumo, lane, length, spec)
+                    if driver is not None and self._draws(i, driver, near, spec.prob):
+                        sumo.vehicle.setSpeedMode(driver, PULL_OUT_SPEED_MODE)
+                        self.going[driver] = lane
+
+    def _approaching(self, sumo, junction: str, spec) -> list[str]:
+        """The vehicle nearest the junction on its major approaches, if it is a target
+        between ``within``'s ends from it: a driver misjudges the car it would yield to
+        first, not one behind it."""
+        found = [
+            (length - sumo.vehicle.getLanePosition(v), v)
+            for lane, length in self.major.get(junction, [])
+            for v in sumo.lane.getLastStepVehicleIDs(lane)
+        ]
+        if not found:
+            return []
+        dist, nearest = min(found)
+        near, far = spec.within
+        is_target = sumo.vehicle.getTypeID(nearest) in spec.targets
+        return [nearest] if is_target and near <= dist <= far else []
+
+    def _first_waiting(self, sumo, lane: str, length: float, spec) -> str | None:
+        ids = sumo.lane.getLastStepVehicleIDs(lane)
+        if not ids:
+            return None
+        pos = {v: sumo.vehicle.getLanePosition(v) for v in ids}
+        first = max(ids, key=pos.__getitem__)
+        waiting = length - pos[first] <= spec.wait_range and sumo.vehicle.getSpeed(first) < STANDING
+        return first if waiting and sumo.vehicle.getTypeID(first) in spec.drivers else None
+
+    def _draws(self, i: int, driver: str, targets: list[str], prob: float) -> bool:
+        """One draw per (behaviour, driver, target), kept: a driver decides once per car."""
+        for target in targets:
+            key = (i, driver, target)
+            if key not in self.drawn:
+                self.drawn[key] = bool(self.rng.random() < prob)
+        return any(self.drawn[(i, driver, t)] for t in targets)
+
+    def _release(self, sumo) -> None:
+        """Drivers that have left their approach get SUMO's default speed mode back."""
+        present = set(sumo.vehicle.getIDList())
+        for driver, lane in list(self.going.items()):
+            if driver not in present:
+                del self.going[driver]
+            elif sumo.vehicle.getLaneID(driver) != lane and not sumo.vehicle.getRoadID(
+                driver
+            ).startswith(":"):
+                sumo.vehicle.setSpeedMode(driver, DEFAULT_SPEED_MODE)
+                del self.going[driver]

@@ -1,0 +1,120 @@
+"""The hidden-style T-junction pair (networks/README.md, "A hidden-style pair"): the same
+net and route file, regions that differ only in their manifests' declared pull_out
+behaviour, which the runner applies through TraCI; and the cautious rule C that drives it."""
+
+from __future__ import annotations
+
+import math
+import tomllib
+
+import libsumo
+import pytest
+
+from dle_sumo.errors import DLEError
+from dle_sumo.experiments import region_check
+from dle_sumo.regions import NETWORKS_DIR, load_region, regions_of_pair
+from dle_sumo.sim.behaviours import BehaviourRunner
+from dle_sumo.sim.session import sumo_args
+
+FIRST, SECOND = (NETWORKS_DIR / f"tjunction_hidden_{n}" for n in (1, 2))
+OWN_FIELDS = {"id", "name", "global_position"}  # what names a region, not its traffic
+
+
+def test_the_pair_validates_and_stays_out_of_the_paper_study():
+    regions = regions_of_pair("tjunction_hidden")
+    assert [r.id for r in regions] == ["tjunction_hidden_1", "tjunction_hidden_2"]
+    assert all(r.hidden_context and not r.study for r in regions)
+    assert regions[0].net_checksum() == regions[1].net_checksum()
+    assert regions[0].route_checksum() == regions[1].route_checksum()
+    assert [b.prob for r in regions for b in r.behaviours] == [0.0, 1.0]
+
+
+def test_manifests_differ_only_in_names_and_the_behaviours_probability():
+    first, second = (tomllib.loads((f / "region.toml").read_text()) for f in (FIRST, SECOND))
+    differ = {k for k in first.keys() | second.keys() if first.get(k) != second.get(k)}
+    assert differ == OWN_FIELDS | {"behaviour"}
+    (one,), (two,) = first["behaviour"], second["behaviour"]
+    assert {k for k in one if one[k] != two[k]} == {"prob"}
+
+
+def _with_behaviour(region_copy, text: str):
+    manifest = region_copy / "region.toml"
+    manifest.write_text(manifest.read_text() + "\n[[behaviour]]\n" + text)
+    return manifest
+
+
+@pytest.mark.parametrize(
+    ("text", "named"),
+    [
+        ('kind = "pull_out"\ndrivers = ["ego"]\nprob = 1.5\n', "'behaviour[0].prob'"),
+        ('kind = "pull_out"\ndrivers = ["ego"]\nprob = nan\n', "'behaviour[0].prob'"),
+        ('kind = "pull_out"\ndrivers = ["ego"]\nprob = -0.1\n', "'behaviour[0].prob'"),
+        ('kind = "teleport"\ndrivers = ["ego"]\nprob = 0.5\n', "'behaviour[0].kind'"),
+        ('kind = "pull_out"\ndrivers = ["nobody"]\nprob = 0.5\n', "'nobody' is no vType"),
+        ('kind = "pull_out"\ndrivers = []\nprob = 0.5\n', "'behaviour[0].drivers'"),
+        ('kind = "pull_out"\ndrivers = ["ego"]\n', "'behaviour[0].prob'"),
+        (
+            'kind = "pull_out"\ndrivers = ["ego"]\nprob = 0.5\nwithin = [50.0, 20.0]\n',
+            "'behaviour[0].within' must rise",
+        ),
+        (
+            'kind = "pull_out"\ndrivers = ["ego"]\nprob = 0.5\nwithin = [0.0, inf]\n',
+            "'behaviour[0].within'",
+        ),
+        ('kind = "pull_out"\ndrivers = ["ego"]\nprob = 0.5\nchance = 1\n', "'chance'"),
+    ],
+)
+def test_bad_behaviours_are_refused_in_one_line(region_copy, text, named):
+    manifest = _with_behaviour(region_copy, text)
+    with pytest.raises(DLEError) as e:
+        load_region(region_copy)
+    message = str(e.value)
+    assert "\n" not in message and str(manifest) in message and named in message
+
+
+def test_a_declared_behaviour_resolves_distributions_to_their_vtypes():
+    (spec,) = load_region("tjunction_hidden_2").behaviours
+    assert len(spec.drivers) == 6
+    assert all(d.startswith("tjunction_hidden_side_") for d in spec.drivers)
+    assert "ego" in spec.targets and len(spec.targets) == 7
+    assert spec.within == (25.0, 50.0) and math.isclose(spec.wait_range, 15.0)
+
+
+def _pull_outs(region_name: str, seconds: float = 300.0) -> int:
+    """Drivers the runner set going in one seeded run without the ego (as collect runs)."""
+    region = load_region(region_name)
+    runner = BehaviourRunner(region)
+    libsumo.start(["sumo", *sumo_args(region, 1)])
+    seen: set[str] = set()
+    try:
+        libsumo.simulationStep(region.warmup)
+        runner.new_run(1, libsumo)
+        for step in range(int(seconds / region.step_length)):
+            if step % 10 == 0:
+                runner.apply(libsumo)
+                seen |= set(runner.going)
+            libsumo.simulationStep()
+    finally:
+        libsumo.close()
+    return len(seen)
+
+
+def test_drivers_pull_out_in_front_of_targets_only_where_declared():
+    assert _pull_outs("tjunction_hidden_2") > 0  # in front of the "av" drivers
+    assert _pull_outs("tjunction_hidden_1") == 0  # prob 0: they wait as SUMO has them
+
+
+def test_rules_are_named_by_letter():
+    assert region_check.rules_named(["A", "C"]) == ("A keep_lane", "C cautious")
+    for bad in (["A"], ["A", "A"], ["A", "Z"]):
+        with pytest.raises(DLEError, match="--rules"):
+            region_check.rules_named(bad)
+
+
+def test_cautious_rule_drives_the_pair_against_keep_lane():
+    found = region_check.compare_policies(
+        load_region("tjunction_hidden_2"), episodes=2, rules=("A keep_lane", "C cautious")
+    )
+    assert set(found["policies"]) == {"A keep_lane", "C cautious"}
+    assert found["compared"] == "A - C"
+    assert found["policies"]["C cautious"]["episodes"] == 2
