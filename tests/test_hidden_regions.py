@@ -111,10 +111,20 @@ def test_rules_are_named_by_letter():
             region_check.rules_named(bad)
 
 
+@pytest.mark.parametrize("rules", ['["A", "Z"]', '["A"]', '["A", "A"]', '"AC"'])
+def test_bad_rules_are_refused_in_one_line(region_copy, rules):
+    manifest = region_copy / "region.toml"
+    manifest.write_text(f"rules = {rules}\n" + manifest.read_text())
+    with pytest.raises(DLEError) as e:
+        load_region(region_copy)
+    assert "\n" not in str(e.value) and "'rules'" in str(e.value)
+
+
 def test_cautious_rule_drives_the_pair_against_keep_lane():
-    found = region_check.compare_policies(
-        load_region("tjunction_hidden_2"), episodes=2, rules=("A keep_lane", "C cautious")
-    )
+    # the manifests name the pair's rules, A and C, so the check (and D's references) use them
+    assert load_region("tjunction_hidden_2").rules == ("A", "C")
+    assert load_region("tjunction_1").rules == ("A", "B")
+    found = region_check.compare_policies(load_region("tjunction_hidden_2"), episodes=2)
     assert set(found["policies"]) == {"A keep_lane", "C cautious"}
     assert found["compared"] == "A - C"
     assert found["policies"]["C cautious"]["episodes"] == 2

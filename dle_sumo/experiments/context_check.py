@@ -254,10 +254,9 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument(
         "--rules",
         nargs=2,
-        default=[name.split()[0] for name in DEFAULT_RULES],
         metavar="LETTER",
-        help="the two rules that drive: A keep_lane, B anticipate or C cautious (default "
-        "A B; the hidden pair: A C)",
+        help="the two rules that drive: A keep_lane, B anticipate or C cautious (default: "
+        "the first region's manifest's 'rules', A B unless it says; the hidden pair's A C)",
     )
     p.add_argument(
         "--mlp",
@@ -276,7 +275,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
 
 def main(args: argparse.Namespace) -> int:
     regions = regions_given(args.regions)  # bad input fails before any episode
-    rules = rules_named(args.rules)
+    rules = rules_named(args.rules or regions[0].rules)
     models = MODELS if args.mlp else {"logistic": LOGISTIC}
     found = check_context(regions, args.episodes, args.seed, rules, models, args.progress)
     print(summary(found))

@@ -43,7 +43,7 @@ from dle_sumo.experiments.common.metrics import (
 )
 from dle_sumo.experiments.common.runner import run_episode
 from dle_sumo.experiments.common.setup import check_device, check_env_config, make_env, set_threads
-from dle_sumo.experiments.region_check import PARK, POLICIES, compare_policies
+from dle_sumo.experiments.region_check import PARK, compare_policies
 from dle_sumo.files.atomic import write_text_atomic
 from dle_sumo.files.lock import FolderLock
 from dle_sumo.regions import Region, distinct_regions, load_region
@@ -151,7 +151,8 @@ def scripted_scale(env, result: dict, regions, episodes, seed_base, progress=Fal
         scripted = {**found["policies"], PARK: found["park"]}
         summary["scripted"] = {p: {k: s[k] for k in keep} for p, s in scripted.items()}
         returns = {p: s["mean_return"] for p, s in scripted.items()}
-        summary["D"] = driving_scores({**returns, "": summary["mean_reward"]}, POLICIES, PARK)[""]
+        rules = list(found["policies"])  # the region's own two
+        summary["D"] = driving_scores({**returns, "": summary["mean_reward"]}, rules, PARK)[""]
 
 
 MODELS = {"best": "best.pt", "final": "model.pt"}  # which saved policy of a run
@@ -400,7 +401,7 @@ def summary_lines(result: dict) -> list[str]:
         )
         scripted = s.get("scripted")
         if scripted:
-            rule = better_rule(scripted, POLICIES)
+            rule = better_rule(scripted, [p for p in scripted if p != PARK])
             lines.append(
                 f"    for scale, same seeds: scripted rule {rule} "
                 f"{scripted[rule]['mean_return']:.3f} (D 1), parked car "

@@ -311,10 +311,10 @@ def compare_policies(
     seed: int = 0,
     env=None,
     progress: bool = False,
-    rules: tuple[str, str] = DEFAULT_RULES,
+    rules: tuple[str, str] | None = None,
 ) -> dict:
-    """Both rules (names in RULES; A and B unless told) and the parked car on the same
-    seeds in one region.
+    """Both rules (names in RULES; the region's manifest's, A and B by default, unless
+    told) and the parked car on the same seeds in one region.
 
     Returns ``{"region", "policies": {rule: summary}, "park": summary, "winner", "ahead",
     "diff", "diff_se", "diff_ci", "ci_level"}``: diff is the paired mean of return(A) -
@@ -325,6 +325,7 @@ def compare_policies(
     """
 
     region = region if isinstance(region, Region) else load_region(region)
+    rules = rules or rules_named(region.rules)
     own = env is None
     if own:
         env = gymnasium.make("DLESumo-v0", region=str(region.folder))
@@ -369,7 +370,7 @@ def check_regions(
     seed: int,
     config: EnvConfig | None = None,
     progress: bool = False,
-    rules: tuple[str, str] = DEFAULT_RULES,
+    rules: tuple[str, str] | None = None,
 ) -> list[dict]:
     """compare_policies for each region, sharing one env (one SUMO)."""
 
@@ -468,9 +469,9 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument(
         "--rules",
         nargs=2,
-        default=[name.split()[0] for name in DEFAULT_RULES],
         metavar="LETTER",
-        help="the two rules compared: A keep_lane, B anticipate or C cautious (default A B)",
+        help="the two rules compared: A keep_lane, B anticipate or C cautious (default: each "
+        "region's manifest's 'rules', A B unless it says)",
     )
     p.add_argument(
         "--reward",
@@ -501,7 +502,7 @@ def main(args: argparse.Namespace) -> int:
     if args.episodes <= 0:
         raise DLEError(f"--episodes must be positive, got {args.episodes}")
     groups = groups_of(args)  # unknown regions or pairs fail before any episode
-    rules = rules_named(args.rules)
+    rules = rules_named(args.rules) if args.rules else None
     results = []
     start = time.perf_counter()
     config = EnvConfig(reward=RewardConfig(mode=args.reward))

@@ -67,6 +67,8 @@ class Region:
     # driver behaviours SUMO's models lack, applied through TraCI ([[behaviour]] tables;
     # dle_sumo/regions/behaviours.py)
     behaviours: tuple[Behaviour, ...] = ()
+    # the two scripted rules (by letter) its check compares and its D is read against
+    rules: tuple[str, str] = ("A", "B")
 
     @property
     def local_data_file(self) -> Path:
@@ -116,7 +118,7 @@ def _printable(text: str, what: str, path: Path) -> None:
 FIELDS = (
     "id", "name", "pair", "global_position", "net", "routes", "speed_limit", "horizon",
     "decision_period", "step_length", "warmup", "netconvert", "sumo_options", "begin",
-    "study", "hidden_context", "behaviour", "ego",
+    "study", "hidden_context", "behaviour", "rules", "ego",
 )  # fmt: skip
 EGO_FIELDS = (
     "route", "origin", "destination", "depart_pos", "depart_lanes", "depart_speed", "vtype",
@@ -419,6 +421,7 @@ def load_region(name_or_path: str | Path) -> Region:
         ),
         study=_get(data, "study", bool, path, True),
         hidden_context=_get(data, "hidden_context", bool, path, False),
+        rules=_rules(data, path),
     )
     for kind, file in (("net", region.net_file), ("routes", region.route_file)):
         if not file.is_file():
@@ -431,6 +434,20 @@ def load_region(name_or_path: str | Path) -> Region:
         behaviours = parse_behaviours(data["behaviour"], path, routes, region.ego.vtype)
         region = replace(region, behaviours=behaviours)
     return region
+
+
+# the scripted rules a region may name (experiments/region_check.py's RULES, by letter)
+RULE_LETTERS = ("A", "B", "C")
+
+
+def _rules(data: dict, path: Path) -> tuple[str, str]:
+    rules = _get(data, "rules", list, path, ["A", "B"])
+    if len(rules) != 2 or len(set(rules)) != 2 or not set(rules) <= set(RULE_LETTERS):
+        raise DLEError(
+            f"{path}: field 'rules' must be two different letters of {list(RULE_LETTERS)}, "
+            f"got {rules!r}"
+        )
+    return rules[0], rules[1]
 
 
 def _route(ego: dict, path: Path) -> list[str]:
