@@ -4,7 +4,7 @@ and does it with the local data (issue 24 item 2)?
 A hidden-context pair is meant to look the same to a policy that sees one observation
 (the same roads, the same traffic demand) and to differ in how its drivers behave, which
 the local data records. This check drives each region with the scripted rules of
-``region_check`` (the two given by ``--rules``; the hidden pair is run with ``--rules A C``)
+``region_check`` (the manifest's ``rules``, the hidden pair's A and C, or ``--rules``)
 on seeds S..S+N-1, records the observation of every decision, and fits a classifier
 (``common.probe``: logistic regression, and an MLP of two 64-unit layers) to name the
 region from one observation, in two versions of it:
