@@ -140,18 +140,14 @@ def tjunction(region: str, s: dict, prefix: str = "") -> None:
 # roads, a fifth of the through traffic "av" drivers (same style). The two route files
 # are the same file; the regions differ only in their manifests' pull_out behaviour
 # (region.toml: prob 0 in region 1), which SUMO's own models cannot aim at some drivers.
-TJ_HIDDEN = dict(
-    comment="the hidden-style pair's traffic (both regions alike; their manifests' "
+TJ_HIDDEN = {
+    **TJ["tjunction_1"],
+    "comment": "the hidden-style pair's traffic (both regions alike; their manifests' "
     "[[behaviour]] tables differ).",
-    main=dict(lcKeepRight=0, lcSpeedGain=0.5),
-    side=dict(jmTimegapMinor=1.0, impatience=0, jmSigmaMinor=0),
-    main_vph=1000,
-    opp_vph=400,
-    left_share=0.2,
-    left_vph=400,
-    right_vph=200,
-    av_share=0.2,
-)
+    "left_vph": 400,
+    "right_vph": 200,
+    "av_share": 0.2,
+}
 
 
 if __name__ == "__main__":

@@ -48,7 +48,13 @@ from dle_sumo.env import ENV_ID
 from dle_sumo.errors import DLEError, cli_number, nonneg_int
 from dle_sumo.experiments.common.metrics import CI_LEVEL
 from dle_sumo.experiments.common.probe import LOGISTIC, MLP, ProbeConfig, fit, score
-from dle_sumo.experiments.region_check import DEFAULT_RULES, RULES, rules_named, run_policy
+from dle_sumo.experiments.region_check import (
+    DEFAULT_RULES,
+    RULES,
+    add_rules_argument,
+    rules_named,
+    run_policy,
+)
 from dle_sumo.files.atomic import write_text_atomic
 from dle_sumo.regions import Region, distinct_regions, regions_of_pair
 
@@ -251,13 +257,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
         help="seeds per region and rule, at least 2 (half train, half held out; default 40)",
     )
     p.add_argument("--seed", type=nonneg_int, default=0, help="first seed; episode k uses seed + k")
-    p.add_argument(
-        "--rules",
-        nargs=2,
-        metavar="LETTER",
-        help="the two rules that drive: A keep_lane, B anticipate or C cautious (default: "
-        "the first region's manifest's 'rules', A B unless it says; the hidden pair's A C)",
-    )
+    add_rules_argument(p, "that drive", "the first region's manifest's 'rules', A B unless it says")
     p.add_argument(
         "--mlp",
         action=argparse.BooleanOptionalAction,

@@ -68,6 +68,7 @@ from dle_sumo.regions import (
     regions_of_pair,
     shipped_pairs,
 )
+from dle_sumo.regions.manifest import RULE_LETTERS
 from dle_sumo.sim.session import EGO
 from dle_sumo.spec import FASTER, IDLE, LANE_LEFT, SLOWER
 
@@ -206,7 +207,19 @@ SCRIPTED = {**POLICIES, PARK: park}  # what each region is driven by
 # every rule --rules may name (by its letter); C only for the hidden-style pair, whose
 # comparison is A against C: adding it to POLICIES would change every region's report
 RULES = {**POLICIES, "C cautious": cautious}
+if sorted(name.split()[0] for name in RULES) != sorted(RULE_LETTERS):  # a manifest names them
+    raise TypeError(f"RULES {list(RULES)} and the manifests' RULE_LETTERS {RULE_LETTERS} differ")
 DEFAULT_RULES = ("A keep_lane", "B anticipate")  # POLICIES, the comparison of every pair
+
+
+def add_rules_argument(p: argparse.ArgumentParser, role: str, default: str) -> None:
+    """``--rules A C``: two of RULES by letter, for the commands that drive scripted rules."""
+    p.add_argument(
+        "--rules",
+        nargs=2,
+        metavar="LETTER",
+        help=f"the two rules {role}: {', '.join(RULES)} (default: {default})",
+    )
 
 
 def rules_named(letters) -> tuple[str, str]:
@@ -466,13 +479,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
         "--episodes", type=positive_int, default=100, help="episodes per policy and region"
     )
     p.add_argument("--seed", type=nonneg_int, default=0, help="first seed; episode k uses seed + k")
-    p.add_argument(
-        "--rules",
-        nargs=2,
-        metavar="LETTER",
-        help="the two rules compared: A keep_lane, B anticipate or C cautious (default: each "
-        "region's manifest's 'rules', A B unless it says)",
-    )
+    add_rules_argument(p, "compared", "each region's manifest's 'rules', A B unless it says")
     p.add_argument(
         "--reward",
         choices=REWARD_MODES,

@@ -98,6 +98,8 @@ class BehaviourRunner:
 
     def _release(self, sumo) -> None:
         """Drivers that have left their approach get SUMO's default speed mode back."""
+        if not self.going:
+            return
         present = set(sumo.vehicle.getIDList())
         for driver, lane in list(self.going.items()):
             if driver not in present:

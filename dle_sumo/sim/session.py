@@ -171,7 +171,9 @@ class SumoSession:
         self._insert_ego(region, rng)
         self.behaviour = None
         if region.behaviours:  # drawn only here, so other regions' episodes are unchanged
-            self.behaviour = self._behaviours.setdefault(region.folder, BehaviourRunner(region))
+            if region.folder not in self._behaviours:
+                self._behaviours[region.folder] = BehaviourRunner(region)
+            self.behaviour = self._behaviours[region.folder]
             self.behaviour.new_run(int(rng.integers(2**31 - 1)), self.sumo)
 
     def _insert_ego(self, region: Region, rng: np.random.Generator) -> None:
