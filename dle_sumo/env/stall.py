@@ -23,7 +23,12 @@ from dle_sumo.errors import Config
 @dataclass(frozen=True)
 class StallConfig(Config):
     decisions: int = 5  # consecutive standing decisions that end the episode; 0: never
-    speed: float = 0.5  # "standing": below this fraction of the region's speed limit
+    # "standing": below this fraction of the region's speed limit. Not 0.5: the default
+    # seven speed levels put one at exactly half the limit (8.335 m/s at 16.67), and
+    # SUMO's float speeds land on either side of it, so an ego holding that level stalled
+    # or not by rounding (a cautious rule's approach at it was cut short). 0.45 lies
+    # between the levels at 1/3 and 1/2 of the limit.
+    speed: float = 0.45
     gap: float = 50.0  # m: a leader on the ego's lanes closer than this excuses standing
 
     RANGES: ClassVar[dict] = {

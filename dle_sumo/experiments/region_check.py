@@ -21,7 +21,7 @@ Policies (functions of ``(obs, info, sumo, region=None) -> action``):
   there): what a learner that learned nothing but caution would score.
 - ``cautious`` (policy C, compared only when ``--rules`` names it, e.g. ``--rules A C``
   for the hidden-style pair tjunction_hidden): as A, but near a junction whose side road
-  holds a car at its stop line approach at V_CAUTIOUS, and brake to stop before the
+  holds a car at its stop line approach at ``cautious_speed``, and brake to stop before the
   junction while one pulls out (networks/README.md, "A hidden-style pair").
 
 Both rules read ``info["speed"]``, ``info["ego_lane"]``, ``info["ego_route_pos"]`` and the
@@ -141,10 +141,29 @@ def park(obs, info: dict, sumo=libsumo, region: Region | None = None) -> int:
 # -- policy C: the cautious rule of the hidden-style pair -------------------------------
 APPROACH = 80.0  # m: C heeds the next junction's minor roads from this far before it
 WAIT_RANGE = 20.0  # m: a minor-road car this close to its stop line waits (or arrives)
-# m/s: C's approach speed while one waits: a speed level (8.3) from which the ego, one
-# level a second, stops within the distance a car pulling out leaves it
-V_CAUTIOUS = 8.4
 STOP_MARGIN = 3.0  # m: C stops this far before the junction when one pulls out
+PULL_OUT_NEAR = 25.0  # m: the nearest pull-out C expects where a region declares none
+LEVELS = 7  # the env's default speed levels (EnvConfig.speed_levels): C brakes one a decision
+LEVEL_SLACK = 0.065  # m/s: C holds its approach level up to this much above it (8.4 for 8.335)
+
+
+def cautious_speed(region: Region) -> float:
+    """C's approach speed while a side-road car waits: the highest speed level from which
+    the ego, braking one level a decision after a decision's delay, stops STOP_MARGIN
+    short of a car that pulls out at the nearest distance the region's pull_out
+    behaviours declare (``within``'s near end; PULL_OUT_NEAR without one): 8.33 m/s for
+    25 m, 5.56 for 15 m. The same in both regions of a pair, whose manifests differ only
+    in ``prob``: C is one fixed rule."""
+    near = min((b.within[0] for b in region.behaviours), default=PULL_OUT_NEAR)
+    step = region.speed_limit / (LEVELS - 1)
+    decel = step / region.decision_period
+    level = 0.0
+    for k in range(1, LEVELS):
+        v = k * step
+        if v * region.decision_period + v * v / (2 * decel) + STOP_MARGIN > near:
+            break
+        level = v
+    return level + LEVEL_SLACK
 PULL_OUT = (8.0, 0.3)  # a car this close (m) to its stop line, accelerating (m/s^2)
 
 
@@ -183,20 +202,21 @@ def _side_traffic(sumo=libsumo) -> tuple[float, bool, bool] | None:
 
 
 def cautious(obs, info: dict, sumo=libsumo, region: Region | None = None) -> int:
-    """Policy C: as A, but approach a junction at V_CAUTIOUS while a side-road car waits
-    at its stop line, and brake to stop before it while one pulls out: what expecting
-    drivers who do not yield means."""
+    """Policy C: as A, but approach a junction at ``cautious_speed`` while a side-road car
+    waits at its stop line, and brake to stop before it while one pulls out: what
+    expecting drivers who do not yield means."""
+    region = region or _region(info["region"])
     action = follow_leader(info, sumo, region)
     found = _side_traffic(sumo)
     if action == SLOWER or found is None:
         return action
     dist, waiting, crossing = found
-    v = float(info["speed"])
+    v, v_cautious = float(info["speed"]), cautious_speed(region)
     if crossing and v + v * v / (2 * BRAKE) + STOP_MARGIN > dist:
         return SLOWER  # to a stop if need be: the crossing car clears within the stall rule's 5 s
-    if (waiting or crossing) and v > V_CAUTIOUS:
+    if (waiting or crossing) and v > v_cautious:
         return SLOWER
-    if (waiting or crossing) and action == FASTER and v >= V_CAUTIOUS - SPEED_BAND:
+    if (waiting or crossing) and action == FASTER and v >= v_cautious - SPEED_BAND:
         return IDLE
     return action
 
