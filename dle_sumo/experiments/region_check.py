@@ -144,6 +144,7 @@ WAIT_RANGE = 20.0  # m: a minor-road car this close to its stop line waits (or a
 STOP_MARGIN = 3.0  # m: C stops this far before the junction when one pulls out
 PULL_OUT_NEAR = 25.0  # m: the nearest pull-out C expects where a region declares none
 LEVELS = 7  # the env's default speed levels (EnvConfig.speed_levels): C brakes one a decision
+PULL_OUT = (8.0, 0.3)  # a car this close (m) to its stop line, accelerating (m/s^2)
 LEVEL_SLACK = 0.065  # m/s: C holds its approach level up to this much above it (8.4 for 8.335)
 
 
@@ -164,7 +165,6 @@ def cautious_speed(region: Region) -> float:
             break
         level = v
     return level + LEVEL_SLACK
-PULL_OUT = (8.0, 0.3)  # a car this close (m) to its stop line, accelerating (m/s^2)
 
 
 def _side_traffic(sumo=libsumo) -> tuple[float, bool, bool] | None:
