@@ -1,11 +1,13 @@
 """An ego standing on a free road ends its episode when the stall rule is on
-(``env/stall.py``), and never when it is off (the default)."""
+(``env/stall.py``, the default), and never when it is off; a leader, a red light or a car
+crossing the junction ahead excuses it."""
 
 from __future__ import annotations
 
 import math
 
 import gymnasium as gym
+import libsumo
 import pytest
 
 from dle_sumo import spec
@@ -13,6 +15,7 @@ from dle_sumo.env import ENV_ID
 from dle_sumo.env.config import EnvConfig
 from dle_sumo.env.stall import StallConfig, StallWatch
 from dle_sumo.errors import DLEError
+from dle_sumo.experiments.region_check import cautious
 from dle_sumo.sim.session import SimConfig
 
 
@@ -70,3 +73,31 @@ def test_bad_stall_settings_are_refused_in_one_line(fields, message):
     with pytest.raises(DLEError, match=message) as caught:
         StallConfig(**fields)
     assert "\n" not in str(caught.value)
+
+
+def test_an_ego_holding_the_level_at_half_the_limit_is_not_standing():
+    # the default seven levels put one at exactly half of 16.67 m/s; SUMO reports it a
+    # hair below, which the earlier threshold of 0.5 counted as standing
+    watch = StallWatch(StallConfig())
+    assert not watch.standing(16.67 / 2 - 1e-9, 16.67)
+    assert watch.standing(16.67 / 3, 16.67)  # the level below still stands
+
+
+def test_waiting_for_a_car_crossing_the_junction_is_excused():
+    # rule C brakes to a stop for a side-road driver that pulls out at the corridor's
+    # first junction (seed 4): five decisions below the standing speed in a row, yet not
+    # stalled while the car is on the junction, and it drives on once the car has crossed
+    env = gym.make(ENV_ID, region="tjunction_corridor_2", config=EnvConfig())
+    try:
+        obs, info = env.reset(seed=4)
+        region, infos = env.unwrapped.regions[0], []
+        for _ in range(20):
+            obs, _, terminated, truncated, info = env.step(cautious(obs, info, libsumo, region))
+            infos.append(info)
+            assert not (terminated or truncated)
+    finally:
+        env.close()
+    slow = [i["speed"] < StallConfig().speed * 16.67 for i in infos]
+    runs = "".join("s" if s else "." for s in slow)
+    assert "sssss" in runs and not any(i["stalled"] for i in infos)
+    assert infos[-1]["speed"] > 10.0

@@ -45,6 +45,7 @@ from dle_sumo.sim.routing import routed
 from dle_sumo.sim.session import EGO, SumoSession, check_free, heading_from_sumo_angle
 
 LEFT_BLINKER, RIGHT_BLINKER = 2, 1  # SUMO signal bits
+STOP_SIGNALS = "ryu"  # SUMO link states whose light says stop: red, yellow, red-yellow
 LEADER_RANGE = 100.0  # m: the ego's leader is tracked this far ahead (crash taxonomy)
 SCENE_RADIUS = 160.0  # m: a scene holds the vehicles this close to the ego (render, traces)
 
@@ -333,13 +334,37 @@ class DLESumoEnv(gym.Env):
         return obs, float(value), terminated, truncated, info
 
     def _standing_free(self, speed: float) -> bool:
-        """Standing (``env/stall.py``) with no leader on the ego's lanes close enough to
-        excuse it; SUMO's leader may lie beyond the distance asked for, hence the check."""
+        """Standing (``env/stall.py``) with nothing within the stall gap to excuse it: no
+        leader on the ego's lanes (SUMO's may lie beyond the distance asked for, hence the
+        check), no red or yellow light ahead, and no vehicle crossing its path on the
+        junction ahead (on an internal lane SUMO lists as a foe of the ego's own)."""
         if not self._ep.stall.standing(speed, self._now.region.speed_limit):
             return False
-        gap = self.config.stall.gap
-        found = self._session.sumo.vehicle.getLeader(EGO, gap)
-        return not (found and found[0] and found[1] < gap)
+        gap, sumo = self.config.stall.gap, self._session.sumo
+        found = sumo.vehicle.getLeader(EGO, gap)
+        if found and found[0] and found[1] < gap:
+            return False
+        if not self.config.stall.junction_excuse:
+            return True
+        lights = sumo.vehicle.getNextTLS(EGO)
+        if lights and lights[0][2] < gap and lights[0][3] in STOP_SIGNALS:
+            return False
+        return not any(sumo.lane.getLastStepVehicleNumber(foe) for foe in self._crossing_foes(gap))
+
+    def _crossing_foes(self, gap: float) -> list[str]:
+        """The internal lanes that cross the ego's way through the junction it is on or
+        that its lane ends in within ``gap`` m."""
+        sumo = self._session.sumo
+        lane = sumo.vehicle.getLaneID(EGO)
+        if not lane:
+            return []
+        if lane.startswith(":"):
+            ways = [lane]
+        elif sumo.lane.getLength(lane) - sumo.vehicle.getLanePosition(EGO) <= gap:
+            ways = [link[4] for link in sumo.lane.getLinks(lane) if link[4]]
+        else:
+            return []
+        return [foe for way in ways for foe in sumo.lane.getInternalFoes(way)]
 
     def _action_index(self, action) -> int:
         """The action as an index; anything the action space does not contain (a float,

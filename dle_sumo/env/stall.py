@@ -30,6 +30,10 @@ class StallConfig(Config):
     # between the levels at 1/3 and 1/2 of the limit.
     speed: float = 0.45
     gap: float = 50.0  # m: a leader on the ego's lanes closer than this excuses standing
+    # ... and so do a red or yellow light, or a car crossing the ego's way on the junction
+    # ahead, within that distance (added 2026-12-18: before, a cautious ego that stopped
+    # for a crossing car stalled; runs saved before it load without it)
+    junction_excuse: bool = True
 
     RANGES: ClassVar[dict] = {
         "decisions": (0, 1000),
@@ -37,6 +41,7 @@ class StallConfig(Config):
         "gap": (0.0, 1000.0),
     }
     WHERE: ClassVar[str] = "stall config"
+    OLD_VALUES: ClassVar[dict] = {"junction_excuse": False}
 
 
 class StallWatch:
