@@ -59,17 +59,20 @@ MERGE = {
 }
 
 
-def merge(region: str, s: dict) -> None:
+def merge(region: str, s: dict, prefix: str = "") -> None:
+    """A merge route file; ``av_share`` and ``prefix`` as for ``tjunction``."""
+    prefix = prefix or region
+    main, ramp, av = f"{prefix}_main", f"{prefix}_ramp", f"{prefix}_av"
+    share = s.get("av_share", 0.0)
     body = (
         MERGE_ROUTES
-        + flow("main", f"{region}_main", "r_main", s["main_vph"], "random")
-        + flow("ramp", f"{region}_ramp", "r_ramp", s["ramp_vph"], "0", s["ramp_arrival"])
+        + flow("main", main, "r_main", s["main_vph"] * (1 - share), "random")
+        + (flow("main_av", av, "r_main", s["main_vph"] * share, "random") if share else "")
+        + flow("ramp", ramp, "r_ramp", s["ramp_vph"], "0", s["ramp_arrival"])
     )
-    dists = [
-        (f"{region}_main", s["main"], "0.6,0.6,0.9"),
-        (f"{region}_ramp", s["ramp"], "0.9,0.7,0.2"),
-    ]
-    write(region, s["comment"], dists, body)
+    dists = [(main, s["main"], "0.6,0.6,0.9"), (ramp, s["ramp"], "0.9,0.7,0.2")]
+    dists += [(av, s["main"], "0.6,0.6,0.9")] if share else []
+    write(region, s["comment"], dists, body, label=prefix)
 
 
 # ---- T-junction pair ----------------------------------------------------------------
@@ -149,6 +152,17 @@ TJ_HIDDEN = {
     "av_share": 0.2,
 }
 
+# The merge's hidden-style pair: merge_1's road, drivers and traffic, a fifth of the
+# through traffic "av" drivers (same style); the regions differ only in their manifests'
+# cut_in behaviour (region.toml: prob 0 in region 1). (A ramp of 900 veh/h instead of
+# 600 was tried: rule C collided in 5 % of region 2's episodes, A in 7.5 %.)
+MERGE_HIDDEN = {
+    **MERGE["merge_1"],
+    "comment": "the hidden-style merge pair's traffic (both regions alike; their manifests' "
+    "[[behaviour]] tables differ).",
+    "av_share": 0.2,
+}
+
 
 if __name__ == "__main__":
     for name, style in MERGE.items():
@@ -157,3 +171,4 @@ if __name__ == "__main__":
         tjunction(name, style)
     for n in (1, 2):
         tjunction(f"tjunction_hidden_{n}", TJ_HIDDEN, prefix="tjunction_hidden")
+        merge(f"merge_hidden_{n}", MERGE_HIDDEN, prefix="merge_hidden")

@@ -39,7 +39,8 @@ def one_line(excinfo, *parts: str) -> str:
 # -- manifest ---------------------------------------------------------------------------------
 def test_shipped_regions_still_load():
     assert [r.id for r in shipped_regions()] == [
-        "merge_1", "merge_2", "tjunction_1", "tjunction_2", "tjunction_hidden_1",
+        "merge_1", "merge_2", "merge_hidden_1", "merge_hidden_2", "tjunction_1",
+        "tjunction_2", "tjunction_corridor_1", "tjunction_corridor_2", "tjunction_hidden_1",
         "tjunction_hidden_2", "urban_1",
     ]  # fmt: skip
 
@@ -121,7 +122,8 @@ def test_shipped_netconvert_lines_are_accepted():
     # urban_1 has none: its net is cut from a generated city (networks/make_urban_example.py)
     built = [r for r in shipped_regions() if r.netconvert]
     assert [r.id for r in built] == [
-        "merge_1", "merge_2", "tjunction_1", "tjunction_2", "tjunction_hidden_1",
+        "merge_1", "merge_2", "merge_hidden_1", "merge_hidden_2", "tjunction_1",
+        "tjunction_2", "tjunction_corridor_1", "tjunction_corridor_2", "tjunction_hidden_1",
         "tjunction_hidden_2",
     ]  # fmt: skip
     for region in built:

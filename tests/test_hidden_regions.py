@@ -1,36 +1,44 @@
-"""The hidden-style T-junction pair (networks/README.md, "A hidden-style pair"): the same
-net and route file, regions that differ only in their manifests' declared pull_out
-behaviour, which the runner applies through TraCI; and the cautious rule C that drives it."""
+"""The hidden-style pairs (networks/README.md, "A hidden-style pair"): the same net and
+route file, regions that differ only in their manifests' declared behaviour (pull_out at
+the T-junctions, cut_in at the merge), which the runner applies through TraCI; and the
+cautious rule C that drives them."""
 
 from __future__ import annotations
 
 import math
 import tomllib
+from dataclasses import replace
 
+import gymnasium as gym
 import libsumo
 import pytest
 
+from dle_sumo.env import ENV_ID
+from dle_sumo.env.config import EnvConfig
 from dle_sumo.errors import DLEError
 from dle_sumo.experiments import region_check
 from dle_sumo.regions import NETWORKS_DIR, load_region, regions_of_pair
 from dle_sumo.sim.behaviours import BehaviourRunner
 from dle_sumo.sim.session import sumo_args
 
-FIRST, SECOND = (NETWORKS_DIR / f"tjunction_hidden_{n}" for n in (1, 2))
 OWN_FIELDS = {"id", "name", "global_position"}  # what names a region, not its traffic
+PAIRS = ("tjunction_hidden", "merge_hidden", "tjunction_corridor")
 
 
-def test_the_pair_validates_and_stays_out_of_the_paper_study():
-    regions = regions_of_pair("tjunction_hidden")
-    assert [r.id for r in regions] == ["tjunction_hidden_1", "tjunction_hidden_2"]
+@pytest.mark.parametrize("pair", PAIRS)
+def test_the_pair_validates_and_stays_out_of_the_paper_study(pair):
+    regions = regions_of_pair(pair)
+    assert [r.id for r in regions] == [f"{pair}_1", f"{pair}_2"]
     assert all(r.hidden_context and not r.study for r in regions)
     assert regions[0].net_checksum() == regions[1].net_checksum()
     assert regions[0].route_checksum() == regions[1].route_checksum()
     assert [b.prob for r in regions for b in r.behaviours] == [0.0, 1.0]
 
 
-def test_manifests_differ_only_in_names_and_the_behaviours_probability():
-    first, second = (tomllib.loads((f / "region.toml").read_text()) for f in (FIRST, SECOND))
+@pytest.mark.parametrize("pair", PAIRS)
+def test_manifests_differ_only_in_names_and_the_behaviours_probability(pair):
+    folders = (NETWORKS_DIR / f"{pair}_{n}" for n in (1, 2))
+    first, second = (tomllib.loads((f / "region.toml").read_text()) for f in folders)
     differ = {k for k in first.keys() | second.keys() if first.get(k) != second.get(k)}
     assert differ == OWN_FIELDS | {"behaviour"}
     (one,), (two,) = first["behaviour"], second["behaviour"]
@@ -80,28 +88,43 @@ def test_a_declared_behaviour_resolves_distributions_to_their_vtypes():
     assert spec.within == (25.0, 50.0) and math.isclose(spec.wait_range, 15.0)
 
 
-def _pull_outs(region_name: str, seconds: float = 300.0) -> int:
-    """Drivers the runner set going in one seeded run without the ego (as collect runs)."""
+def _acting(region_name: str, seconds: float = 300.0) -> tuple[set[str], set[str]]:
+    """Drivers the runner set going (pull_out) or cutting in (cut_in) in one seeded run
+    without the ego (as collect runs), and the lanes the cutting ones were seen on after."""
     region = load_region(region_name)
     runner = BehaviourRunner(region)
     libsumo.start(["sumo", *sumo_args(region, 1)])
     seen: set[str] = set()
+    after: set[str] = set()
     try:
         libsumo.simulationStep(region.warmup)
         runner.new_run(1, libsumo)
         for step in range(int(seconds / region.step_length)):
             if step % 10 == 0:
+                cutting = set(runner.cutting)
                 runner.apply(libsumo)
-                seen |= set(runner.going)
+                seen |= set(runner.going) | set(runner.cutting)
+                present = set(libsumo.vehicle.getIDList())
+                after |= {
+                    libsumo.vehicle.getLaneID(v)
+                    for v in cutting - set(runner.cutting)
+                    if v in present
+                }
             libsumo.simulationStep()
     finally:
         libsumo.close()
-    return len(seen)
+    return seen, after
 
 
 def test_drivers_pull_out_in_front_of_targets_only_where_declared():
-    assert _pull_outs("tjunction_hidden_2") > 0  # in front of the "av" drivers
-    assert _pull_outs("tjunction_hidden_1") == 0  # prob 0: they wait as SUMO has them
+    assert _acting("tjunction_hidden_2")[0]  # in front of the "av" drivers
+    assert not _acting("tjunction_hidden_1")[0]  # prob 0: they wait as SUMO has them
+
+
+def test_ramp_drivers_cut_in_only_where_declared():
+    seen, after = _acting("merge_hidden_2")
+    assert seen and after and after <= {"main_merge_1"}  # into the lane beside the ramp lane
+    assert not _acting("merge_hidden_1")[0]  # prob 0: they merge as SUMO has them
 
 
 def test_rules_are_named_by_letter():
@@ -128,3 +151,33 @@ def test_cautious_rule_drives_the_pair_against_keep_lane():
     assert set(found["policies"]) == {"A keep_lane", "C cautious"}
     assert found["compared"] == "A - C"
     assert found["policies"]["C cautious"]["episodes"] == 2
+
+
+@pytest.mark.parametrize("seed", [2, 8, 25])
+def test_cautious_rule_keeps_its_gap_where_a_ramp_driver_cuts_in(seed):
+    # seeds on which the bold rule A rear-ends a ramp driver cutting in at merge_hidden_2;
+    # C, which keeps its gap to a car on the acceleration lane ahead, drives through
+    env = gym.make(ENV_ID, region="merge_hidden_2", config=EnvConfig())
+    region = env.unwrapped.regions[0]
+
+    def crash(policy):
+        obs, info = env.reset(seed=seed)
+        terminated = truncated = False
+        while not (terminated or truncated):
+            obs, _, terminated, truncated, info = env.step(policy(obs, info, libsumo, region))
+        return (info.get("crash") or {}).get("kind")
+
+    try:
+        assert crash(region_check.keep_lane) == "cut_in"
+        assert crash(region_check.cautious) is None
+    finally:
+        env.close()
+
+
+def test_cautious_speed_is_the_level_from_which_the_ego_stops_short_of_a_pull_out():
+    region = load_region("tjunction_hidden_2")
+    (spec,) = region.behaviours
+    assert math.isclose(region_check.cautious_speed(region), 8.4)  # 25 m: the 8.33 level
+    nearer = replace(region, behaviours=(replace(spec, within=(15.0, 35.0)),))
+    assert math.isclose(region_check.cautious_speed(nearer), 16.67 / 3 + 0.065)  # 5.56
+    assert math.isclose(region_check.cautious_speed(load_region("tjunction_1")), 8.4)  # none

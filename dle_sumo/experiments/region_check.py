@@ -93,15 +93,22 @@ def follow_leader(info: dict, sumo=libsumo, region: Region | None = None) -> int
     v = float(info["speed"])
     leader = sumo.vehicle.getLeader(EGO, LOOKAHEAD)
     if leader and leader[0]:
-        gap, v_lead = leader[1], sumo.vehicle.getSpeed(leader[0])
-        needed = MIN_GAP + HEADWAY * v + max(0.0, v * v - v_lead * v_lead) / (2 * BRAKE)
-        if gap < needed:
-            return SLOWER
-        if gap < needed + 8.0 and v > v_lead:
-            return IDLE
+        held = _gap_rule(v, leader[1], sumo.vehicle.getSpeed(leader[0]))
+        if held is not None:
+            return held
     if v < region.speed_limit - SPEED_BAND:
         return FASTER
     return IDLE
+
+
+def _gap_rule(v: float, gap: float, v_lead: float) -> int | None:
+    """Brake when the gap to a car ahead is short, hold the speed when it is closing."""
+    needed = MIN_GAP + HEADWAY * v + max(0.0, v * v - v_lead * v_lead) / (2 * BRAKE)
+    if gap < needed:
+        return SLOWER
+    if gap < needed + 8.0 and v > v_lead:
+        return IDLE
+    return None
 
 
 def _left_lane_free(v: float, sumo=libsumo) -> bool:
@@ -155,7 +162,9 @@ def cautious_speed(region: Region) -> float:
     behaviours declare (``within``'s near end; PULL_OUT_NEAR without one): 8.33 m/s for
     25 m, 5.56 for 15 m. The same in both regions of a pair, whose manifests differ only
     in ``prob``: C is one fixed rule."""
-    near = min((b.within[0] for b in region.behaviours), default=PULL_OUT_NEAR)
+    near = min(
+        (b.within[0] for b in region.behaviours if b.kind == "pull_out"), default=PULL_OUT_NEAR
+    )
     step = region.speed_limit / (LEVELS - 1)
     decel = step / region.decision_period
     level = 0.0
@@ -201,12 +210,65 @@ def _side_traffic(sumo=libsumo) -> tuple[float, bool, bool] | None:
     return dist, waiting, crossing
 
 
+ALONGSIDE = 10.0  # m: a merging car this far behind the ego's front is still beside it
+
+
+def _merging_ahead(sumo=libsumo) -> tuple[float, float] | None:
+    """(gap, speed) of the nearest car ahead of or beside the ego that must change into
+    its lane: on the ending lane to its right (an on-ramp's acceleration lane), or on an
+    approach that feeds that lane at the junction ahead (its position projected by
+    distance to the junction). Read from SUMO's lanes and links, not from the region."""
+    lane, edge = sumo.vehicle.getLaneID(EGO), sumo.vehicle.getRoadID(EGO)
+    if not lane or edge.startswith(":"):
+        return None
+    own, index = sumo.vehicle.getLanePosition(EGO), sumo.vehicle.getLaneIndex(EGO)
+
+    def ends(ln: str) -> bool:  # a lane its drivers must leave
+        return not sumo.lane.getLinks(ln)
+
+    cars = []
+    if index >= 1 and ends(f"{edge}_{index - 1}"):
+        right = f"{edge}_{index - 1}"
+        cars += [
+            (sumo.vehicle.getLanePosition(v) - own, v)
+            for v in sumo.lane.getLastStepVehicleIDs(right)
+        ]
+    to_end, links = sumo.lane.getLength(lane) - own, sumo.lane.getLinks(lane)
+    edge_next, i_next = links[0][0].rsplit("_", 1) if links else ("", "0")
+    if int(i_next) >= 1 and to_end <= LOOKAHEAD:
+        fed = f"{edge_next}_{int(i_next) - 1}"  # right of the lane the ego enters next
+        for side in sumo.junction.getIncomingEdges(sumo.edge.getToJunction(edge)):
+            for i in range(sumo.edge.getLaneNumber(side) if side != edge else 0):
+                feeder = f"{side}_{i}"
+                feeds = ends(fed) and any(k[0] == fed for k in sumo.lane.getLinks(feeder))
+                length = sumo.lane.getLength(feeder)
+                cars += [
+                    (to_end - (length - sumo.vehicle.getLanePosition(v)), v)
+                    for v in (sumo.lane.getLastStepVehicleIDs(feeder) if feeds else ())
+                ]
+    ahead = [(d - sumo.vehicle.getLength(v), v) for d, v in cars if d > -ALONGSIDE]
+    if not ahead:
+        return None
+    gap, nearest = min(ahead)
+    return max(gap, 0.0), sumo.vehicle.getSpeed(nearest)
+
+
 def cautious(obs, info: dict, sumo=libsumo, region: Region | None = None) -> int:
     """Policy C: as A, but approach a junction at ``cautious_speed`` while a side-road car
-    waits at its stop line, and brake to stop before it while one pulls out: what
-    expecting drivers who do not yield means."""
+    waits at its stop line, and brake to stop before it while one pulls out; and keep the
+    gap to a car beside it on an ending lane ahead as if it were its leader already: what
+    expecting drivers who do not yield (or cut in) means."""
     region = region or _region(info["region"])
     action = follow_leader(info, sumo, region)
+    merging = _merging_ahead(sumo)
+    if merging is not None and action != SLOWER:
+        # kept like a leader's gap, down to the cautious speed: a car that waits at the
+        # end of its lane would otherwise hold the ego (and itself) for good
+        v = float(info["speed"])
+        held = _gap_rule(v, *merging)
+        if held == SLOWER and v <= cautious_speed(region):
+            held = IDLE
+        action = action if held is None else held
     found = _side_traffic(sumo)
     if action == SLOWER or found is None:
         return action

@@ -15,6 +15,9 @@ through TraCI by one code path (``dle_sumo/sim/behaviours.py``) in the env and i
     prob = 0.5                        # per driver and approaching target, in [0, 1]
     within = [25.0, 50.0]             # m: the target's distance to the junction
     wait_range = 15.0                 # m: a driver this close to its stop line waits
+
+``cut_in`` reads ``within`` as the target's distance behind the driver, along the lane
+beside the driver's (``wait_range`` is pull_out's only).
 """
 
 from __future__ import annotations
@@ -28,6 +31,8 @@ from dle_sumo.regions.routes import RouteFile
 BEHAVIOURS = {
     "pull_out": "a driver waiting at a minor road's stop line enters the junction "
     "disregarding right of way when a target approaches on a major road",
+    "cut_in": "a driver on a lane that ends (an on-ramp's acceleration lane) changes into "
+    "the lane beside it ahead of a target there, disregarding the gap",
 }
 FIELDS = ("kind", "drivers", "targets", "prob", "within", "wait_range")
 MAX_RANGE = 1_000.0  # m: within and wait_range (a junction's approach, not the net)
@@ -39,7 +44,8 @@ class Behaviour:
     drivers: frozenset[str]  # the vType ids that have it (distributions resolved)
     targets: frozenset[str]  # the vType ids it is aimed at, the ego's included
     prob: float  # per driver and approaching target
-    within: tuple[float, float] = (25.0, 50.0)  # m: the target's distance to the junction
+    # m: the target's distance to the junction (pull_out), or behind the driver (cut_in)
+    within: tuple[float, float] = (25.0, 50.0)
     wait_range: float = 15.0  # m: a driver's distance to its stop line
 
 

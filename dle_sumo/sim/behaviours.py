@@ -8,6 +8,13 @@ distances) from it; with probability ``prob`` it gets SUMO's speed mode without 
 right of way at intersections" (31 - 8) and enters as if the road were clear, until it
 has left its approach. Before it goes, nothing about such a driver differs from one who
 yields: that is what makes the style hidden.
+
+``cut_in``: a driver of the listed vTypes on a lane that ends (no link onwards: an
+on-ramp's acceleration lane) draws once for each target that is the nearest vehicle
+behind it on the lane beside (to the left), ``within`` m back; with probability ``prob``
+it changes into that lane at once with SUMO's lane-change mode 0 (TraCI's request
+followed without regard to the others' gaps), ahead of the target. Until then it drives
+as every driver of its group does.
 """
 
 from __future__ import annotations
@@ -18,6 +25,9 @@ from dle_sumo.regions import Region
 
 DEFAULT_SPEED_MODE = 31  # SUMO's: every check on
 PULL_OUT_SPEED_MODE = DEFAULT_SPEED_MODE - 8  # bit 3 off: right of way at junctions ignored
+DEFAULT_LANE_CHANGE_MODE = 1621  # SUMO's default (0b011001010101)
+CUT_IN_LANE_CHANGE_MODE = 0  # TraCI's lane change followed whatever the gaps (bits 8-9: 0)
+CUT_IN_DURATION = 3.0  # s: how long the requested lane change stays in force
 # m/s: a driver slower than this at its stop line waits; one still rolling up to it does
 # not pull out (an ego then meets only drivers it could see standing from afar)
 STANDING = 0.5
@@ -33,12 +43,15 @@ class BehaviourRunner:
         self.rng = np.random.default_rng(0)
         self.drawn: dict[tuple[int, str, str], bool] = {}
         self.going: dict[str, str] = {}  # driver -> the approach lane it pulls out of
+        self.ending: list[tuple[str, str]] = []  # (lane that ends, the lane to its left)
+        self.cutting: dict[str, str] = {}  # driver -> the ending lane it cuts in from
 
     def new_run(self, seed: int, sumo) -> None:
         """A new episode or collection run: fresh draws, seeded."""
         self.rng = np.random.default_rng(seed)
         self.drawn.clear()
         self.going.clear()
+        self.cutting.clear()
         if not self.major and not self.minor:
             self._approaches(sumo)
 
@@ -51,10 +64,24 @@ class BehaviourRunner:
             junction = sumo.edge.getToJunction(sumo.lane.getEdgeID(lane))
             side = self.minor if not any(link[1] for link in links) else self.major
             side.setdefault(junction, []).append((lane, sumo.lane.getLength(lane)))
+        for edge in sumo.edge.getIDList():
+            lanes = [f"{edge}_{i}" for i in range(sumo.edge.getLaneNumber(edge))]
+            onwards = [bool(sumo.lane.getLinks(lane)) for lane in lanes]
+            if edge.startswith(":") or not any(onwards):  # internal, or where the net ends
+                continue
+            # a lane with no link onwards on an edge that goes on: its drivers must change
+            self.ending += [
+                (lane, lanes[i + 1])
+                for i, lane in enumerate(lanes[:-1])
+                if not onwards[i] and onwards[i + 1]
+            ]
 
     def apply(self, sumo) -> None:
         self._release(sumo)
         for i, spec in enumerate(self.specs):
+            if spec.kind == "cut_in":
+                self._cut_in(sumo, i, spec)
+                continue
             for junction, minors in self.minor.items():
                 near = self._approaching(sumo, junction, spec)
                 for lane, length in minors if near else []:
@@ -62,6 +89,27 @@ class BehaviourRunner:
                     if driver is not None and self._draws(i, driver, near, spec.prob):
                         sumo.vehicle.setSpeedMode(driver, PULL_OUT_SPEED_MODE)
                         self.going[driver] = lane
+
+    def _cut_in(self, sumo, i: int, spec) -> None:
+        """Drivers on an ending lane whose nearest follower beside them is a target within
+        ``within`` m change in front of it, if their draw says so."""
+        for lane, beside in self.ending:
+            ids = sumo.lane.getLastStepVehicleIDs(beside)
+            behind = [(sumo.vehicle.getLanePosition(v), v) for v in ids]
+            for driver in sumo.lane.getLastStepVehicleIDs(lane):
+                if driver in self.cutting or sumo.vehicle.getTypeID(driver) not in spec.drivers:
+                    continue
+                pos = sumo.vehicle.getLanePosition(driver)
+                back = [(pos - p, v) for p, v in behind if p <= pos]
+                if not back:
+                    continue
+                dist, nearest = min(back)
+                near, far = spec.within
+                target = sumo.vehicle.getTypeID(nearest) in spec.targets and near <= dist <= far
+                if target and self._draws(i, driver, [nearest], spec.prob):
+                    sumo.vehicle.setLaneChangeMode(driver, CUT_IN_LANE_CHANGE_MODE)
+                    sumo.vehicle.changeLane(driver, int(beside.rsplit("_", 1)[1]), CUT_IN_DURATION)
+                    self.cutting[driver] = lane
 
     def _approaching(self, sumo, junction: str, spec) -> list[str]:
         """The vehicle nearest the junction on its major approaches, if it is a target
@@ -97,10 +145,17 @@ class BehaviourRunner:
         return any(self.drawn[(i, driver, t)] for t in targets)
 
     def _release(self, sumo) -> None:
-        """Drivers that have left their approach get SUMO's default speed mode back."""
-        if not self.going:
+        """Drivers that have left their approach (or their ending lane) get SUMO's default
+        speed mode (lane-change mode) back."""
+        if not self.going and not self.cutting:
             return
         present = set(sumo.vehicle.getIDList())
+        for driver, lane in list(self.cutting.items()):
+            if driver not in present:
+                del self.cutting[driver]
+            elif sumo.vehicle.getLaneID(driver) != lane:
+                sumo.vehicle.setLaneChangeMode(driver, DEFAULT_LANE_CHANGE_MODE)
+                del self.cutting[driver]
         for driver, lane in list(self.going.items()):
             if driver not in present:
                 del self.going[driver]
