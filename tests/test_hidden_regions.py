@@ -70,6 +70,11 @@ def _with_behaviour(region_copy, text: str):
             "'behaviour[0].within'",
         ),
         ('kind = "pull_out"\ndrivers = ["ego"]\nprob = 0.5\nchance = 1\n', "'chance'"),
+        ('kind = "cut_in"\ndrivers = ["ego"]\nprob = 1.5\n', "'behaviour[0].prob'"),
+        (
+            'kind = "cut_in"\ndrivers = ["ego"]\nprob = 0.5\nwait_range = 15.0\n',
+            "'behaviour[0].wait_range' is pull_out's",
+        ),
     ],
 )
 def test_bad_behaviours_are_refused_in_one_line(region_copy, text, named):
@@ -181,3 +186,21 @@ def test_cautious_speed_is_the_level_from_which_the_ego_stops_short_of_a_pull_ou
     nearer = replace(region, behaviours=(replace(spec, within=(15.0, 35.0)),))
     assert math.isclose(region_check.cautious_speed(nearer), 16.67 / 3 + 0.065)  # 5.56
     assert math.isclose(region_check.cautious_speed(load_region("tjunction_1")), 8.4)  # none
+
+
+def test_the_cautious_rule_sees_no_merging_car_where_no_lane_ends():
+    # the T-junction pair has no acceleration lane: a side-road car turning into the main
+    # road ahead is not a car that must change into the ego's lane
+    env = gym.make(ENV_ID, region="tjunction_hidden_1", config=EnvConfig())
+    region, seen = env.unwrapped.regions[0], []
+    try:
+        for seed in range(3):
+            obs, info = env.reset(seed=seed)
+            terminated = truncated = False
+            while not (terminated or truncated):
+                seen.append(region_check._merging_ahead(libsumo))
+                action = region_check.cautious(obs, info, libsumo, region)
+                obs, _, terminated, truncated, info = env.step(action)
+    finally:
+        env.close()
+    assert len(seen) > 100 and not any(seen)

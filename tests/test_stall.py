@@ -83,21 +83,30 @@ def test_an_ego_holding_the_level_at_half_the_limit_is_not_standing():
     assert watch.standing(16.67 / 3, 16.67)  # the level below still stands
 
 
-def test_waiting_for_a_car_crossing_the_junction_is_excused():
-    # rule C brakes to a stop for a side-road driver that pulls out at the corridor's
-    # first junction (seed 4): five decisions below the standing speed in a row, yet not
-    # stalled while the car is on the junction, and it drives on once the car has crossed
-    env = gym.make(ENV_ID, region="tjunction_corridor_2", config=EnvConfig())
+def _cautious_drive(stall: StallConfig, decisions: int = 20) -> list[dict]:
+    """Rule C on the corridor's region 2, seed 4: it brakes to a stop for a side-road
+    driver that pulls out at the first junction."""
+    env = gym.make(ENV_ID, region="tjunction_corridor_2", config=EnvConfig(stall=stall))
     try:
         obs, info = env.reset(seed=4)
         region, infos = env.unwrapped.regions[0], []
-        for _ in range(20):
+        for _ in range(decisions):
             obs, _, terminated, truncated, info = env.step(cautious(obs, info, libsumo, region))
             infos.append(info)
-            assert not (terminated or truncated)
+            if terminated or truncated:
+                break
     finally:
         env.close()
+    return infos
+
+
+def test_waiting_for_a_car_crossing_the_junction_is_excused():
+    # five decisions below the standing speed in a row, yet not stalled while the car is
+    # on the junction, and it drives on once the car has crossed
+    infos = _cautious_drive(StallConfig())
     slow = [i["speed"] < StallConfig().speed * 16.67 for i in infos]
     runs = "".join("s" if s else "." for s in slow)
-    assert "sssss" in runs and not any(i["stalled"] for i in infos)
+    assert len(infos) == 20 and "sssss" in runs and not any(i["stalled"] for i in infos)
     assert infos[-1]["speed"] > 10.0
+    # without the excuse (runs saved before it) the same wait ends the drive
+    assert _cautious_drive(StallConfig(junction_excuse=False))[-1]["stalled"]

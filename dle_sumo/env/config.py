@@ -62,7 +62,10 @@ class EnvConfig(Config):
     }  # fmt: skip
     WHERE: ClassVar[str] = "env config"
     # fields added after the first saved runs, with the value that behaves as before them
-    OLD_VALUES: ClassVar[dict] = {"stall": StallConfig(decisions=0)}  # standing never ended it
+    # standing never ended it (the rest pinned: StallConfig's defaults have changed since)
+    OLD_VALUES: ClassVar[dict] = {
+        "stall": StallConfig(decisions=0, speed=0.5, gap=50.0, junction_excuse=False)
+    }
 
     def check_region(self, region: Region) -> None:
         """Refuses a region whose timing, under these settings, would make one decision

@@ -45,7 +45,7 @@ from dle_sumo.sim.routing import routed
 from dle_sumo.sim.session import EGO, SumoSession, check_free, heading_from_sumo_angle
 
 LEFT_BLINKER, RIGHT_BLINKER = 2, 1  # SUMO signal bits
-STOP_SIGNALS = "ryu"  # SUMO link states whose light says stop: red, yellow, red-yellow
+STOP_SIGNALS = frozenset("ryu")  # SUMO link states whose light says stop: red, yellow, red-yellow
 LEADER_RANGE = 100.0  # m: the ego's leader is tracked this far ahead (crash taxonomy)
 SCENE_RADIUS = 160.0  # m: a scene holds the vehicles this close to the ego (render, traces)
 
@@ -352,19 +352,20 @@ class DLESumoEnv(gym.Env):
         return not any(sumo.lane.getLastStepVehicleNumber(foe) for foe in self._crossing_foes(gap))
 
     def _crossing_foes(self, gap: float) -> list[str]:
-        """The internal lanes that cross the ego's way through the junction it is on or
-        that its lane ends in within ``gap`` m."""
+        """The internal lanes that cross the ego's way (along its route) through the
+        junction it is on or that its lane ends in within ``gap`` m."""
         sumo = self._session.sumo
         lane = sumo.vehicle.getLaneID(EGO)
         if not lane:
             return []
         if lane.startswith(":"):
-            ways = [lane]
+            way = lane
         elif sumo.lane.getLength(lane) - sumo.vehicle.getLanePosition(EGO) <= gap:
-            ways = [link[4] for link in sumo.lane.getLinks(lane) if link[4]]
+            ahead = sumo.vehicle.getNextLinks(EGO)  # the route's links; [4]: the internal lane
+            way = ahead[0][4] if ahead else ""
         else:
             return []
-        return [foe for way in ways for foe in sumo.lane.getInternalFoes(way)]
+        return list(sumo.lane.getInternalFoes(way)) if way else []
 
     def _action_index(self, action) -> int:
         """The action as an index; anything the action space does not contain (a float,

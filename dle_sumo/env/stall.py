@@ -6,10 +6,11 @@ the paper's [0, 1] mapping a parked ego earns 0.846 a step against about 0.97 fo
 scripted rules, so standing still is nearly optimal (docs/environment.md, "Standing
 still"). The rule of the CARLA leaderboard ("agent blocked": a route is failed when the
 agent stands too long) ends that: below ``speed`` x the limit for ``decisions``
-consecutive decisions, with no leader closer than ``gap`` m to excuse it (a queue, a
-slower car ahead), the episode terminates, so the rest of its reward is forfeit as after
-a crash, without the collision term. Terminated, not truncated: failing the drive is a
-state of the task, and a learner must not bootstrap past it.
+consecutive decisions, with nothing within ``gap`` m to excuse it (a leader: a queue, a
+slower car ahead; with ``junction_excuse``, a red or yellow light, or a car crossing the
+ego's way on the junction ahead), the episode terminates, so the rest of its reward is
+forfeit as after a crash, without the collision term. Terminated, not truncated: failing
+the drive is a state of the task, and a learner must not bootstrap past it.
 """
 
 from __future__ import annotations

@@ -69,6 +69,7 @@ from dle_sumo.regions import (
     shipped_pairs,
 )
 from dle_sumo.regions.manifest import RULE_LETTERS
+from dle_sumo.sim.behaviours import ending_lanes
 from dle_sumo.sim.session import EGO
 from dle_sumo.spec import FASTER, IDLE, LANE_LEFT, SLOWER
 
@@ -149,8 +150,9 @@ def park(obs, info: dict, sumo=libsumo, region: Region | None = None) -> int:
 APPROACH = 80.0  # m: C heeds the next junction's minor roads from this far before it
 WAIT_RANGE = 20.0  # m: a minor-road car this close to its stop line waits (or arrives)
 STOP_MARGIN = 3.0  # m: C stops this far before the junction when one pulls out
+ALONGSIDE = 10.0  # m: a merging car this far behind the ego's front is still beside it
 PULL_OUT_NEAR = 25.0  # m: the nearest pull-out C expects where a region declares none
-LEVELS = 7  # the env's default speed levels (EnvConfig.speed_levels): C brakes one a decision
+LEVELS = EnvConfig().speed_levels  # the env's default levels: C brakes one a decision
 PULL_OUT = (8.0, 0.3)  # a car this close (m) to its stop line, accelerating (m/s^2)
 LEVEL_SLACK = 0.065  # m/s: C holds its approach level up to this much above it (8.4 for 8.335)
 
@@ -210,47 +212,51 @@ def _side_traffic(sumo=libsumo) -> tuple[float, bool, bool] | None:
     return dist, waiting, crossing
 
 
-ALONGSIDE = 10.0  # m: a merging car this far behind the ego's front is still beside it
-
-
 def _merging_ahead(sumo=libsumo) -> tuple[float, float] | None:
     """(gap, speed) of the nearest car ahead of or beside the ego that must change into
-    its lane: on the ending lane to its right (an on-ramp's acceleration lane), or on an
-    approach that feeds that lane at the junction ahead (its position projected by
-    distance to the junction). Read from SUMO's lanes and links, not from the region."""
+    its lane: on the ending lane to its right (an on-ramp's acceleration lane,
+    ``sim.behaviours.ending_lanes``), or on an approach that feeds such a lane right of
+    the one the ego enters next (its position projected by distance to the junction).
+    Read from SUMO's lanes and links, not from the region."""
     lane, edge = sumo.vehicle.getLaneID(EGO), sumo.vehicle.getRoadID(EGO)
     if not lane or edge.startswith(":"):
         return None
-    own, index = sumo.vehicle.getLanePosition(EGO), sumo.vehicle.getLaneIndex(EGO)
-
-    def ends(ln: str) -> bool:  # a lane its drivers must leave
-        return not sumo.lane.getLinks(ln)
-
+    ending = {left: right for right, left in _ending_lanes(sumo)}  # lane -> ending lane right of it
+    own = sumo.vehicle.getLanePosition(EGO)
     cars = []
-    if index >= 1 and ends(f"{edge}_{index - 1}"):
-        right = f"{edge}_{index - 1}"
-        cars += [
-            (sumo.vehicle.getLanePosition(v) - own, v)
-            for v in sumo.lane.getLastStepVehicleIDs(right)
-        ]
-    to_end, links = sumo.lane.getLength(lane) - own, sumo.lane.getLinks(lane)
-    edge_next, i_next = links[0][0].rsplit("_", 1) if links else ("", "0")
-    if int(i_next) >= 1 and to_end <= LOOKAHEAD:
-        fed = f"{edge_next}_{int(i_next) - 1}"  # right of the lane the ego enters next
+    if lane in ending:
+        ids = sumo.lane.getLastStepVehicleIDs(ending[lane])
+        cars += [(sumo.vehicle.getLanePosition(v) - own, v) for v in ids]
+    to_end, nxt = sumo.lane.getLength(lane) - own, sumo.vehicle.getNextLinks(EGO)
+    fed = ending.get(nxt[0][0]) if nxt else None
+    if fed and to_end <= LOOKAHEAD:
         for side in sumo.junction.getIncomingEdges(sumo.edge.getToJunction(edge)):
-            for i in range(sumo.edge.getLaneNumber(side) if side != edge else 0):
+            if side == edge or side.startswith(":"):
+                continue
+            for i in range(sumo.edge.getLaneNumber(side)):
                 feeder = f"{side}_{i}"
-                feeds = ends(fed) and any(k[0] == fed for k in sumo.lane.getLinks(feeder))
+                if not any(k[0] == fed for k in sumo.lane.getLinks(feeder)):
+                    continue
                 length = sumo.lane.getLength(feeder)
                 cars += [
                     (to_end - (length - sumo.vehicle.getLanePosition(v)), v)
-                    for v in (sumo.lane.getLastStepVehicleIDs(feeder) if feeds else ())
+                    for v in sumo.lane.getLastStepVehicleIDs(feeder)
                 ]
     ahead = [(d - sumo.vehicle.getLength(v), v) for d, v in cars if d > -ALONGSIDE]
     if not ahead:
         return None
     gap, nearest = min(ahead)
     return max(gap, 0.0), sumo.vehicle.getSpeed(nearest)
+
+
+def _ending_lanes(sumo) -> tuple[tuple[str, str], ...]:
+    """``ending_lanes`` of the loaded net, scanned once per net file."""
+    return _ending_lanes_of(sumo.simulation.getOption("net-file"), sumo)
+
+
+@cache
+def _ending_lanes_of(net: str, sumo) -> tuple[tuple[str, str], ...]:
+    return tuple(ending_lanes(sumo))
 
 
 def cautious(obs, info: dict, sumo=libsumo, region: Region | None = None) -> int:

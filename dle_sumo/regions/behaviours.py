@@ -67,6 +67,8 @@ def _one(data: dict, at: str, path: Path, routes: RouteFile, ego_vtype: str) -> 
         )
     if "prob" not in data:
         raise DLEError(f"{path}: missing field '{at}.prob'")
+    if kind == "cut_in" and "wait_range" in data:
+        raise DLEError(f"{path}: field '{at}.wait_range' is pull_out's; a cut_in has none")
     return Behaviour(
         kind=kind,
         drivers=_vtypes(data, "drivers", at, path, routes, required=True),

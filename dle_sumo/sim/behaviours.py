@@ -33,6 +33,24 @@ CUT_IN_DURATION = 3.0  # s: how long the requested lane change stays in force
 STANDING = 0.5
 
 
+def ending_lanes(sumo) -> list[tuple[str, str]]:
+    """(lane, the lane to its left) for each lane whose drivers must change out of it: no
+    link onwards, on an edge whose next lane to the left goes on (an on-ramp's
+    acceleration lane; not the lanes where the net ends, nor internal ones)."""
+    found = []
+    for edge in sumo.edge.getIDList():
+        if edge.startswith(":"):
+            continue
+        lanes = [f"{edge}_{i}" for i in range(sumo.edge.getLaneNumber(edge))]
+        onwards = [bool(sumo.lane.getLinks(lane)) for lane in lanes]
+        found += [
+            (lane, lanes[i + 1])
+            for i, lane in enumerate(lanes[:-1])
+            if not onwards[i] and onwards[i + 1]
+        ]
+    return found
+
+
 class BehaviourRunner:
     """The behaviours of one region's simulation: its approach lanes, the draws made."""
 
@@ -64,17 +82,7 @@ class BehaviourRunner:
             junction = sumo.edge.getToJunction(sumo.lane.getEdgeID(lane))
             side = self.minor if not any(link[1] for link in links) else self.major
             side.setdefault(junction, []).append((lane, sumo.lane.getLength(lane)))
-        for edge in sumo.edge.getIDList():
-            lanes = [f"{edge}_{i}" for i in range(sumo.edge.getLaneNumber(edge))]
-            onwards = [bool(sumo.lane.getLinks(lane)) for lane in lanes]
-            if edge.startswith(":") or not any(onwards):  # internal, or where the net ends
-                continue
-            # a lane with no link onwards on an edge that goes on: its drivers must change
-            self.ending += [
-                (lane, lanes[i + 1])
-                for i, lane in enumerate(lanes[:-1])
-                if not onwards[i] and onwards[i + 1]
-            ]
+        self.ending = ending_lanes(sumo)
 
     def apply(self, sumo) -> None:
         self._release(sumo)
@@ -100,13 +108,8 @@ class BehaviourRunner:
                 if driver in self.cutting or sumo.vehicle.getTypeID(driver) not in spec.drivers:
                     continue
                 pos = sumo.vehicle.getLanePosition(driver)
-                back = [(pos - p, v) for p, v in behind if p <= pos]
-                if not back:
-                    continue
-                dist, nearest = min(back)
-                near, far = spec.within
-                target = sumo.vehicle.getTypeID(nearest) in spec.targets and near <= dist <= far
-                if target and self._draws(i, driver, [nearest], spec.prob):
+                target = _nearest_target(sumo, [(pos - p, v) for p, v in behind if p <= pos], spec)
+                if target and self._draws(i, driver, target, spec.prob):
                     sumo.vehicle.setLaneChangeMode(driver, CUT_IN_LANE_CHANGE_MODE)
                     sumo.vehicle.changeLane(driver, int(beside.rsplit("_", 1)[1]), CUT_IN_DURATION)
                     self.cutting[driver] = lane
@@ -120,12 +123,7 @@ class BehaviourRunner:
             for lane, length in self.major.get(junction, [])
             for v in sumo.lane.getLastStepVehicleIDs(lane)
         ]
-        if not found:
-            return []
-        dist, nearest = min(found)
-        near, far = spec.within
-        is_target = sumo.vehicle.getTypeID(nearest) in spec.targets
-        return [nearest] if is_target and near <= dist <= far else []
+        return _nearest_target(sumo, found, spec)
 
     def _first_waiting(self, sumo, lane: str, length: float, spec) -> str | None:
         ids = sumo.lane.getLastStepVehicleIDs(lane)
@@ -150,17 +148,26 @@ class BehaviourRunner:
         if not self.going and not self.cutting:
             return
         present = set(sumo.vehicle.getIDList())
-        for driver, lane in list(self.cutting.items()):
-            if driver not in present:
-                del self.cutting[driver]
-            elif sumo.vehicle.getLaneID(driver) != lane:
-                sumo.vehicle.setLaneChangeMode(driver, DEFAULT_LANE_CHANGE_MODE)
-                del self.cutting[driver]
-        for driver, lane in list(self.going.items()):
-            if driver not in present:
-                del self.going[driver]
-            elif sumo.vehicle.getLaneID(driver) != lane and not sumo.vehicle.getRoadID(
-                driver
-            ).startswith(":"):
-                sumo.vehicle.setSpeedMode(driver, DEFAULT_SPEED_MODE)
-                del self.going[driver]
+        for acting, restore in (
+            (self.going, lambda d: sumo.vehicle.setSpeedMode(d, DEFAULT_SPEED_MODE)),
+            (self.cutting, lambda d: sumo.vehicle.setLaneChangeMode(d, DEFAULT_LANE_CHANGE_MODE)),
+        ):
+            for driver, lane in list(acting.items()):
+                if driver not in present:
+                    del acting[driver]
+                elif sumo.vehicle.getLaneID(driver) != lane and not sumo.vehicle.getRoadID(
+                    driver
+                ).startswith(":"):
+                    restore(driver)
+                    del acting[driver]
+
+
+def _nearest_target(sumo, found: list[tuple[float, str]], spec) -> list[str]:
+    """The nearest of ``found`` (distance, vehicle), if it is a target between ``within``'s
+    ends: a driver misjudges the car it would yield to (or cut in ahead of) first."""
+    if not found:
+        return []
+    dist, nearest = min(found)
+    near, far = spec.within
+    is_target = sumo.vehicle.getTypeID(nearest) in spec.targets
+    return [nearest] if is_target and near <= dist <= far else []
