@@ -110,3 +110,47 @@ def test_waiting_for_a_car_crossing_the_junction_is_excused():
     assert infos[-1]["speed"] > 10.0
     # without the excuse (runs saved before it) the same wait ends the drive
     assert _cautious_drive(StallConfig(junction_excuse=False))[-1]["stalled"]
+
+
+class _Signals:
+    """libsumo with the ego's next traffic light and leader replaced (what a test sets)."""
+
+    def __init__(self, real, light):
+        self._real, self.light = real, light
+        outer = self
+
+        class Vehicle:
+            def __getattr__(self, name):
+                return getattr(real.vehicle, name)
+
+            def getNextTLS(self, vid):
+                return [outer.light] if outer.light else []
+
+            def getLeader(self, vid, dist):
+                return None
+
+        self.vehicle = Vehicle()
+
+    def __getattr__(self, name):
+        return getattr(self._real, name)
+
+
+@pytest.mark.parametrize(
+    ("light", "excused"),
+    [
+        (("tls", 0, 20.0, "r"), True),  # red 20 m ahead
+        (("tls", 0, 20.0, "y"), True),
+        (("tls", 0, 20.0, "G"), False),  # green: no reason to stand
+        (("tls", 0, 80.0, "r"), False),  # red, but beyond the stall gap
+        (None, False),
+    ],
+)
+def test_a_red_light_ahead_excuses_standing(monkeypatch, light, excused):
+    env = gym.make(ENV_ID, region="merge_1", config=EnvConfig())
+    try:
+        env.reset(seed=0)
+        inner = env.unwrapped
+        monkeypatch.setattr(inner._session, "sumo", _Signals(inner._session.sumo, light))
+        assert inner._standing_free(0.0) is (not excused)
+    finally:
+        env.close()
