@@ -19,10 +19,11 @@ Policies (functions of ``(obs, info, sumo, region=None) -> action``):
   leftmost lane when the gaps there allow it, then drive as A.
 - ``park``: the action "slower" at every decision (down to a standstill and staying
   there): what a learner that learned nothing but caution would score.
-- ``cautious`` (policy C, compared only when ``--rules`` names it, e.g. ``--rules A C``
-  for the hidden-style pair tjunction_hidden): as A, but near a junction whose side road
-  holds a car at its stop line approach at ``cautious_speed``, and brake to stop before the
-  junction while one pulls out (networks/README.md, "A hidden-style pair").
+- ``cautious`` (policy C, compared where a manifest's ``rules`` or ``--rules`` names it:
+  the hidden-style pairs): as A, but near a junction whose side road holds a car at its
+  stop line approach at ``cautious_speed``, and brake to stop before the junction while
+  one pulls out; and keep a gap to a car that must merge into the ego's lane from an
+  ending lane (networks/README.md, "A hidden-style pair").
 
 Both rules read ``info["speed"]``, ``info["ego_lane"]``, ``info["ego_route_pos"]`` and the
 region's manifest: ``region`` where the caller has it (a generated region's id names no
