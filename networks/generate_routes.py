@@ -59,6 +59,27 @@ MERGE = {
 }
 
 
+def split_flows(
+    through: list[tuple[str, str, float, str]], group: str, av: str, share: float
+) -> str:
+    """Each (id, route, veh/h, lane) flow of ``group``, ``share`` of it driven by the
+    ``av`` group instead (its id suffixed ``_av``; none without a share)."""
+    return "".join(
+        flow(fid, group, route, vph * (1 - share), lane)
+        + (flow(f"{fid}_av", av, route, vph * share, lane) if share else "")
+        for fid, route, vph, lane in through
+    )
+
+
+def tj_through(s: dict) -> list[tuple[str, str, float, str]]:
+    """A T-junction style's through flows: ``left_share`` on the left lane, the opposite way."""
+    return [
+        ("main_left", "r_main", s["main_vph"] * s["left_share"], "1"),
+        ("main_right", "r_main", s["main_vph"] * (1 - s["left_share"]), "0"),
+        ("opp", "r_opp", s["opp_vph"], "0"),
+    ]
+
+
 def merge(region: str, s: dict, prefix: str = "") -> None:
     """A merge route file; ``av_share`` and ``prefix`` as for ``tjunction``."""
     prefix = prefix or region
@@ -66,8 +87,7 @@ def merge(region: str, s: dict, prefix: str = "") -> None:
     share = s.get("av_share", 0.0)
     body = (
         MERGE_ROUTES
-        + flow("main", main, "r_main", s["main_vph"] * (1 - share), "random")
-        + (flow("main_av", av, "r_main", s["main_vph"] * share, "random") if share else "")
+        + split_flows([("main", "r_main", s["main_vph"], "random")], main, av, share)
         + flow("ramp", ramp, "r_ramp", s["ramp_vph"], "0", s["ramp_arrival"])
     )
     dists = [(main, s["main"], "0.6,0.6,0.9"), (ramp, s["ramp"], "0.9,0.7,0.2")]
@@ -121,16 +141,7 @@ def tjunction(region: str, s: dict, prefix: str = "") -> None:
     prefix = prefix or region
     main, side, av = f"{prefix}_main", f"{prefix}_side", f"{prefix}_av"
     share = s.get("av_share", 0.0)
-    through = [
-        ("main_left", "r_main", s["main_vph"] * s["left_share"], "1"),
-        ("main_right", "r_main", s["main_vph"] * (1 - s["left_share"]), "0"),
-        ("opp", "r_opp", s["opp_vph"], "0"),
-    ]
-    body = TJ_ROUTES + "".join(
-        flow(fid, main, route, vph * (1 - share), lane)
-        + (flow(f"{fid}_av", av, route, vph * share, lane) if share else "")
-        for fid, route, vph, lane in through
-    )
+    body = TJ_ROUTES + split_flows(tj_through(s), main, av, share)
     for road in ("side1", "side2"):
         body += flow(f"{road}_left", side, f"r_{road}_left", s["left_vph"], "0")
         body += flow(f"{road}_right", side, f"r_{road}_right", s["right_vph"], "0")

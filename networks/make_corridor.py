@@ -23,7 +23,11 @@ from pathlib import Path
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parent))  # the package beside this folder, installed or not
 
-from generate_routes import TJ_HIDDEN  # noqa: E402  (tjunction_1's drivers, av share)
+from generate_routes import (  # noqa: E402  (tjunction_1's drivers, av share; its flows)
+    TJ_HIDDEN,
+    split_flows,
+    tj_through,
+)
 
 from dle_sumo.experiments.make_regions import NETCONVERT  # noqa: E402
 from dle_sumo.regions.families import _xml  # noqa: E402  (the generator's plain XML writer)
@@ -89,15 +93,7 @@ def routes() -> str:
         body += f'    <route id="r_side{k}_left" edges="side{k}_in {left}"/>\n'
         body += f'    <route id="r_side{k}_right" edges="side{k}_in {right}"/>\n'
     main, side, av = (f"{PREFIX}_{g}" for g in ("main", "side", "av"))
-    share = s["av_share"]
-    through = [
-        ("main_left", "r_main", s["main_vph"] * s["left_share"], "1"),
-        ("main_right", "r_main", s["main_vph"] * (1 - s["left_share"]), "0"),
-        ("opp", "r_opp", s["opp_vph"], "0"),
-    ]
-    for fid, route, vph, lane in through:
-        body += flow(fid, main, route, vph * (1 - share), lane)
-        body += flow(f"{fid}_av", av, route, vph * share, lane)
+    body += split_flows(tj_through(s), main, av, s["av_share"])
     for k in range(1, last + 1):
         body += flow(f"side{k}_left", side, f"r_side{k}_left", SIDE_VPH[0], "0")
         body += flow(f"side{k}_right", side, f"r_side{k}_right", SIDE_VPH[1], "0")
