@@ -267,20 +267,19 @@ def cautious(obs, info: dict, sumo=libsumo, region: Region | None = None) -> int
     expecting drivers who do not yield (or cut in) means."""
     region = region or _region(info["region"])
     action = follow_leader(info, sumo, region)
+    v, v_cautious = float(info["speed"]), cautious_speed(region)
     merging = _merging_ahead(sumo)
     if merging is not None and action != SLOWER:
         # kept like a leader's gap, down to the cautious speed: a car that waits at the
         # end of its lane would otherwise hold the ego (and itself) for good
-        v = float(info["speed"])
         held = _gap_rule(v, *merging)
-        if held == SLOWER and v <= cautious_speed(region):
+        if held == SLOWER and v <= v_cautious:
             held = IDLE
         action = action if held is None else held
     found = _side_traffic(sumo)
     if action == SLOWER or found is None:
         return action
     dist, waiting, crossing = found
-    v, v_cautious = float(info["speed"]), cautious_speed(region)
     if crossing and v + v * v / (2 * BRAKE) + STOP_MARGIN > dist:
         return SLOWER  # to a stop if need be: the crossing car clears within the stall rule's 5 s
     if (waiting or crossing) and v > v_cautious:
