@@ -30,6 +30,10 @@ SUBCOMMANDS = {
         "dle_sumo.experiments.context_check",
         "a classifier: does one observation, or its local data, tell a pair's regions apart",
     ),
+    "local-effect": (
+        "dle_sumo.experiments.local_effect",
+        "does a policy's local data move its Q-values (own data, another region's, none)",
+    ),
     "collect": ("dle_sumo.local.collect", "build a region's local-data container"),
     "train": ("dle_sumo.experiments.train", "train a DLE, LM or GM policy"),
     "evaluate": ("dle_sumo.experiments.evaluate", "evaluate a trained policy"),

@@ -241,10 +241,9 @@ def cli_number(
                 f"must be {'an integer' if kind is int else 'a number'}, got {text!r}"
             ) from None
         if not in_range(float(value), lo, hi, lo_open):
-            what = "an integer" if kind is int else "finite and"
-            raise argparse.ArgumentTypeError(
-                f"must be {what} {describe(lo, hi, lo_open)}, got {text!r}"
-            )
+            bounds = "" if lo is None and hi is None else f" {describe(lo, hi, lo_open)}"
+            what = "an integer" if kind is int else "finite and" if bounds else "finite"
+            raise argparse.ArgumentTypeError(f"must be {what}{bounds}, got {text!r}")
         return value
 
     parse.__name__ = kind.__name__  # argparse names the type in its messages

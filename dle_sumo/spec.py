@@ -159,6 +159,9 @@ class StepInfo(TypedDict):
     ego_heading: float  # rad
     local_data: bool  # local data given this episode
     step: int  # decisions taken this episode
+    # behaviour kind (regions/behaviours.BEHAVIOURS) -> the probability the region's
+    # manifest declares, 0 where none: its true parameter (Region.latent), for an oracle
+    latent: dict[str, float]
     # present only on the step they happen (each key one type for the env's whole life)
     crash: NotRequired[dict[str, Any]]  # env.crashes.Crash.to_dict(), on the crashing step
     ego_lost: NotRequired[str]  # "teleported" / "removed", when SUMO took the ego away

@@ -1,6 +1,7 @@
 """The context baselines (agents/context.py): LM_oracle is told its training region as a
-one-hot (zeros elsewhere) and learns region-dependent values from it; LM_hist acts and
-learns on the same stack of its last k observations; both train, save, resume exactly
+one-hot (zeros elsewhere) and learns region-dependent values from it; the latent oracle is
+told a region's true behaviour probabilities (info["latent"]), on any region; LM_hist acts
+and learns on the same stack of its last k observations; all train, save, resume exactly
 and evaluate; the hidden-style study's registry holds them beside Table II's policies."""
 
 import numpy as np
@@ -10,7 +11,7 @@ from fakes import FakeDLEEnv, random_obs
 
 from dle_sumo.agents import checkpoint as ckpt
 from dle_sumo.agents.config import AgentConfig
-from dle_sumo.agents.context import HistoryAgent, OracleAgent, with_context
+from dle_sumo.agents.context import HistoryAgent, LatentOracleAgent, OracleAgent, with_context
 from dle_sumo.agents.factory import AGENTS, make_agent
 from dle_sumo.agents.obs import to_torch
 from dle_sumo.errors import DLEError
@@ -23,10 +24,12 @@ REGIONS = ["fake_1", "fake_2"]
 
 
 class SteppedEnv(FakeDLEEnv):
-    """The fake env with the real env's ``info["step"]`` (decisions this episode)."""
+    """The fake env with the real env's ``info["step"]`` (decisions this episode) and
+    ``info["latent"]`` (fake_k: a pull_out probability of k / 4)."""
 
     def _info(self, *args, **kwargs):
-        return {**super()._info(*args, **kwargs), "step": self.t}
+        latent = {"pull_out": int(self.region[-1]) / 4, "cut_in": 0.0}
+        return {**super()._info(*args, **kwargs), "step": self.t, "latent": latent}
 
 
 def marked(rng, mark: float) -> dict:
@@ -82,6 +85,47 @@ def test_the_oracle_learns_values_that_differ_by_region_alone():
             for r in ("fake_1", "fake_2")
         ]
     assert q[0] == pytest.approx(1.0, abs=0.25) and q[1] == pytest.approx(0.0, abs=0.25)
+
+
+def test_the_latent_oracle_is_told_the_true_parameter_on_a_region_it_never_trained_on():
+    """Its context is info["latent"] (a kind of BEHAVIOURS each, in order), not a one-hot:
+    on a held-out region it is told as much as on a training one, and what it is told
+    changes its values; the same slot layout as LM_oracle's, one entry per kind."""
+    agent = make_agent("latent_oracle", small(), REGIONS)
+    assert isinstance(agent, LatentOracleAgent) and isinstance(agent, OracleAgent)
+    obs = random_obs(np.random.default_rng(4), False)
+    held = {"region": "held_out", "step": 0, "latent": {"pull_out": 0.9, "cut_in": 0.0}}
+    assert agent.context(held).tolist() == pytest.approx([0.9, 0.0])
+    assert agent.act(obs, held, 0.0, None) in range(5)
+    net = agent.learner.net
+    told, untold = (
+        net(to_torch(with_context(obs, c), agent.device, single=True))
+        for c in (agent.context(held), np.zeros(2, dtype=np.float32))
+    )
+    assert not torch.equal(told, untold)
+    agent.begin_episode(obs, {**held, "region": "fake_2"}, "fake_2")  # a training episode
+    assert agent.learner.buffer.obs[CONTEXT_KEY][0].tolist() == pytest.approx([0.9, 0.0])
+    with pytest.raises(DLEError, match="no 'latent'"):
+        agent.act(obs, {"region": "held_out", "step": 0}, 0.0, None)
+
+
+def test_the_env_tells_a_shipped_hidden_regions_declared_probabilities():
+    """info["latent"] is the manifest's: pull_out 1 at tjunction_hidden_2, 0 at _1 (no
+    cut_in in either); merge_hidden_2 declares a cut_in."""
+    from dle_sumo.env.dle_env import DLESumoEnv
+    from dle_sumo.regions import load_region
+
+    assert load_region("tjunction_hidden_1").latent == {"pull_out": 0.0, "cut_in": 0.0}
+    assert load_region("merge_hidden_2").latent == {"pull_out": 0.0, "cut_in": 1.0}
+    assert load_region("merge_1").latent == {"pull_out": 0.0, "cut_in": 0.0}
+    env = DLESumoEnv("tjunction_hidden_2")
+    try:
+        _, info = env.reset(seed=0)
+        assert info["latent"] == {"pull_out": 1.0, "cut_in": 0.0}
+        *_, info = env.step(1)
+        assert info["latent"] == {"pull_out": 1.0, "cut_in": 0.0}
+    finally:
+        env.close()
 
 
 def test_hist_acts_and_learns_on_the_last_k_observations():
@@ -148,7 +192,7 @@ def run_config(tmp_path, agent: str, name: str, steps: int) -> TrainConfig:
     )
 
 
-@pytest.mark.parametrize("agent", ["oracle", "hist"])
+@pytest.mark.parametrize("agent", ["oracle", "latent_oracle", "hist"])
 def test_each_trains_resumes_exactly_and_evaluates(tmp_path, agent):
     """240 steps straight, or cut after a checkpoint (weights_only) and resumed: the same
     weights; the saved model then evaluates, on a held-out region too."""

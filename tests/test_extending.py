@@ -117,7 +117,7 @@ def test_a_region_family_is_one_family_record(monkeypatch):
     from dle_sumo.regions.families import merge
     from dle_sumo.regions.registry import FAMILIES, Family
 
-    monkeypatch.setitem(FAMILIES, "ramp", Family("ramp", RampRanges, merge, code=3))
+    monkeypatch.setitem(FAMILIES, "ramp", Family("ramp", RampRanges, merge, code=4))
     cfg = make_regions.GenerateConfig("ramp", 2, seed=5)
     assert cfg.ids == ("ramp_s5_000", "ramp_s5_001") and type(cfg.ranges) is RampRanges
     values = make_regions.sample_values(cfg, 0, [])
@@ -129,10 +129,10 @@ def test_a_region_family_is_one_family_record(monkeypatch):
     args = parser.parse_args(["--family", "ramp", "--count", "1", "--out", "x"])
     assert args.family == "ramp"
     assert ScaleConfig(family="ramp").family == "ramp"
-    with pytest.raises(DLEError, match="family must be one of merge, tjunction, ramp"):
+    with pytest.raises(DLEError, match="family must be one of merge, tjunction, .*ramp"):
         ScaleConfig(family="roundabout")
     with pytest.raises(DLEError, match="its ranges are ramp's"):
-        Family("merge", RampRanges, merge, code=4)
+        Family("merge", RampRanges, merge, code=5)
 
 
 def _fake_result(job: Job) -> dict:

@@ -85,6 +85,29 @@ def test_bad_behaviours_are_refused_in_one_line(region_copy, text, named):
     assert "\n" not in message and str(manifest) in message and named in message
 
 
+@pytest.mark.parametrize(
+    ("text", "needs"),
+    [
+        ('kind = "cut_in"\ndrivers = ["ego"]\nprob = 0.5\n', "a lane that ends"),
+        ('kind = "pull_out"\ndrivers = ["ego"]\nprob = 0.5\n', "a minor approach"),
+    ],
+)
+def test_a_behaviour_whose_net_has_nothing_to_act_on_is_refused(region_copy, text, needs):
+    """The test region's road has no ending lane and no side road: a hazard declared
+    there would never happen, so the first run refuses it instead of studying nothing."""
+    manifest = _with_behaviour(region_copy, text)
+    region = load_region(region_copy)
+    libsumo.start(["sumo", *sumo_args(region, 1)])
+    try:
+        with pytest.raises(DLEError) as e:
+            BehaviourRunner(region).new_run(1, libsumo)
+    finally:
+        libsumo.close()
+    message = str(e.value)
+    assert "\n" not in message and str(manifest) in message
+    assert "'behaviour[0].kind'" in message and needs in message
+
+
 def test_a_declared_behaviour_resolves_distributions_to_their_vtypes():
     (spec,) = load_region("tjunction_hidden_2").behaviours
     assert len(spec.drivers) == 6

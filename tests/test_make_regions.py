@@ -265,3 +265,91 @@ def test_shipped_route_files_are_what_the_shared_conventions_write(tmp_path):
     for name in [*module.MERGE, *module.TJ]:
         shipped = (NETWORKS_DIR / name / "routes.rou.xml").read_bytes()
         assert (tmp_path / name / "routes.rou.xml").read_bytes() == shipped, name
+
+
+# -- a family with a latent field: tjunction_hidden -----------------------------------------
+def _flows(path: Path, prefix: str = "tjunction_hidden") -> list[str]:
+    """A route file's flow lines, its driver groups' prefix replaced by ``tjunction_hidden``."""
+    lines = path.read_text().replace(prefix, "tjunction_hidden").splitlines()
+    return [line.strip() for line in lines if "<flow " in line]
+
+
+def test_the_hidden_family_samples_its_latent_and_pins_the_last_regions(tmp_path):
+    """The shipped hidden pair's road and traffic (the same flows as its route file, av
+    split included), the sampled pull_out probability in each manifest, the pinned values
+    on the last regions (0.9 outside the training range), the same files for the same
+    seed, and a region k before the pinned ones as without pins."""
+    assert FAMILIES["tjunction_hidden"].latent == "pull_out_prob"
+    cfg = gen.GenerateConfig("tjunction_hidden", count=3, seed=0, latent_last=(0.3, 0.9), **SHORT)
+    regions = []
+    for k, region_id in enumerate(cfg.ids):
+        values = gen.sample_values(cfg, k, [])
+        regions.append(gen.write_region(tmp_path / region_id, region_id, cfg.family, values,
+                                        gen.pair_name(cfg)))  # fmt: skip
+    probs = [r.behaviours[0].prob for r in regions]
+    assert 0.0 <= probs[0] <= 0.6 and probs[1:] == [0.3, 0.9]
+    assert probs[0] == json.loads((regions[0].folder / "sampled.json").read_text())["pull_out_prob"]
+    for region in regions:
+        (behaviour,) = region.behaviours
+        assert behaviour.kind == "pull_out" and (behaviour.within, behaviour.wait_range) == (
+            (25.0, 50.0), 15.0,
+        )  # fmt: skip
+        assert all(d.startswith(f"{region.id}_side_") for d in behaviour.drivers)
+        assert {t for t in behaviour.targets if t != "ego"} and all(
+            t.startswith(f"{region.id}_av_") for t in behaviour.targets - {"ego"}
+        )
+        assert region.hidden_context and region.rules == ("A", "C") and not region.study
+        assert region.latent == {"pull_out": behaviour.prob, "cut_in": 0.0}
+        shipped = NETWORKS_DIR / "tjunction_hidden_1"
+        assert _flows(region.route_file, region.id) == _flows(shipped / "routes.rou.xml")
+        assert (region.folder / "plain.edg.xml").read_text().split("<edges>")[1] == (
+            NETWORKS_DIR / "tjunction_1" / "plain.edg.xml"
+        ).read_text().split("<edges>")[1]
+    assert len({r.global_position for r in regions}) == 3  # GM still routes by it
+    again = gen.GenerateConfig("tjunction_hidden", count=3, seed=0, latent_last=(0.3, 0.9))
+    assert [gen.sample_values(again, k, []) for k in range(3)] == [
+        gen.sample_values(cfg, k, []) for k in range(3)
+    ]
+    unpinned = gen.GenerateConfig("tjunction_hidden", count=1, seed=0)
+    assert gen.sample_values(unpinned, 0, []) == gen.sample_values(cfg, 0, [])
+    assert gen.settings(cfg)["latent_last"] == [0.3, 0.9]
+    assert "latent_last" not in gen.settings(gen.GenerateConfig("merge", count=1))
+
+
+@pytest.mark.parametrize(
+    ("family", "values", "parts"),
+    [
+        ("merge", (0.3,), ("--latent-last", "family merge has no latent field")),
+        ("tjunction_hidden", (1.5,), ("pull_out_prob", "in [0, 1]", "got 1.5")),
+        ("tjunction_hidden", (float("nan"),), ("pull_out_prob", "finite", "nan")),
+        ("tjunction_hidden", (0.2, float("inf")), ("pull_out_prob", "finite", "inf")),
+        ("tjunction_hidden", ("0.3",), ("must be numbers", "'0.3'")),
+        ("tjunction_hidden", (0.1, 0.2, 0.3), ("3 values for 2 regions",)),
+    ],
+)
+def test_bad_latent_pins_are_refused_in_one_line(family, values, parts):
+    with pytest.raises(DLEError) as e:
+        gen.GenerateConfig(family, count=2, latent_last=values)
+    message = str(e.value)
+    assert "\n" not in message
+    for part in parts:
+        assert part in message, message
+
+
+def test_cli_refuses_a_pin_on_a_family_without_a_latent_and_writes_nothing(tmp_path, capsys):
+    out = tmp_path / "gen"
+    for pin, part in (("0.3", "has no latent field"), ("0.3,x", "expected numbers")):
+        argv = ["make-regions", "--family", "merge", "--count", "1", "--out", str(out),
+                "--latent-last", pin]  # fmt: skip
+        assert cli.main(argv) == 2
+        err = capsys.readouterr().err.strip()
+        assert "\n" not in err and part in err and "--latent-last" in err
+    assert not out.exists()
+
+
+def test_a_family_latent_must_be_one_of_its_ranges():
+    from dle_sumo.regions.families import tjunction
+    from dle_sumo.regions.registry import Family
+
+    with pytest.raises(DLEError, match="latent 'pull_out' is none of its ranges"):
+        Family("tjunction", TJunctionRanges, tjunction, code=9, latent="pull_out")

@@ -1,6 +1,7 @@
 """The scaling study: its plan (nested training regions, held-out ones no policy trains
-on, budgets that grow with n_s), another region's local data laid onto a road, the
-table's normalisations, and (slow) the quick preset end to end and resumed."""
+on, budgets that grow with n_s; LM_oracle and pinned held-out values on a family with a
+latent field only), another region's local data laid onto a road, the table's
+normalisations and its latent rows, and (slow) the quick preset end to end and resumed."""
 
 from __future__ import annotations
 
@@ -134,9 +135,10 @@ def test_env_gives_another_regions_data_on_request():
 
 
 def _fake_results(cfg: ScaleConfig) -> list[dict]:
-    """Runs whose mean reward is known: GM 50 everywhere, DLE 55, LM_all 45; LM_own 40."""
+    """Runs whose mean reward is known: GM 50 everywhere, DLE 55, LM_all 45, LM_oracle 60;
+    LM_own 40."""
     train, held = region_folders(cfg)
-    reward = {"GM": 50.0, "DLE": 55.0, "LM_all": 45.0, OWN: 40.0}
+    reward = {"GM": 50.0, "DLE": 55.0, "LM_all": 45.0, "LM_oracle": 60.0, OWN: 40.0}
     results = []
     for job in (j for j in jobs_of_scale(cfg) if j.kind == "train"):
 
@@ -203,6 +205,127 @@ def test_d_in_the_scale_tables_comes_from_each_regions_scripted_references(tmp_p
     # seed k scores 55 + k on both held-out regions: pooled (110 + 2k - 40) / (120 - 40)
     assert dle["per_seed"]["D"] == pytest.approx([(70 + 2 * k) / 80 for k in range(3)])
     assert "| D | speed | distance (m) | passes |" in markdown_scale(summary)
+
+
+def test_a_latent_family_adds_lm_oracle_and_pins_the_held_out_values(tmp_path):
+    """tjunction_hidden: LM_oracle (told the true parameter) beside DLE, GM and LM_all at
+    every n_s, the held-out regions made with held_out_latent; the families without a
+    latent field keep their plan (the merge plan's count is pinned above)."""
+    from dle_sumo.experiments.scale import generate_config
+
+    cfg = ScaleConfig(family="tjunction_hidden", n_s=(4, 8), out=str(tmp_path))
+    train, held = region_folders(cfg)
+    jobs = [j for j in jobs_of_scale(cfg) if j.kind == "train"]
+    oracle = [j for j in jobs if j.policy == "LM_oracle"]
+    assert sorted((j.n_s, j.seed) for j in oracle) == [(n, s) for n in (4, 8) for s in range(3)]
+    for job in oracle:
+        assert job.agent == "latent_oracle" and list(job.train_regions) == train[: job.n_s]
+        assert list(job.held_out) == held and job.variants == ("default",)
+    assert len(jobs) == 4 * 2 * 3 + 2 * 3
+    assert generate_config(cfg).latent_last == (0.3, 0.9)
+    assert SCALE["LM_oracle"].oracle
+    for family in ("merge", "tjunction"):
+        plain = ScaleConfig(family=family, out=str(tmp_path))
+        assert generate_config(plain).latent_last == ()
+        assert "LM_oracle" not in {j.policy for j in jobs_of_scale(plain)}
+
+
+@pytest.mark.parametrize(
+    "values, part",
+    [((0.3,), "one value per held-out region"), ((0.3, 1.2), "in [0, 1]"),
+     ((float("nan"), 0.9), "finite")],
+)  # fmt: skip
+def test_bad_held_out_latent_values_are_refused_in_one_line(values, part):
+    with pytest.raises(DLEError) as err:
+        ScaleConfig(family="tjunction_hidden", held_out_latent=values)
+    assert "\n" not in str(err.value) and "held_out_latent" in str(err.value)
+    assert part in str(err.value)
+
+
+def test_held_out_latent_on_the_command_line_and_in_a_study_saved_before_it(tmp_path, capsys):
+    """--held-out-latent parses a list and refuses NaN; a study folder written before the
+    field existed resumes (its old value is the default), another value is refused."""
+    from dle_sumo.cli import build_parser
+    from dle_sumo.experiments.study.execute import check_settings
+
+    argv = ["scale", "--family", "tjunction_hidden", "--held-out-latent", "0.2,0.8"]
+    parser, _ = build_parser(argv)
+    assert parser.parse_args(argv).held_out_latent == (0.2, 0.8)
+    with pytest.raises(SystemExit):
+        parser.parse_args([*argv[:-1], "0.2,nan"])
+    assert "--held-out-latent: must be finite, got 'nan'" in capsys.readouterr().err
+    cfg = ScaleConfig(out=str(tmp_path))
+    check_settings(tmp_path, cfg)  # writes study.json
+    saved = json.loads((tmp_path / "study.json").read_text())
+    del saved["held_out_latent"]
+    (tmp_path / "study.json").write_text(json.dumps(saved))
+    check_settings(tmp_path, cfg)
+    with pytest.raises(DLEError, match="held_out_latent"):
+        check_settings(tmp_path, ScaleConfig(out=str(tmp_path), held_out_latent=(0.1, 0.2)))
+
+
+def _latent_summary(cfg: ScaleConfig) -> dict:
+    train, held = region_folders(cfg)
+    positions = {g: (float(i), 0.0) for i, g in enumerate(train + held)}
+    latents = dict(zip(train + held, (0.5, 0.1, 0.4, 0.2, 0.3, 0.9), strict=True))
+    return summarise_scale(cfg, _fake_results(cfg), positions, latents)
+
+
+def test_the_latent_table_scores_each_region_against_its_latent_value(tmp_path):
+    cfg = ScaleConfig(family="tjunction_hidden", n_s=(2, 4), seeds=3, out=str(tmp_path))
+    train, held = (list(map(lambda g: Path(g).name, f)) for f in region_folders(cfg))
+    summary = _latent_summary(cfg)
+    table = summary["latent"]
+    assert table["field"] == "pull_out_prob"
+
+    def rows(n, policy):
+        return [r for r in table["rows"] if r["n_s"] == n and r["policy"] == policy]
+
+    oracle = rows(4, "LM_oracle")  # by latent value: training regions and held-out ones
+    assert [r["latent"] for r in oracle] == [0.1, 0.2, 0.3, 0.4, 0.5, 0.9]
+    assert [r["region"] for r in oracle] == [train[1], train[3], held[0], train[2], train[0],
+                                             held[1]]  # fmt: skip
+    by_region = {r["region"]: r for r in oracle}
+    assert by_region[train[0]]["tested"] == "training" and by_region[held[1]]["tested"] == (
+        "held-out"
+    )
+    # seed k scores 60 + k; GM's seeds average 51 on a training region, LM_own's 41 held out
+    assert by_region[train[0]]["per_seed"]["apr"] == pytest.approx([60 / 51, 61 / 51, 62 / 51])
+    assert by_region[held[1]]["apr"][0] == pytest.approx(61 / 41)
+    assert by_region[held[1]]["collision_rate"][0] == pytest.approx(0.01)
+    assert len(rows(2, "DLE")) == 2 + 2  # n_s = 2: its two training regions, the held-out
+    assert [r["latent"] for r in rows(None, OWN)] == [0.3, 0.9]
+    text = markdown_scale(summary)
+    assert "| n_s | policy | region | tested on | pull_out_prob | APR | R_c | D |" in text
+    assert f"| 4 | LM_oracle | {held[1]} | held-out | 0.9 | 1.49 ±" in text
+    assert "held-out regions' pull_out_prob: 0.3, 0.9" in text
+    assert "the region's true behaviour probabilities" in text  # the zero-shot table's LM_oracle
+    plain = ScaleConfig(n_s=(2, 4), seeds=3, out=str(tmp_path))
+    positions = {g: (float(i), 0.0) for i, g in enumerate(sum(region_folders(plain), []))}
+    merge = summarise_scale(plain, _fake_results(plain), positions)
+    assert "latent" not in merge and "pull_out_prob" not in markdown_scale(merge)
+    assert "LM_oracle" not in {r["policy"] for r in merge["rows"]}
+
+
+def test_the_latent_figure_is_drawn_only_from_results_with_a_latent_table(tmp_path):
+    from dle_sumo.experiments.study.plan import to_json
+
+    cfg = ScaleConfig(family="tjunction_hidden", n_s=(2, 4), seeds=3, out=str(tmp_path))
+    plain = ScaleConfig(n_s=(2, 4), seeds=3, out=str(tmp_path))
+    positions = {g: (float(i), 0.0) for i, g in enumerate(sum(region_folders(plain), []))}
+    script = Path(__file__).resolve().parents[1] / "analysis" / "plot_scale.py"
+    for name, summary in (
+        ("latent", _latent_summary(cfg)),
+        ("merge", summarise_scale(plain, _fake_results(plain), positions)),
+    ):
+        folder = tmp_path / name
+        folder.mkdir()
+        (folder / "results.json").write_text(to_json(summary))
+        done = subprocess.run([sys.executable, str(script), str(folder)], capture_output=True,
+                              text=True, timeout=120)  # fmt: skip
+        assert done.returncode == 0, done.stderr[-2000:]
+        assert (folder / "figures" / "scale_apr_rc.png").is_file()
+        assert (folder / "figures" / "latent.png").is_file() == (name == "latent")
 
 
 @pytest.mark.slow

@@ -9,6 +9,12 @@ LM is. The region comes from ``info["region"]`` (its id) when acting, so evaluat
 needs no episode hook, and from ``begin_episode`` when training; the one-hot is stored
 with each replay slot (n_regions floats, a few bytes against a slot's ~3 KB).
 
+LM_oracle of a continuum (``latent_oracle``, the scaling study on a family with a latent
+field) is the same agent told instead the region's true parameter: the probability the
+region declares for each behaviour kind (``regions/behaviours.BEHAVIOURS``, 0 where it
+declares none), from ``info["latent"]``. Unlike the one-hot it means something on a
+region it never trained on, so it is the oracle of the held-out regions too.
+
 LM_hist reads the last ``AgentConfig.history`` = k observations (oldest first), each
 through the one shared encoder (``QNetwork(frames=k)``). At an episode's first decision
 (``info["step"]`` 0) the stack is k copies of the first observation; each decision
@@ -31,6 +37,7 @@ from dle_sumo.agents.config import AgentConfig
 from dle_sumo.agents.dqn import DQNAgent, DQNLearner
 from dle_sumo.errors import DLEError
 from dle_sumo.models.qnet import BASIC_KEYS, CONTEXT_KEY, QNetwork
+from dle_sumo.regions.behaviours import BEHAVIOURS
 from dle_sumo.spec import Observation, StepInfo
 
 
@@ -51,13 +58,18 @@ class OracleAgent(DQNAgent):
         # region id (info["region"]) or name -> one-hot index; a region given as a
         # folder adds its id at its first episode
         self.ids = {region: i for i, region in enumerate(self.regions)}
-        self.current = self.one_hot(None)  # the training episode's one-hot
+        self.current = np.zeros(self.width, dtype=np.float32)  # the training episode's
+
+    @property
+    def width(self) -> int:
+        """The context vector's length: one entry per training region."""
+        return len(self.regions)
 
     def make_net(self) -> QNetwork:
-        return QNetwork(self.cfg.size, self.use_local, context=len(self.regions))
+        return QNetwork(self.cfg.size, self.use_local, context=self.width)
 
     def make_learner(self, net: QNetwork) -> DQNLearner:
-        box = spaces.Box(0.0, 1.0, shape=(len(self.regions),), dtype=np.float32)
+        box = spaces.Box(0.0, 1.0, shape=(self.width,), dtype=np.float32)
         space = spaces.Dict({**spec.observation_space().spaces, CONTEXT_KEY: box})
         return DQNLearner(net, self.cfg, self.cfg.buffer_size, self.device, space)
 
@@ -68,15 +80,19 @@ class OracleAgent(DQNAgent):
             out[self.ids[region]] = 1.0
         return out
 
+    def context(self, info: StepInfo) -> np.ndarray:
+        """What the network is told of the region at this decision: its one-hot."""
+        return self.one_hot(info["region"])
+
     def begin_episode(self, obs: Observation, info: StepInfo, region: str) -> None:
         self.ids[info["region"]] = self.regions.index(region)
-        self.current = self.one_hot(region)
+        self.current = self.context(info)
         super().begin_episode(with_context(obs, self.current), info, region)
 
     def act(
         self, obs: Observation, info: StepInfo, epsilon: float, rng: np.random.Generator | None
     ) -> int:
-        return super().act(with_context(obs, self.one_hot(info["region"])), info, epsilon, rng)
+        return super().act(with_context(obs, self.context(info)), info, epsilon, rng)
 
     def store(self, action: int, reward: float, terminated: bool, next_obs: Observation) -> None:
         super().store(action, reward, terminated, with_context(next_obs, self.current))
@@ -104,6 +120,24 @@ class OracleAgent(DQNAgent):
         if not ok:
             raise ValueError(f"region_ids {saved!r} is no table of {len(self.regions)} regions")
         return dict(saved)
+
+
+class LatentOracleAgent(OracleAgent):
+    """LM_oracle of a continuum: LM told the region's behaviour probabilities, any region."""
+
+    kind = "latent_oracle"
+
+    @property
+    def width(self) -> int:
+        return len(BEHAVIOURS)
+
+    def context(self, info: StepInfo) -> np.ndarray:
+        """The region's declared probability of each kind of ``BEHAVIOURS``, in order."""
+        if "latent" not in info:
+            raise DLEError(
+                "latent_oracle: the env's info has no 'latent', the region's parameter it is told"
+            )
+        return np.array([info["latent"][kind] for kind in BEHAVIOURS], dtype=np.float32)
 
 
 class HistoryAgent(DQNAgent):

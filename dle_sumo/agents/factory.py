@@ -1,5 +1,5 @@
-"""``make_agent("dle" | "lm" | "gm" | "oracle" | "hist", ...)``: the one place agent names
-map to classes."""
+"""``make_agent("dle" | "lm" | "gm" | "oracle" | "latent_oracle" | "hist", ...)``: the one
+place agent names map to classes."""
 
 from __future__ import annotations
 
@@ -7,7 +7,7 @@ import torch
 
 from dle_sumo.agents.base import Agent
 from dle_sumo.agents.config import AgentConfig
-from dle_sumo.agents.context import HistoryAgent, OracleAgent
+from dle_sumo.agents.context import HistoryAgent, LatentOracleAgent, OracleAgent
 from dle_sumo.agents.dle import DLEAgent
 from dle_sumo.agents.dqn import DQNAgent
 from dle_sumo.agents.gm import GMAgent
@@ -18,6 +18,8 @@ AGENTS: dict[str, type[Agent]] = {
     "lm": DQNAgent,
     "gm": GMAgent,
     "oracle": OracleAgent,  # LM_oracle: LM told its training region (agents/context.py)
+    # LM_oracle of a continuum: LM told the region's behaviour probabilities (info["latent"])
+    "latent_oracle": LatentOracleAgent,
     "hist": HistoryAgent,  # LM_hist: LM on its last AgentConfig.history observations
 }
 

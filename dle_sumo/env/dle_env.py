@@ -559,6 +559,7 @@ class DLESumoEnv(gym.Env):
             "ego_heading": float(ego.heading),
             "local_data": ep.local is not None,
             "step": ep.steps,
+            "latent": region.latent,
         }
 
     # -- rendering, closing ----------------------------------------------------------

@@ -6,7 +6,10 @@ for any ``--count`` above k and a fresh clone rebuilds the folders byte for byte
 holds what a shipped one does: plain XML, the net (netconvert, its "generated on" date
 stripped so the file is reproducible), routes, manifest, local data (``collect``), and
 ``sampled.json`` (the values drawn). ``--check-episodes`` runs check-regions' scripted
-policies on every region and writes the ranking beside the folders.
+policies on every region and writes the ranking beside the folders. A family with a
+latent field (``Family.latent``) can have it pinned on the last regions
+(``--latent-last``: the scaling study's held-out values); those regions then depend on
+``--count`` (they are the last ones), the others do not.
 
 Everything is written into a temporary folder beside ``--out`` and renamed into place
 when complete: a failure or a kill leaves ``--out`` as it was. ``--out`` must be new,
@@ -28,7 +31,7 @@ from pathlib import Path
 import numpy as np
 from tqdm import tqdm
 
-from dle_sumo.errors import DLEError, cli_number, nonneg_int, positive_int, writable_dir
+from dle_sumo.errors import DLEError, cli_number, nonneg_int, number, positive_int, writable_dir
 from dle_sumo.experiments.region_check import check_regions, markdown_table
 from dle_sumo.files.atomic import is_temp, remove_stale_temps, temp_path
 from dle_sumo.files.lock import claim
@@ -41,6 +44,7 @@ from dle_sumo.regions.registry import FAMILIES
 from dle_sumo.sim.netconvert import run_netconvert
 
 MARKER = "generated.json"  # what make-regions wrote in --out; no marker, no replacing
+SAMPLED = "sampled.json"  # in each region folder: the values drawn, as built
 RANKING = ("ranking.json", "ranking.md")
 NETCONVERT = (
     "netconvert --node-files plain.nod.xml --edge-files plain.edg.xml --connection-files "
@@ -66,6 +70,9 @@ class GenerateConfig:
     collect_runs: int = COLLECT_RUNS
     collect_seconds: float = COLLECT_SECONDS
     check_episodes: int = CHECK_EPISODES
+    # the family's latent field on the last len(latent_last) regions, in order (a family
+    # with a latent field only); empty: sampled on every region
+    latent_last: tuple[float, ...] = ()
     ids: tuple[str, ...] = field(init=False)
 
     def __post_init__(self):
@@ -79,18 +86,43 @@ class GenerateConfig:
             object.__setattr__(self, "ranges", FAMILIES[self.family].ranges())
         elif type(self.ranges) is not FAMILIES[self.family].ranges:
             raise DLEError(f"ranges of {type(self.ranges).__name__} for family {self.family}")
+        pinned = latent_values(self.family, self.latent_last, "--latent-last")
+        if len(pinned) > self.count:
+            raise DLEError(f"--latent-last: {len(pinned)} values for {self.count} regions")
+        object.__setattr__(self, "latent_last", pinned)
         width = max(3, len(str(self.count - 1)))
         ids = tuple(f"{self.family}_s{self.seed}_{k:0{width}d}" for k in range(self.count))
         object.__setattr__(self, "ids", ids)
 
 
+def latent_values(family: str, values, where: str) -> tuple[float, ...]:
+    """Values for the family's latent field, each finite and within its bounds; refused
+    for a family without one (one line naming ``where``)."""
+    if not isinstance(values, tuple | list):
+        raise DLEError(f"{where} must be a list of numbers, got {values!r}")
+    if not values:
+        return ()
+    latent = FAMILIES[family].latent
+    if latent is None:
+        raise DLEError(f"{where}: family {family} has no latent field to pin")
+    lo, hi = FAMILIES[family].ranges.bounds()[latent]
+    for v in values:
+        if isinstance(v, bool) or not isinstance(v, int | float):
+            raise DLEError(f"{where} ({latent}) must be numbers, got {v!r}")
+        number(f"{where} ({latent})", v, lo, hi)
+    return tuple(float(v) for v in values)
+
+
 # -- one region -----------------------------------------------------------------------------
 def sample_values(cfg: GenerateConfig, k: int, taken: list[tuple[float, float]]) -> dict:
     """Region k's values; its global position redrawn (same generator) while within
-    MIN_SPACING_KM of an earlier region's."""
+    MIN_SPACING_KM of an earlier region's; the latent field pinned on the last regions."""
     assert cfg.ranges is not None
     rng = np.random.default_rng([cfg.seed, FAMILIES[cfg.family].code, k])
     values = cfg.ranges.sample(rng)
+    pin = k - (cfg.count - len(cfg.latent_last))
+    if pin >= 0:
+        values[str(FAMILIES[cfg.family].latent)] = cfg.latent_last[pin]
     for _ in range(1000):
         g = (values["global_x"], values["global_y"])
         if all(np.hypot(g[0] - x, g[1] - y) >= MIN_SPACING_KM for x, y in taken):
@@ -118,6 +150,7 @@ def manifest_text(region_id: str, family: str, pair: str, values: dict, files: R
             f'name = "Generated {family} region {region_id}"',
             f'pair = "{pair}"',
             "study = false",
+            *files.manifest_fields,
             f"global_position = [{float(values['global_x'])!r}, {float(values['global_y'])!r}]",
             'net = "net.net.xml"',
             'routes = "routes.rou.xml"',
@@ -136,6 +169,7 @@ def manifest_text(region_id: str, family: str, pair: str, values: dict, files: R
             'vtype = "ego"',
             f"conflict_zone = {[float(z) for z in files.conflict_zone]}",
             "",
+            *files.manifest_tables,
         ]
     )
 
@@ -147,11 +181,23 @@ def write_region(folder: Path, region_id: str, family: str, values: dict, pair: 
     for name, text in files.files.items():
         (folder / name).write_text(text)
     (folder / MANIFEST).write_text(manifest_text(region_id, family, pair, files.values, files))
-    (folder / "sampled.json").write_text(json.dumps(files.values, indent=1, sort_keys=True) + "\n")
+    (folder / SAMPLED).write_text(json.dumps(files.values, indent=1, sort_keys=True) + "\n")
     run_netconvert(folder, NETCONVERT, folder / MANIFEST)
     net = folder / "net.net.xml"
     net.write_bytes(_NET_DATE.sub(b"<!-- generated by ", net.read_bytes(), count=1))
     return load_region(folder)
+
+
+def sampled_values(folder: str | Path) -> dict:
+    """A generated region's values as built (its ``sampled.json``)."""
+    path = Path(folder) / SAMPLED
+    try:
+        values = json.loads(path.read_text())
+    except (OSError, ValueError) as exc:
+        raise DLEError(f"{path}: cannot read the region's sampled values ({exc})") from None
+    if not isinstance(values, dict):
+        raise DLEError(f"{path}: expected a table of sampled values")
+    return values
 
 
 def collect_region(region: Region, cfg: GenerateConfig, progress: bool = False) -> None:
@@ -214,7 +260,7 @@ def check_out(out: Path) -> None:
 # what the generator writes in a region folder (an output whose marker lists none)
 REGION_FILES = (
     "plain.nod.xml", "plain.edg.xml", "plain.con.xml", "net.net.xml", "routes.rou.xml",
-    MANIFEST, "sampled.json", "local_data.npz",
+    MANIFEST, SAMPLED, "local_data.npz",
 )  # fmt: skip
 
 
@@ -348,6 +394,8 @@ def settings(cfg: GenerateConfig) -> dict:
                     "seed": COLLECT_SEED},
         "check_episodes": cfg.check_episodes,
         "regions": list(cfg.ids),
+        # a family with a latent field only: the others' markers stay as they were
+        **({"latent_last": list(cfg.latent_last)} if FAMILIES[cfg.family].latent else {}),
     }))  # fmt: skip
 
 
@@ -376,6 +424,14 @@ def parse_ranges(texts: list[str]) -> dict[str, tuple[float, float]]:
     return overrides
 
 
+def parse_values(text: str, where: str) -> tuple[float, ...]:
+    """``A,B,...``: numbers (checked further by ``latent_values``)."""
+    try:
+        return tuple(float(t) for t in text.split(","))
+    except ValueError:
+        raise DLEError(f"{where} {text!r}: expected numbers separated by commas") from None
+
+
 def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--family", required=True, choices=sorted(FAMILIES), help="region family")
     p.add_argument("--count", required=True, type=positive_int, help="regions to write")
@@ -384,6 +440,11 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument(
         "--range", action="append", default=[], metavar="NAME=LOW,HIGH",
         help="replace one sampling range (see dle_sumo/regions/ranges.py); repeatable",
+    )  # fmt: skip
+    p.add_argument(
+        "--latent-last", default="", metavar="A,B",
+        help="pin the family's latent field (a family with one: tjunction_hidden's "
+        "pull_out_prob) on the last regions to these values, in order",
     )  # fmt: skip
     p.add_argument(
         "--check-episodes", type=nonneg_int, default=CHECK_EPISODES,
@@ -408,6 +469,7 @@ def main(args: argparse.Namespace) -> int:
         family=args.family, count=args.count, seed=args.seed, ranges=ranges,
         collect_runs=args.collect_runs, collect_seconds=args.collect_seconds,
         check_episodes=args.check_episodes,
+        latent_last=parse_values(args.latent_last, "--latent-last") if args.latent_last else (),
     )  # fmt: skip
     start = time.perf_counter()
     report = generate(cfg, args.out, progress=True)

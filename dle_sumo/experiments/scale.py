@@ -8,7 +8,10 @@ region's collected local data only (no retraining), with another held-out region
 data, and with none; GM with its nearest expert by global position; LM_all as is. An LM
 trained on each held-out region alone is the reference its APR is normalised by; the
 scripted rules and a parked car on each region's test seeds are the two ends of the
-driving score D (one scripted job per region).
+driving score D (one scripted job per region). On a family with a latent field
+(``tjunction_hidden``: a continuum of regions) the held-out regions get
+``--held-out-latent`` as its values, LM_oracle (told each region's true parameter) trains
+beside the others, and the tables add APR and R_c per region against the latent value.
 
 The regions are written first by ``make-regions`` into ``<out>/regions`` (reused when
 there). Runs go through the same executors as ``reproduce`` (process pool or Ray), each
@@ -28,7 +31,13 @@ from pathlib import Path
 
 from dle_sumo.errors import writable_dir
 from dle_sumo.experiments.common.flags import add_config_flags, config_from_args
-from dle_sumo.experiments.make_regions import MARKER, GenerateConfig, generate, settings
+from dle_sumo.experiments.make_regions import (
+    MARKER,
+    GenerateConfig,
+    generate,
+    sampled_values,
+    settings,
+)
 from dle_sumo.experiments.study.execute import check_settings, clear_stale_temps, execute, timing
 from dle_sumo.experiments.study.executors import check_executor, ran_on
 from dle_sumo.experiments.study.figures import add_figure_flag, draw_figures
@@ -44,6 +53,7 @@ from dle_sumo.experiments.study.scale_table import markdown_scale, summarise_sca
 from dle_sumo.files.lock import FolderLock
 from dle_sumo.files.paths import outside_regions
 from dle_sumo.regions import load_region
+from dle_sumo.regions.registry import FAMILIES
 
 
 def generate_config(cfg: ScaleConfig):
@@ -54,6 +64,7 @@ def generate_config(cfg: ScaleConfig):
         collect_runs=cfg.collect_runs,
         collect_seconds=cfg.collect_seconds,
         check_episodes=cfg.check_episodes,
+        latent_last=cfg.latent_last,
     )
 
 
@@ -85,7 +96,12 @@ def scale_study(cfg: ScaleConfig) -> dict:
         results = execute(run_scale_job, jobs, cfg, "scale runs")
         train, held = region_folders(cfg)
         positions = {g: load_region(g).global_position for g in train + held}
-        summary = {**summarise_scale(cfg, results, positions), **timing(cfg, results, start)}
+        latent = FAMILIES[cfg.family].latent
+        latents = {g: sampled_values(g)[latent] for g in train + held} if latent else None
+        summary = {
+            **summarise_scale(cfg, results, positions, latents),
+            **timing(cfg, results, start),
+        }
         ranking_file = regions / "ranking.md"
         ranking = ranking_file.read_text() if ranking_file.is_file() else ""
         write(out / "results.json", to_json(summary))

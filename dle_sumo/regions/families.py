@@ -4,14 +4,16 @@ One function per family turns the values ``ranges.sample`` drew into the files o
 region folder, laid out like the shipped region of that family (same edge ids, routes
 and driver groups), so the env, the scripted policies and the collector treat a
 generated region exactly as a shipped one. Each is a ``Family`` record's writer
-(``registry.py``).
+(``registry.py``). A writer may add manifest lines of its own (``RegionFiles``): the
+hidden-style family's declared behaviour, hidden_context and rules.
 """
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
+from dle_sumo.regions.behaviours import Behaviour
 from dle_sumo.regions.routes import (
     MAIN_COLOR,
     MERGE_ROUTES,
@@ -38,6 +40,9 @@ class RegionFiles:
     depart_lanes: tuple[int, ...]
     conflict_zone: tuple[float, float]
     values: dict  # the sampled values, with the derived lengths as built
+    # manifest lines of the family's own: top-level fields, and tables after [ego]
+    manifest_fields: tuple[str, ...] = ()
+    manifest_tables: tuple[str, ...] = ()
 
 
 def _xml(root: str, comment: str, lines: list[str]) -> str:
@@ -123,7 +128,9 @@ def merge(region_id: str, v: dict) -> RegionFiles:
         "plain.con.xml": _xml(
             "connections", "The ramp feeds the acceleration lane (lane 0 of main_merge).", cons
         ),
-        "routes.rou.xml": _routes(region_id, v, [("main", main), ("ramp", ramp)], body),
+        "routes.rou.xml": _routes(
+            region_id, v, [("main", main, MAIN_COLOR), ("ramp", ramp, MERGING_COLOR)], body
+        ),
     }
     return RegionFiles(
         files=files,
@@ -134,9 +141,12 @@ def merge(region_id: str, v: dict) -> RegionFiles:
     )
 
 
-def tjunction(region_id: str, v: dict) -> RegionFiles:
+def tjunction(region_id: str, v: dict, av_share: float = 0.0) -> RegionFiles:
     """Two priority T-junctions on an east-west main road, each with a one-lane side road
-    from the south whose drivers turn right into the ego's right lane or left across it."""
+    from the south whose drivers turn right into the ego's right lane or left across it.
+    ``av_share`` of each through flow (both ways) is driven by an "av" driver group with
+    the main road's style (none at 0): what a declared behaviour can aim at besides the
+    ego (``tjunction_hidden``)."""
     v = dict(v)
     n, m = v["main_lanes"], v["opp_lanes"]
     j1 = v["upstream_length"]
@@ -164,15 +174,6 @@ def tjunction(region_id: str, v: dict) -> RegionFiles:
         _edge("side2_in", "south2", "j2", 1, limit * v["side_speed"], 1),
     ]
     cons = _tj_connections(n, m)
-    main = {"lcKeepRight": v["main_keep_right"], "lcSpeedGain": v["main_speed_gain"]}
-    side_style = {
-        "jmTimegapMinor": v["side_timegap"],
-        "impatience": v["side_impatience"],
-        "jmSigmaMinor": v["side_sigma"],
-        "jmIgnoreFoeProb": v["side_ignore_foe"],
-        "jmIgnoreFoeSpeed": 20,
-    }
-    body = TJ_ROUTES + _tj_flows(region_id, v, n)
     files = {
         "plain.nod.xml": _xml(
             "nodes", f"Two T-junctions on one main road ({n} lanes east, {m} west).", nodes
@@ -181,7 +182,7 @@ def tjunction(region_id: str, v: dict) -> RegionFiles:
         "plain.con.xml": _xml(
             "connections", "Side-road right-turners enter the ego's right lane.", cons
         ),
-        "routes.rou.xml": _routes(region_id, v, [("main", main), ("side", side_style)], body),
+        "routes.rou.xml": _tj_routes(region_id, v, n, av_share),
     }
     return RegionFiles(
         files=files,
@@ -190,6 +191,21 @@ def tjunction(region_id: str, v: dict) -> RegionFiles:
         conflict_zone=(max(0.0, round(j1 - 60.0, 3)), round(j2 + 10.0, 3)),
         values=v,
     )
+
+
+def _tj_routes(region_id: str, v: dict, n: int, av_share: float) -> str:
+    """The driver groups (main, side; av with the main style where ``av_share``) and flows."""
+    main = {"lcKeepRight": v["main_keep_right"], "lcSpeedGain": v["main_speed_gain"]}
+    side = {
+        "jmTimegapMinor": v["side_timegap"],
+        "impatience": v["side_impatience"],
+        "jmSigmaMinor": v["side_sigma"],
+        "jmIgnoreFoeProb": v["side_ignore_foe"],
+        "jmIgnoreFoeSpeed": 20,
+    }
+    groups = [("main", main, MAIN_COLOR), ("side", side, MERGING_COLOR)]
+    groups += [("av", main, MAIN_COLOR)] if av_share else []
+    return _routes(region_id, v, groups, TJ_ROUTES + _tj_flows(region_id, v, n, av_share))
 
 
 def _tj_connections(n: int, m: int) -> list[str]:
@@ -205,27 +221,58 @@ def _tj_connections(n: int, m: int) -> list[str]:
     ]
 
 
-def _tj_flows(region_id: str, v: dict, n: int) -> str:
+def _tj_flows(region_id: str, v: dict, n: int, av_share: float) -> str:
     """Through traffic: ``left_share`` on the leftmost lane, the rest split over the
-    others; then the opposite flow and each side road's turners."""
-    main, side = f"{region_id}_main", f"{region_id}_side"
-    through = v["main_vph"]
-    text = _flow("main_left", main, "r_main", through * v["left_share"], str(n - 1))
+    others; then the opposite flow (each of these ``av_share`` av drivers, their flow id
+    suffixed ``_av``), and each side road's turners."""
+    main, side, av = f"{region_id}_main", f"{region_id}_side", f"{region_id}_av"
+
+    def through(fid: str, route: str, vph: float, lane: str) -> str:
+        text = _flow(fid, main, route, vph * (1 - av_share), lane)
+        return text + (_flow(f"{fid}_av", av, route, vph * av_share, lane) if av_share else "")
+
+    vph = v["main_vph"]
+    text = through("main_left", "r_main", vph * v["left_share"], str(n - 1))
     for lane in range(n - 1):
         fid = "main_right" if lane == 0 else f"main_lane{lane}"
-        text += _flow(fid, main, "r_main", through * (1 - v["left_share"]) / (n - 1), str(lane))
-    text += _flow("opp", main, "r_opp", v["opp_vph"], "0")
+        text += through(fid, "r_main", vph * (1 - v["left_share"]) / (n - 1), str(lane))
+    text += through("opp", "r_opp", v["opp_vph"], "0")
     for k in (1, 2):
         text += _flow(f"side{k}_left", side, f"r_side{k}_left", v["left_vph"], "0")
         text += _flow(f"side{k}_right", side, f"r_side{k}_right", v["right_vph"], "0")
     return text
 
 
-def _routes(region_id: str, v: dict, groups: list[tuple[str, dict]], body: str) -> str:
+def _routes(region_id: str, v: dict, groups: list[tuple[str, dict, str]], body: str) -> str:
+    """The route file: one driver group per (name, style, colour), then ``body``."""
     attrs = base(v["tau"], v["speed_mean"])
-    colors = [MAIN_COLOR, MERGING_COLOR]
     dists = [
-        distribution(f"{region_id}_{name}", style, color, attrs)
-        for (name, style), color in zip(groups, colors, strict=True)
+        distribution(f"{region_id}_{name}", style, color, attrs) for name, style, color in groups
     ]
     return routes_xml(f"{region_id}: generated by dle-sumo make-regions.", dists, body)
+
+
+_DEFAULT = Behaviour("pull_out", frozenset(), frozenset(), 0.0)  # within, wait_range
+
+
+def tjunction_hidden(region_id: str, v: dict) -> RegionFiles:
+    """The shipped hidden pair's design with its probability a continuum: ``tjunction``
+    with an av group, and a declared pull_out of the side-road drivers aimed at the ego and
+    the avs with the sampled ``pull_out_prob`` (within and wait_range the defaults); a
+    hidden-context region compared by the bold and the cautious rule (A, C), as the pair."""
+    files = tjunction(region_id, v, av_share=v["av_share"])
+    within = [float(d) for d in _DEFAULT.within]
+    table = (
+        "# side-road drivers waiting at the stop line pull out in front of the ego and the",
+        '# "av" drivers as they approach, with probability prob (the latent parameter)',
+        "[[behaviour]]",
+        'kind = "pull_out"',
+        f'drivers = ["{region_id}_side"]',
+        f'targets = ["{region_id}_av"]',
+        f"prob = {float(v['pull_out_prob'])!r}",
+        f"within = {within}",
+        f"wait_range = {float(_DEFAULT.wait_range)!r}",
+        "",
+    )
+    top = ("hidden_context = true", 'rules = ["A", "C"]  # bold A against cautious C')
+    return replace(files, manifest_fields=top, manifest_tables=table)

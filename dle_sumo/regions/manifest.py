@@ -16,7 +16,7 @@ from pathlib import Path
 
 from dle_sumo.errors import DLEError, number
 from dle_sumo.files.paths import has_control, leaves, sealed, sumo_expands
-from dle_sumo.regions.behaviours import Behaviour, parse_behaviours
+from dle_sumo.regions.behaviours import BEHAVIOURS, Behaviour, parse_behaviours
 from dle_sumo.regions.routes import CAR_FOLLOW_MODELS, check_route_file
 
 MANIFEST = "region.toml"
@@ -73,6 +73,16 @@ class Region:
     @property
     def local_data_file(self) -> Path:
         return self.folder / "local_data.npz"
+
+    @property
+    def latent(self) -> dict[str, float]:
+        """Each behaviour kind (``BEHAVIOURS``, in order) -> the probability the region
+        declares for it (the largest of its tables of that kind), 0 where it declares
+        none: the region's true parameter, which an oracle is told (``info["latent"]``)."""
+        return {
+            kind: max((b.prob for b in self.behaviours if b.kind == kind), default=0.0)
+            for kind in BEHAVIOURS
+        }
 
     @property
     def cli_name(self) -> str:

@@ -280,3 +280,45 @@ class TJunctionRanges(FamilyRanges):
                 f"{max(map(abs, self.side_angle)):g} degrees lets the two side roads cross "
                 f"(junction_spacing from {self.junction_spacing[0]:g} m)"
             )
+
+
+@dataclass(frozen=True)
+class TJunctionHiddenRanges(TJunctionRanges):
+    """The shipped hidden pair (networks/tjunction_hidden_*) as a continuum: every range
+    pinned at its values (tjunction_1's road and drivers, side roads of 400 + 200 veh/h,
+    a fifth of the through traffic "av" drivers), the global position sampled (GM routes
+    by it), and one latent field, the declared pull_out probability, sampled: regions
+    whose scenes look alike and call for more or less caution by degree."""
+
+    speed_limit: Range = (16.67, 16.67)
+    tau: Range = (1.5, 1.5)
+    speed_mean: Range = (0.834, 0.834)
+    aggression: Range = (0.0, 0.0)  # every style field is pinned: nothing to pull
+    main_lanes: Range = (2, 2)
+    opp_lanes: Range = (1, 1)
+    upstream_length: Range = (450.0, 450.0)
+    junction_spacing: Range = (400.0, 400.0)
+    downstream_length: Range = (400.0, 400.0)
+    side_length: Range = (240.0, 240.0)
+    side_angle: Range = (0.0, 0.0)
+    side_speed: Range = (0.833, 0.833)  # 13.89 m/s at 16.67
+    main_keep_right: Range = (0.0, 0.0)
+    main_speed_gain: Range = (0.5, 0.5)
+    left_share: Range = (0.2, 0.2)
+    side_timegap: Range = (1.0, 1.0)
+    side_impatience: Range = (0.0, 0.0)
+    side_sigma: Range = (0.0, 0.0)
+    side_ignore_foe: Range = (0.0, 0.0)
+    main_vph: Range = (1000, 1000)
+    opp_vph: Range = (400, 400)
+    left_vph: Range = (400, 400)
+    right_vph: Range = (200, 200)
+    # share of each through flow (both ways) driven by the "av" group (the main style):
+    # the vehicles the pull_out is aimed at besides the ego, so that collect sees it
+    av_share: Range = (0.2, 0.2)
+    # the latent parameter: the probability that a side-road driver waiting at its stop
+    # line pulls out in front of an approaching ego or av (the pair: 0 and 1)
+    pull_out_prob: Range = (0.0, 0.6)
+
+    BOUNDS: ClassVar[dict[str, Range]] = {"av_share": (0.0, 1.0), "pull_out_prob": (0.0, 1.0)}
+    family: ClassVar[str] = "tjunction_hidden"

@@ -5,11 +5,16 @@ the net's plain XML and the routes, the seed code, the command lines' choices)."
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, fields
 
 from dle_sumo.errors import DLEError
-from dle_sumo.regions.families import RegionFiles, merge, tjunction
-from dle_sumo.regions.ranges import FamilyRanges, MergeRanges, TJunctionRanges
+from dle_sumo.regions.families import RegionFiles, merge, tjunction, tjunction_hidden
+from dle_sumo.regions.ranges import (
+    FamilyRanges,
+    MergeRanges,
+    TJunctionHiddenRanges,
+    TJunctionRanges,
+)
 
 
 @dataclass(frozen=True)
@@ -20,10 +25,16 @@ class Family:
     ranges: type[FamilyRanges]  # the sampled values' ranges (ranges.py)
     writer: Callable[[str, dict], RegionFiles]  # region id, values -> plain XML, routes
     code: int  # part of each region's seed: a new family takes the next unused number
+    # the one sampled field the study reads regions against (a continuum of regions: the
+    # scaling study pins it on the held-out regions and trains an oracle told it); None:
+    # the family's regions differ in many fields at once
+    latent: str | None = None
 
     def __post_init__(self):
         if self.ranges.family != self.name:
             raise DLEError(f"family {self.name}: its ranges are {self.ranges.family}'s")
+        if self.latent is not None and self.latent not in {f.name for f in fields(self.ranges)}:
+            raise DLEError(f"family {self.name}: latent {self.latent!r} is none of its ranges")
 
 
 def _registry(*families: Family) -> dict[str, Family]:
@@ -36,4 +47,7 @@ def _registry(*families: Family) -> dict[str, Family]:
 FAMILIES: dict[str, Family] = _registry(
     Family("merge", MergeRanges, merge, code=1),
     Family("tjunction", TJunctionRanges, tjunction, code=2),
+    Family(
+        "tjunction_hidden", TJunctionHiddenRanges, tjunction_hidden, code=3, latent="pull_out_prob"
+    ),
 )

@@ -21,7 +21,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from dle_sumo.regions import Region
+from dle_sumo.errors import DLEError
+from dle_sumo.regions import MANIFEST, Region
 
 DEFAULT_SPEED_MODE = 31  # SUMO's: every check on
 PULL_OUT_SPEED_MODE = DEFAULT_SPEED_MODE - 8  # bit 3 off: right of way at junctions ignored
@@ -56,6 +57,7 @@ class BehaviourRunner:
 
     def __init__(self, region: Region):
         self.specs = region.behaviours
+        self.manifest = region.folder / MANIFEST
         self.major: dict[str, list[tuple[str, float]]] = {}  # junction: (lane, length)
         self.minor: dict[str, list[tuple[str, float]]] = {}
         self.rng = np.random.default_rng(0)
@@ -83,6 +85,22 @@ class BehaviourRunner:
             side = self.minor if not any(link[1] for link in links) else self.major
             side.setdefault(junction, []).append((lane, sumo.lane.getLength(lane)))
         self.ending = ending_lanes(sumo)
+        self._check_net()
+
+    def _check_net(self) -> None:
+        """A behaviour whose net has nothing for it to act on is refused, not left idle:
+        a region would otherwise study a hazard that never happens."""
+        where = {
+            "cut_in": (self.ending, "a lane that ends (an on-ramp's acceleration lane)"),
+            "pull_out": (self.minor, "a minor approach (a side road that yields)"),
+        }
+        for i, spec in enumerate(self.specs):
+            found, what = where[spec.kind]
+            if not found:
+                raise DLEError(
+                    f"{self.manifest}: field 'behaviour[{i}].kind' = {spec.kind!r} needs {what}, "
+                    "and the region's net has none"
+                )
 
     def apply(self, sumo) -> None:
         self._release(sumo)

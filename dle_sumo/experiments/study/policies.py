@@ -12,7 +12,9 @@ own-region optimum: LM_1, LM_2; LM_own on each held-out region), ``all`` over al
 regions it trains on (GM: the paper's second normalisation; the scaling study's on its
 training regions). Its ``context`` is what it is told of the region beyond the
 observation: ``region`` (the region's one-hot: the oracle, the context gap's top; issue
-24), ``history`` (its last observations); a policy that uses local data infers it too. A
+24), ``latent`` (the region's true behaviour probabilities: the oracle of a continuum,
+meaningful on a held-out region too), ``history`` (its last observations); a policy that
+uses local data infers it too. A
 set with an oracle gets the context-gap table (``study/gap.py``): G against its one
 context-free LM over all regions (``gap_policies``), and the share each context method
 closes.
@@ -28,7 +30,7 @@ from dle_sumo.errors import DLEError
 VARIANTS = ("default", "swapped", "nolocal")
 VARIANT_NAMES = {"nolocal": "no local data", "swapped": "another region's local data"}
 REFERENCES = (None, "own", "all")
-CONTEXTS = (None, "region", "history")
+CONTEXTS = (None, "region", "latent", "history")
 
 
 @dataclass(frozen=True)
@@ -44,7 +46,7 @@ class Policy:
     apr_reference: Literal["own", "all"] | None = None  # the module's docstring
     variants: tuple[str, ...] = ("default",)  # its tests, of VARIANTS
     case_study: bool = False  # the paper study records its case-study episode
-    context: Literal["region", "history"] | None = None  # the module's docstring
+    context: Literal["region", "latent", "history"] | None = None  # the module's docstring
 
     def __post_init__(self):
         where = f"policy {self.name}"
@@ -64,8 +66,9 @@ class Policy:
 
     @property
     def oracle(self) -> bool:
-        """Told the region: what knowing it is worth, the context gap's top."""
-        return self.context == "region"
+        """Told the region (its one-hot or its true parameter): what knowing it is worth,
+        the context gap's top."""
+        return self.context in ("region", "latent")
 
     @property
     def infers_context(self) -> bool:
@@ -106,11 +109,13 @@ STUDY: dict[str, Policy] = registry(
 )
 
 # the scaling study: each trains on the n_s training regions, but an own-region reference
-# (LM_own), which trains on each held-out region alone
+# (LM_own), which trains on each held-out region alone; LM_oracle, told each region's true
+# parameter, only on a family with a latent field (``Family.latent``: scale_plan.py)
 SCALE: dict[str, Policy] = registry(
     Policy("DLE", "dle", "tab:red", uses_local=True, variants=VARIANTS),
     GM,
     Policy("LM_all", "lm", LM_COLOUR),
+    Policy("LM_oracle", "latent_oracle", "tab:olive", context="latent"),
     Policy("LM_own", "lm", "tab:gray", apr_reference="own"),
 )
 

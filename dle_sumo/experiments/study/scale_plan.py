@@ -4,7 +4,10 @@ such job trains and tests.
 
 The regions are ``make-regions`` output (``<out>/regions``): the first max(n_s) train,
 the last ``held_out`` are seen by no policy but their own-region LM. Each n_s trains on
-the first n_s regions, so a larger n_s adds regions to a smaller one's.
+the first n_s regions, so a larger n_s adds regions to a smaller one's. On a family with
+a latent field (``Family.latent``: a continuum of regions) the held-out regions get
+``held_out_latent`` as its values, and LM_oracle, told each region's true parameter,
+trains beside the others.
 """
 
 from __future__ import annotations
@@ -15,9 +18,9 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, ClassVar
 
-from dle_sumo.errors import DLEError, check_fields
+from dle_sumo.errors import Config, DLEError, check_fields
 from dle_sumo.experiments.evaluate import evaluate
-from dle_sumo.experiments.make_regions import GenerateConfig
+from dle_sumo.experiments.make_regions import GenerateConfig, latent_values
 from dle_sumo.experiments.study.executors import EXECUTORS
 from dle_sumo.experiments.study.jobs import Job
 from dle_sumo.experiments.study.plan import to_json, write
@@ -35,12 +38,15 @@ from dle_sumo.regions.registry import FAMILIES
 
 
 @dataclass(frozen=True)
-class ScaleConfig:
+class ScaleConfig(Config):
     """The scaling study's defaults (about an hour on 2 cores); ``SCALE_QUICK`` is tiny."""
 
     family: str = "merge"  # region family (make-regions --family)
     n_s: tuple[int, ...] = (2, 4, 8)  # numbers of training regions
     held_out: int = 2  # regions no policy trains on (zero-shot)
+    # the held-out regions' values of the family's latent field, one per held-out region
+    # (a family with a latent field only; tjunction_hidden trains on 0-0.6)
+    held_out_latent: tuple[float, ...] = (0.3, 0.9)
     region_seed: int = 0  # make-regions --seed
     seeds: int = 3  # training seeds per policy and n_s
     steps: int = 15_000  # env steps of training with one region ...
@@ -61,6 +67,7 @@ class ScaleConfig:
     RANGES: ClassVar[dict] = {
         "n_s": (1, 64),
         "held_out": (1, 16),
+        "held_out_latent": (None, None),  # finite; the family's bounds: latent_values
         "region_seed": (0, None),
         "seeds": (1, None),
         "steps": (1, None),
@@ -75,13 +82,28 @@ class ScaleConfig:
         "jobs": (0, None),
     }
     CHOICES: ClassVar[dict] = {"executor": EXECUTORS, "family": FAMILIES}
+    OLD_VALUES: ClassVar[dict] = {"held_out_latent": (0.3, 0.9)}  # a merge study: unused
+    WHERE: ClassVar[str] = "scale study config"
 
     def __post_init__(self):
-        check_fields(self, "scale study config")
+        check_fields(self, self.WHERE)
         if not self.n_s:
             raise DLEError("scale study config: n_s needs at least one number of regions")
         if len(set(self.n_s)) != len(self.n_s):
             raise DLEError(f"scale study config: n_s = {self.n_s} repeats a value")
+        if FAMILIES[self.family].latent is not None:
+            where = f"{self.WHERE}: held_out_latent"
+            latent_values(self.family, self.held_out_latent, where)
+            if len(self.held_out_latent) != self.held_out:
+                raise DLEError(
+                    f"{where} = {self.held_out_latent} needs one value per held-out region "
+                    f"(held_out = {self.held_out})"
+                )
+
+    @property
+    def latent_last(self) -> tuple[float, ...]:
+        """make-regions' ``latent_last``: the held-out values on a latent family, else none."""
+        return self.held_out_latent if FAMILIES[self.family].latent is not None else ()
 
 
 SCALE_QUICK: dict[str, Any] = {
@@ -116,6 +138,13 @@ def region_folders(cfg: ScaleConfig) -> tuple[list[str], list[str]]:
     return folders[: max(cfg.n_s)], folders[max(cfg.n_s) :]
 
 
+def scale_learners(family: str) -> list[Policy]:
+    """The policies trained on the training regions of a family's study: LM_oracle (told
+    the true parameter) only where the family has a latent field to tell."""
+    latent = FAMILIES[family].latent is not None
+    return [p for p in learners(SCALE) if latent or p.context != "latent"]
+
+
 def jobs_of_scale(cfg: ScaleConfig) -> list[Job]:
     train, held = region_folders(cfg)
     jobs = []
@@ -140,7 +169,7 @@ def jobs_of_scale(cfg: ScaleConfig) -> list[Job]:
         )
 
     for n in sorted(cfg.n_s, reverse=True):  # the longest runs first: better packing
-        for policy in learners(SCALE):
+        for policy in scale_learners(cfg.family):
             for seed in range(cfg.seeds):
                 jobs.append(job(policy, n, train[:n], train[:n] + held, f"n_s_{n}", seed))
     own = the_reference(SCALE, "own")  # trained on each held-out region alone

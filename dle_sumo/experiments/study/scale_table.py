@@ -1,7 +1,8 @@
 """The scaling study's results: per n_s and policy, APR (normalised by GM on the training
 regions, by the own-region LM on the held-out ones), R_c, rear-ends and crashes by kind
 with CIs over seeds; the zero-shot table (DLE with the held-out region's data, another
-region's, none; GM's nearest expert; LM_all); parameters against n_s; the curves' ends."""
+region's, none; GM's nearest expert; LM_all); parameters against n_s; the curves' ends;
+on a family with a latent field, APR, R_c and D per region against its latent value."""
 
 from __future__ import annotations
 
@@ -14,7 +15,12 @@ import numpy as np
 from dle_sumo.env.crashes import KINDS
 from dle_sumo.experiments.common.metrics import CI_LEVEL, apr, mean_ci
 from dle_sumo.experiments.study.policies import SCALE, VARIANT_NAMES, learners, the_reference
-from dle_sumo.experiments.study.scale_plan import ScaleConfig, region_folders, steps_for
+from dle_sumo.experiments.study.scale_plan import (
+    ScaleConfig,
+    region_folders,
+    scale_learners,
+    steps_for,
+)
 from dle_sumo.experiments.study.table import (
     _fmt,
     _kinds,
@@ -23,6 +29,7 @@ from dle_sumo.experiments.study.table import (
     pooled_d,
     references,
 )
+from dle_sumo.regions.registry import FAMILIES
 
 VARIANTS = {  # test name -> what the policy got on the held-out regions
     "default": "as trained",
@@ -68,8 +75,11 @@ def _row(runs: list[dict], regions: list[str], reference: dict, test: str, refs:
     }
 
 
-def summarise_scale(cfg: ScaleConfig, results: list[dict], positions: dict) -> dict:
-    """All of the study's tables as data; ``positions``: region folder -> global (x, y)."""
+def summarise_scale(
+    cfg: ScaleConfig, results: list[dict], positions: dict, latents: dict | None = None
+) -> dict:
+    """All of the study's tables as data; ``positions``: region folder -> global (x, y);
+    ``latents`` (a family with a latent field): region folder -> its latent value."""
     train, held = ([Path(g).name for g in f] for f in region_folders(cfg))
     scripted = [r for r in results if r["policy"] == "scripted"]
     found = {Path(g).name: v for r in scripted for g, v in r["regions"].items()}
@@ -78,21 +88,17 @@ def summarise_scale(cfg: ScaleConfig, results: list[dict], positions: dict) -> d
     results = [r for r in results if r["policy"] != "scripted"]
     results = sorted(results, key=lambda r: (r["n_s"], r["policy"], r["train_regions"], r["seed"]))
     own_name = the_reference(SCALE, "own").name
-    own = {h: [r for r in results
-               if r["policy"] == own_name and Path(r["train_regions"][0]).name == h]
-           for h in held}  # fmt: skip
+    own = _own_runs(results, held)
     own_ref = {h: _mean_reward(own[h], h) for h in held}
     rows = [
         {"n_s": None, "policy": own_name, "tested": "held-out", "variant": "default",
          **_row(own[h], [h], own_ref, "default", refs), "region": h}
         for h in held
     ]  # fmt: skip
-    names = [p.name for p in learners(SCALE)]
-    gm_name = the_reference(SCALE, "all").name
+    names = [p.name for p in scale_learners(cfg.family)]
     for n in sorted(cfg.n_s):
         runs = [r for r in results if r["n_s"] == n and r["policy"] in names]
-        gm_ref = {g: _mean_reward([r for r in runs if r["policy"] == gm_name], g)
-                  for g in train[:n]}  # fmt: skip
+        gm_ref = _gm_ref(runs, train[:n])
         for policy in names:
             mine = [r for r in runs if r["policy"] == policy]
             base = {"n_s": n, "policy": policy, "params": mine[0]["params"]}
@@ -102,6 +108,7 @@ def summarise_scale(cfg: ScaleConfig, results: list[dict], positions: dict) -> d
                 if test in mine[0]["tests"]:
                     rows.append({**base, "tested": "held-out", "variant": test,
                                  **_row(mine, held, own_ref, test, refs)})  # fmt: skip
+    latent = {} if latents is None else {"latent": latent_table(cfg, results, refs, latents)}
     return {
         "config": asdict(cfg),
         "ci_level": CI_LEVEL,
@@ -112,7 +119,57 @@ def summarise_scale(cfg: ScaleConfig, results: list[dict], positions: dict) -> d
         },  # fmt: skip
         "gm_fallback": gm_fallback(cfg, positions),
         "curves": _curves(results),
+        **latent,
     }
+
+
+def _own_runs(results: list[dict], held: list[str]) -> dict[str, list[dict]]:
+    """Each held-out region's own-region LM runs (by folder name)."""
+    own_name = the_reference(SCALE, "own").name
+    return {h: [r for r in results
+                if r["policy"] == own_name and Path(r["train_regions"][0]).name == h]
+            for h in held}  # fmt: skip
+
+
+def _gm_ref(runs: list[dict], regions: list[str]) -> dict[str, float]:
+    """GM's mean return on each training region: the training regions' APR reference."""
+    gm_name = the_reference(SCALE, "all").name
+    return {g: _mean_reward([r for r in runs if r["policy"] == gm_name], g) for g in regions}
+
+
+def latent_table(cfg: ScaleConfig, results: list[dict], refs: dict, latents: dict) -> dict:
+    """The continuum's curves: per policy, n_s and region (training and held-out, by
+    latent value), the region's latent value beside its APR (normalised as the main
+    table: by GM on a training region, by LM_own on a held-out one), R_c and D over
+    seeds; LM_own on its own region. ``results``: the learned runs, sorted."""
+    train, held = ([Path(g).name for g in f] for f in region_folders(cfg))
+    value = {Path(k).name: float(v) for k, v in latents.items()}
+    own = _own_runs(results, held)
+    own_ref = {h: _mean_reward(own[h], h) for h in held}
+    own_name = the_reference(SCALE, "own").name
+    rows = [_latent_row((None, own_name, h, "held-out"), value[h], own[h], own_ref, refs)
+            for h in held]  # fmt: skip
+    for n in sorted(cfg.n_s):
+        runs = [r for r in results if r["n_s"] == n]
+        gm_ref = _gm_ref(runs, train[:n])
+        for policy in scale_learners(cfg.family):
+            mine = [r for r in runs if r["policy"] == policy.name]
+            for g in sorted(train[:n] + held, key=lambda g: value[g]):
+                tested, reference = ("training", gm_ref) if g in gm_ref else ("held-out", own_ref)
+                key = (n, policy.name, g, tested)
+                rows.append(_latent_row(key, value[g], mine, reference, refs))
+    return {"field": FAMILIES[cfg.family].latent, "rows": rows}
+
+
+def _latent_row(key: tuple, value: float, runs: list[dict], reference: dict, refs: dict) -> dict:
+    """One row: ``key`` = (n_s, policy, region, tested on), the region's latent value."""
+    n, policy, region, tested = key
+    row = _row(runs, [region], reference, "default", refs)
+    return {
+        "n_s": n, "policy": policy, "region": region, "tested": tested, "latent": value,
+        **{k: row[k] for k in ("seeds", "apr", "collision_rate", "D", "mean_reward")},
+        "per_seed": {k: row["per_seed"][k] for k in ("apr", "collision_rate")},
+    }  # fmt: skip
 
 
 def gm_fallback(cfg: ScaleConfig, positions: dict) -> dict:
@@ -155,6 +212,7 @@ def markdown_scale(summary: dict, ranking: str = "") -> str:
         _head(summary),
         _main_table(summary),
         _zero_shot_table(summary),
+        _latent_lines(summary),
         _params_table(summary),
         _crash_table(summary),
         _curves_table(summary),
@@ -174,6 +232,9 @@ def _head(summary: dict) -> list[str]:
         f"test episodes per policy, region and seed; ± is the "
         f"{int(100 * summary['ci_level'])}% confidence half-width over seeds.",
     ]
+    if "latent" in summary:
+        values = ", ".join(f"{v:g}" for v in cfg["held_out_latent"])
+        lines.append(f"The held-out regions' {summary['latent']['field']}: {values}.")
     if cfg["quick"]:
         lines.append("QUICK PRESET: tiny budget - the numbers are noise, not findings.")
     return lines
@@ -253,9 +314,36 @@ def _given(row: dict) -> str:
         return f"trained on {row['region']} alone"
     if policy.experts_per_region:
         return "its nearest expert"
+    if policy.oracle:
+        return "the region's true behaviour probabilities"
     if not policy.uses_local:
         return "nothing (it reads no local data)"
     return VARIANTS[row["variant"]]
+
+
+def _latent_lines(summary: dict) -> list[str]:
+    """The latent table (a family with a latent field; none in other results)."""
+    if "latent" not in summary:
+        return []
+    field = summary["latent"]["field"]
+    lines = [
+        "",
+        f"Against the latent parameter {field} (each region's sampled value; the held-out "
+        "regions' pinned, held_out_latent): APR per region, normalised as above (by GM's "
+        "mean return on a training region, by LM_own's on a held-out one), R_c and D; "
+        "LM_oracle is told each region's true value.",
+        "",
+        f"| n_s | policy | region | tested on | {field} | APR | R_c | D |",
+        "|---|---|---|---|---|---|---|---|",
+    ]
+    for row in summary["latent"]["rows"]:
+        n = "-" if row["n_s"] is None else row["n_s"]
+        lines.append(
+            f"| {n} | {row['policy']} | {row['region']} | {row['tested']} | {row['latent']:g} "
+            f"| {_fmt(row['apr'])} | {_fmt(row['collision_rate'], percent=True)} "
+            f"| {_fmt(row['D'])} |"
+        )
+    return lines
 
 
 def _params_table(summary: dict) -> list[str]:
@@ -263,7 +351,7 @@ def _params_table(summary: dict) -> list[str]:
     for row in summary["rows"]:
         if row["n_s"] is not None:
             by_n.setdefault(row["n_s"], {})[row["policy"]] = row["params"]
-    names = [p.name for p in learners(SCALE)]
+    names = [p.name for p in learners(SCALE) if any(p.name in f for f in by_n.values())]
     lines = ["", "Parameters (counted from the trained models):", "",
              "| n_s | " + " | ".join(names) + " |", "|---|" + "---|" * len(names)]  # fmt: skip
     for n, found in sorted(by_n.items()):

@@ -1,0 +1,221 @@
+"""``dle-sumo local-effect RUN``: does a policy's local data move its Q-values at all?
+
+Issue 24 item 5 asks, where DLE does not close a context gap, whether its local data
+reaches its decisions. This drives the run's policy greedily on the test seeds with each
+region's own local data, then replays the same seed and the same actions twice: with
+another region's local data (``evaluate``'s ``swapped``: the next region's) and with none.
+SUMO is deterministic for a seed and a sequence of actions and local data is only part
+of the observation, so the three replays pass through the same traffic states; a replay
+whose vehicles differ from the first run's is cut at that step and counted
+(``diverged``).
+
+Per region and replay it reports, over the decisions (and over those inside the region's
+conflict zone, where the hidden hazard is met): the mean largest change of a Q-value,
+max_a |Q_own(s, a) - Q(s, a)|; the mean action gap of the own-data Q-values (best minus
+second best, the scale a change must reach to matter); and the share of decisions whose
+greedy action changes. A policy whose Q-values do not move is one whose local data
+cannot help it, whatever the data holds.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+import torch
+
+from dle_sumo.agents.obs import to_torch
+from dle_sumo.errors import DLEError, positive_int, region_list, writable_file
+from dle_sumo.experiments.common.setup import make_env, set_threads
+from dle_sumo.experiments.evaluate import EVAL_SEED_BASE, env_regions, load_policy, region_ids
+from dle_sumo.experiments.study.runs import swapped
+from dle_sumo.files.atomic import write_text_atomic
+
+REPLAYS = {"other": "another region's local data", "none": "no local data"}
+
+
+@dataclass
+class Trace:
+    """One replay's observations, the conflict-zone flags, the vehicles seen."""
+
+    obs: list[dict] = field(default_factory=list)
+    in_zone: list[bool] = field(default_factory=list)
+    vehicles: list[np.ndarray] = field(default_factory=list)
+
+
+def drive(env, agent, seed: int, options: dict, zone, actions: list[int] | None) -> tuple:
+    """One episode: greedy (``actions`` None) or the given actions replayed; returns the
+    trace and the actions taken."""
+    obs, info = env.reset(seed=seed, options=options)
+    trace, taken = Trace(), list[int]()
+    done = False
+    while not done and (actions is None or len(taken) < len(actions)):
+        trace.obs.append(obs)
+        trace.in_zone.append(zone[0] <= info["ego_route_pos"] <= zone[1])
+        trace.vehicles.append(np.array(obs["vehicles"]))
+        action = agent.act(obs, info, 0.0, None) if actions is None else actions[len(taken)]
+        taken.append(int(action))
+        obs, _, terminated, truncated, info = env.step(action)
+        done = terminated or truncated
+    return trace, taken
+
+
+def same_states(first: Trace, replay: Trace) -> int:
+    """Decisions until the replay's vehicles first differ from the first run's."""
+    for i, (a, b) in enumerate(zip(first.vehicles, replay.vehicles, strict=False)):
+        if not np.array_equal(a, b):
+            return i
+    return min(len(first.vehicles), len(replay.vehicles))
+
+
+def q_values(agent, observations: list[dict]) -> np.ndarray:
+    net = agent.policy
+    keys = net.input_keys
+    batch = {k: np.stack([np.asarray(o[k]) for o in observations]) for k in keys}
+    with torch.inference_mode():
+        return net(to_torch(batch, agent.device)).cpu().numpy().astype(np.float64)
+
+
+def summarise(own: np.ndarray, other: np.ndarray, zone: np.ndarray) -> dict:
+    """A replay's Q-values against the own-data ones at the same states."""
+    change = np.abs(own - other).max(axis=1)
+    flipped = own.argmax(axis=1) != other.argmax(axis=1)
+
+    def mean(x, where):
+        return float(x[where].mean()) if where.any() else None
+
+    everywhere = np.ones(len(own), dtype=bool)
+    return {
+        "decisions": int(len(own)),
+        "mean_q_change": mean(change, everywhere),
+        "greedy_changed": mean(flipped.astype(float), everywhere),
+        "zone_decisions": int(zone.sum()),
+        "zone_mean_q_change": mean(change, zone),
+        "zone_greedy_changed": mean(flipped.astype(float), zone),
+    }
+
+
+def probe(
+    run_dir: Path,
+    regions: list[str],
+    episodes: int,
+    seed_base: int = EVAL_SEED_BASE,
+    which: str = "best",
+) -> dict:
+    """The run's policy on each region's test seeds, its Q-values replayed (module doc)."""
+    set_threads(1)
+    agent, saved = load_policy(run_dir, which=which)
+    if not agent.use_local:
+        raise DLEError(f"{run_dir}: agent {saved['agent']!r} reads no local data; nothing to probe")
+    if len(regions) < 2:
+        raise DLEError("--regions: name at least two (each replay takes the next one's data)")
+    donors = swapped(regions)
+    env = make_env(regions, saved["env_config"])
+    try:
+        known = env_regions(env)
+        out = {}
+        for name, region_id in zip(regions, region_ids(env, regions), strict=True):
+            zone = known[region_id].ego.conflict_zone
+            out[name] = _probe_region(env, agent, name, donors[name], zone, episodes, seed_base)
+    finally:
+        env.close()
+    return {
+        "run": str(run_dir),
+        "model": saved["model"],
+        "episodes": episodes,
+        "seeds": [seed_base, seed_base + episodes - 1],
+        "regions": out,
+    }
+
+
+def _probe_region(env, agent, name, donor, zone, episodes, seed_base) -> dict:
+    options = {
+        "other": {"region": name, "local_data": True, "local_data_from": donor},
+        "none": {"region": name, "local_data": False},
+    }
+    own_q: dict[str, list] = {k: [] for k in REPLAYS}
+    replay_q: dict[str, list] = {k: [] for k in REPLAYS}
+    zones: dict[str, list] = {k: [] for k in REPLAYS}
+    gaps, diverged = [], {k: 0 for k in REPLAYS}
+    for i in range(episodes):
+        seed = seed_base + i
+        first, actions = drive(env, agent, seed, {"region": name, "local_data": True}, zone, None)
+        q_own = q_values(agent, first.obs)
+        top = np.sort(q_own, axis=1)
+        gaps.extend(top[:, -1] - top[:, -2])
+        for key, opts in options.items():
+            replay, _ = drive(env, agent, seed, opts, zone, actions)
+            n = same_states(first, replay)
+            diverged[key] += int(n < len(first.obs))
+            own_q[key].append(q_own[:n])
+            replay_q[key].append(q_values(agent, replay.obs[:n]) if n else q_own[:0])
+            zones[key].append(np.asarray(first.in_zone[:n], dtype=bool))
+    result = {"local_data_from": donor, "mean_action_gap": float(np.mean(gaps))}
+    for key in REPLAYS:
+        found = summarise(
+            np.concatenate(own_q[key]), np.concatenate(replay_q[key]), np.concatenate(zones[key])
+        )
+        result[key] = {**found, "diverged_episodes": diverged[key]}
+    return result
+
+
+def markdown(result: dict) -> str:
+    rows = [
+        "| region | replay | decisions | mean action gap | mean Q change | greedy changed "
+        "| in the zone: Q change | greedy changed |",
+        "|---|---|---|---|---|---|---|---|",
+    ]
+    for name, r in result["regions"].items():
+        for key, what in REPLAYS.items():
+            s = r[key]
+            what = f"{what} ({r['local_data_from']})" if key == "other" else what
+            cells = [
+                s["mean_q_change"],
+                s["greedy_changed"],
+                s["zone_mean_q_change"],
+                s["zone_greedy_changed"],
+            ]
+            shown = ["-" if c is None else f"{c:.3g}" for c in cells]
+            rows.append(
+                f"| {name} | {what} | {s['decisions']} | {r['mean_action_gap']:.3g} | "
+                + " | ".join(shown)
+                + " |"
+            )
+    return "\n".join(rows)
+
+
+def add_arguments(p: argparse.ArgumentParser) -> None:
+    p.add_argument("run", type=Path, help="a training run directory of a policy with local data")
+    p.add_argument(
+        "--regions",
+        type=region_list,
+        default=None,
+        help="regions to drive (default: the run's training regions; two at least)",
+    )
+    p.add_argument(
+        "--episodes", type=positive_int, default=20, help="test seeds per region (default 20)"
+    )
+    p.add_argument("--model", choices=("best", "final"), default="best", help="which weights")
+    p.add_argument("--out", type=Path, default=None, help="also write the JSON here")
+
+
+def main(args: argparse.Namespace) -> int:
+    out = writable_file(args.out) if args.out is not None else None
+    regions = args.regions
+    if regions is None:
+        config = Path(args.run) / "config.json"
+        try:
+            regions = list(json.loads(config.read_text())["regions"])
+        except (OSError, ValueError, KeyError, TypeError):
+            raise DLEError(f"{config}: no run config with its regions; give --regions") from None
+    result = probe(Path(args.run), regions, args.episodes, which=args.model)
+    text = json.dumps(result, indent=2)
+    if out is not None:
+        write_text_atomic(out, text)
+    print(text)
+    print(markdown(result), file=sys.stderr)
+    return 0

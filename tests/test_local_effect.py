@@ -1,0 +1,44 @@
+"""``dle-sumo local-effect``: a DLE policy's Q-values at the same traffic states with its
+region's local data, another region's and none (issue 24 item 5)."""
+
+from __future__ import annotations
+
+import pytest
+
+from dle_sumo.cli import main
+from dle_sumo.errors import DLEError
+from dle_sumo.experiments.local_effect import probe
+from dle_sumo.experiments.train import TrainConfig, train
+
+PAIR = ["tjunction_hidden_1", "tjunction_hidden_2"]
+
+
+def _run(tmp_path, agent: str):
+    cfg = TrainConfig(
+        agent=agent, regions=tuple(PAIR), steps=120, out=str(tmp_path / agent), seed=0,
+        eval_every=1000, eval_episodes=1, progress=False,
+    )  # fmt: skip
+    train(cfg)
+    return tmp_path / agent
+
+
+def test_replays_pass_the_same_states_and_the_data_moves_the_q_values(tmp_path):
+    result = probe(_run(tmp_path, "dle"), PAIR, episodes=1)
+    for name, other in zip(PAIR, reversed(PAIR), strict=True):
+        found = result["regions"][name]
+        assert found["local_data_from"] == other
+        for replay in ("other", "none"):
+            s = found[replay]
+            assert s["diverged_episodes"] == 0 and s["decisions"] > 0
+            assert 0 <= s["greedy_changed"] <= 1
+            # the encoder reads the lane nodes' statistics: withholding or swapping them
+            # changes the Q-values of an untrained network, by little but not by nothing
+            assert s["mean_q_change"] > 0
+        assert found["mean_action_gap"] >= 0
+
+
+def test_a_policy_without_local_data_is_refused_by_the_api_and_the_command(tmp_path, capsys):
+    with pytest.raises(DLEError, match="reads no local data"):
+        probe(_run(tmp_path, "lm"), PAIR, episodes=1)
+    assert main(["local-effect", str(tmp_path / "lm"), "--regions", PAIR[0]]) == 2
+    assert "reads no local data" in capsys.readouterr().err
