@@ -98,9 +98,12 @@ def test_a_behaviour_whose_net_has_nothing_to_act_on_is_refused(region_copy, tex
     manifest = _with_behaviour(region_copy, text)
     region = load_region(region_copy)
     libsumo.start(["sumo", *sumo_args(region, 1)])
+    runner = BehaviourRunner(region)
     try:
         with pytest.raises(DLEError) as e:
-            BehaviourRunner(region).new_run(1, libsumo)
+            runner.new_run(1, libsumo)
+        with pytest.raises(DLEError):  # and again: the env keeps its runner after a refusal
+            runner.new_run(2, libsumo)
     finally:
         libsumo.close()
     message = str(e.value)

@@ -3,11 +3,12 @@ region's local data, another region's and none (issue 24 item 5)."""
 
 from __future__ import annotations
 
+import numpy as np
 import pytest
 
 from dle_sumo.cli import main
 from dle_sumo.errors import DLEError
-from dle_sumo.experiments.local_effect import probe
+from dle_sumo.experiments.local_effect import Trace, probe, same_states
 from dle_sumo.experiments.train import TrainConfig, train
 
 PAIR = ["tjunction_hidden_1", "tjunction_hidden_2"]
@@ -30,7 +31,6 @@ def test_replays_pass_the_same_states_and_the_data_moves_the_q_values(tmp_path):
         for replay in ("other", "none"):
             s = found[replay]
             assert s["diverged_episodes"] == 0 and s["decisions"] > 0
-            assert 0 <= s["greedy_changed"] <= 1
             # the encoder reads the lane nodes' statistics: withholding or swapping them
             # changes the Q-values of an untrained network, by little but not by nothing
             assert s["mean_q_change"] > 0
@@ -42,3 +42,12 @@ def test_a_policy_without_local_data_is_refused_by_the_api_and_the_command(tmp_p
         probe(_run(tmp_path, "lm"), PAIR, episodes=1)
     assert main(["local-effect", str(tmp_path / "lm"), "--regions", PAIR[0]]) == 2
     assert "reads no local data" in capsys.readouterr().err
+
+
+def test_a_replay_is_cut_where_its_vehicles_first_differ():
+    def trace(*rows):
+        return Trace(vehicles=[np.full((2, 3), v, dtype=np.float32) for v in rows])
+
+    assert same_states(trace(0, 1, 2, 3), trace(0, 1, 2, 3)) == 4
+    assert same_states(trace(0, 1, 2, 3), trace(0, 1, 9, 3)) == 2
+    assert same_states(trace(0, 1, 2, 3), trace(0, 1)) == 2  # the replay ended first

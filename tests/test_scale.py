@@ -244,7 +244,8 @@ def test_bad_held_out_latent_values_are_refused_in_one_line(values, part):
 
 def test_held_out_latent_on_the_command_line_and_in_a_study_saved_before_it(tmp_path, capsys):
     """--held-out-latent parses a list and refuses NaN; a study folder written before the
-    field existed resumes (its old value is the default), another value is refused."""
+    field existed resumes (its old value is the default); a family without a latent field
+    refuses any other value (it would pin nothing, yet make a resumed study differ)."""
     from dle_sumo.cli import build_parser
     from dle_sumo.experiments.study.execute import check_settings
 
@@ -260,8 +261,8 @@ def test_held_out_latent_on_the_command_line_and_in_a_study_saved_before_it(tmp_
     del saved["held_out_latent"]
     (tmp_path / "study.json").write_text(json.dumps(saved))
     check_settings(tmp_path, cfg)
-    with pytest.raises(DLEError, match="held_out_latent"):
-        check_settings(tmp_path, ScaleConfig(out=str(tmp_path), held_out_latent=(0.1, 0.2)))
+    with pytest.raises(DLEError, match="held_out_latent = .* has no latent field"):
+        ScaleConfig(out=str(tmp_path), held_out_latent=(0.1, 0.2))  # merge: nothing to pin
 
 
 def _latent_summary(cfg: ScaleConfig) -> dict:

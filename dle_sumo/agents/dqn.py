@@ -145,10 +145,15 @@ class DQNLearner:
         self.updates = state["updates"]
 
 
-def greedy(net: QNetwork, obs: dict, device: torch.device) -> int:
+def q_values(net: QNetwork, obs: dict, device: torch.device, single: bool = True):
+    """The network's Q-values of an observation (``single``) or a batch of them."""
     with torch.inference_mode():  # no autograd bookkeeping at all: the decision latency
         inputs = {key: obs[key] for key in net.input_keys}  # LM and GM skip the lane nodes
-        return int(net(to_torch(inputs, device, single=True)).argmax(dim=1)[0])
+        return net(to_torch(inputs, device, single=single))
+
+
+def greedy(net: QNetwork, obs: dict, device: torch.device) -> int:
+    return int(q_values(net, obs, device).argmax(dim=1)[0])
 
 
 def epsilon_greedy(net, obs, epsilon: float, rng: np.random.Generator | None, device) -> int:

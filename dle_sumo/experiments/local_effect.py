@@ -11,8 +11,9 @@ whose vehicles differ from the first run's is cut at that step and counted
 
 Per region and replay it reports, over the decisions (and over those inside the region's
 conflict zone, where the hidden hazard is met): the mean largest change of a Q-value,
-max_a |Q_own(s, a) - Q(s, a)|; the mean action gap of the own-data Q-values (best minus
-second best, the scale a change must reach to matter); and the share of decisions whose
+max_a |Q_own(s, a) - Q(s, a)|; the mean action gap of the own-data Q-values over the same
+decisions (best minus second best, the scale a change must reach to matter); and the
+share of decisions whose
 greedy action changes. A policy whose Q-values do not move is one whose local data
 cannot help it, whatever the data holds.
 """
@@ -26,9 +27,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
-import torch
 
-from dle_sumo.agents.obs import to_torch
+from dle_sumo.agents.dqn import q_values
 from dle_sumo.errors import DLEError, positive_int, region_list, writable_file
 from dle_sumo.experiments.common.setup import make_env, set_threads
 from dle_sumo.experiments.evaluate import EVAL_SEED_BASE, env_regions, load_policy, region_ids
@@ -72,12 +72,10 @@ def same_states(first: Trace, replay: Trace) -> int:
     return min(len(first.vehicles), len(replay.vehicles))
 
 
-def q_values(agent, observations: list[dict]) -> np.ndarray:
-    net = agent.policy
-    keys = net.input_keys
-    batch = {k: np.stack([np.asarray(o[k]) for o in observations]) for k in keys}
-    with torch.inference_mode():
-        return net(to_torch(batch, agent.device)).cpu().numpy().astype(np.float64)
+def q_batch(agent, observations: list[dict]) -> np.ndarray:
+    """The Q-values the agent's greedy act reads, for a list of observations."""
+    batch = {k: np.stack([np.asarray(o[k]) for o in observations]) for k in observations[0]}
+    return q_values(agent.policy, batch, agent.device, single=False).numpy().astype(np.float64)
 
 
 def summarise(own: np.ndarray, other: np.ndarray, zone: np.ndarray) -> dict:
@@ -107,6 +105,8 @@ def probe(
     which: str = "best",
 ) -> dict:
     """The run's policy on each region's test seeds, its Q-values replayed (module doc)."""
+    if episodes < 1:
+        raise DLEError(f"--episodes must be >= 1, got {episodes}")
     set_threads(1)
     agent, saved = load_policy(run_dir, which=which)
     if not agent.use_local:
@@ -140,21 +140,26 @@ def _probe_region(env, agent, name, donor, zone, episodes, seed_base) -> dict:
     own_q: dict[str, list] = {k: [] for k in REPLAYS}
     replay_q: dict[str, list] = {k: [] for k in REPLAYS}
     zones: dict[str, list] = {k: [] for k in REPLAYS}
-    gaps, diverged = [], {k: 0 for k in REPLAYS}
+    gaps, gap_zone, diverged = [], [], {k: 0 for k in REPLAYS}
     for i in range(episodes):
         seed = seed_base + i
         first, actions = drive(env, agent, seed, {"region": name, "local_data": True}, zone, None)
-        q_own = q_values(agent, first.obs)
+        q_own = q_batch(agent, first.obs)
         top = np.sort(q_own, axis=1)
         gaps.extend(top[:, -1] - top[:, -2])
+        gap_zone.extend((top[:, -1] - top[:, -2])[np.asarray(first.in_zone, dtype=bool)])
         for key, opts in options.items():
             replay, _ = drive(env, agent, seed, opts, zone, actions)
             n = same_states(first, replay)
             diverged[key] += int(n < len(first.obs))
             own_q[key].append(q_own[:n])
-            replay_q[key].append(q_values(agent, replay.obs[:n]) if n else q_own[:0])
+            replay_q[key].append(q_batch(agent, replay.obs[:n]) if n else q_own[:0])
             zones[key].append(np.asarray(first.in_zone[:n], dtype=bool))
-    result = {"local_data_from": donor, "mean_action_gap": float(np.mean(gaps))}
+    result = {
+        "local_data_from": donor,
+        "mean_action_gap": float(np.mean(gaps)),
+        "zone_mean_action_gap": float(np.mean(gap_zone)) if gap_zone else None,
+    }
     for key in REPLAYS:
         found = summarise(
             np.concatenate(own_q[key]), np.concatenate(replay_q[key]), np.concatenate(zones[key])
@@ -165,26 +170,21 @@ def _probe_region(env, agent, name, donor, zone, episodes, seed_base) -> dict:
 
 def markdown(result: dict) -> str:
     rows = [
-        "| region | replay | decisions | mean action gap | mean Q change | greedy changed "
-        "| in the zone: Q change | greedy changed |",
-        "|---|---|---|---|---|---|---|---|",
+        "| region | replay | decisions | action gap | Q change | greedy changed | in the zone: "
+        "decisions | action gap | Q change | greedy changed |",
+        "|---|---|---|---|---|---|---|---|---|---|",
     ]
     for name, r in result["regions"].items():
         for key, what in REPLAYS.items():
             s = r[key]
             what = f"{what} ({r['local_data_from']})" if key == "other" else what
             cells = [
-                s["mean_q_change"],
-                s["greedy_changed"],
-                s["zone_mean_q_change"],
+                r["mean_action_gap"], s["mean_q_change"], s["greedy_changed"],
+                s["zone_decisions"], r["zone_mean_action_gap"], s["zone_mean_q_change"],
                 s["zone_greedy_changed"],
-            ]
+            ]  # fmt: skip
             shown = ["-" if c is None else f"{c:.3g}" for c in cells]
-            rows.append(
-                f"| {name} | {what} | {s['decisions']} | {r['mean_action_gap']:.3g} | "
-                + " | ".join(shown)
-                + " |"
-            )
+            rows.append(f"| {name} | {what} | {s['decisions']} | " + " | ".join(shown) + " |")
     return "\n".join(rows)
 
 
@@ -209,9 +209,11 @@ def main(args: argparse.Namespace) -> int:
     if regions is None:
         config = Path(args.run) / "config.json"
         try:
-            regions = list(json.loads(config.read_text())["regions"])
+            regions = json.loads(config.read_text())["regions"]
         except (OSError, ValueError, KeyError, TypeError):
-            raise DLEError(f"{config}: no run config with its regions; give --regions") from None
+            regions = None
+        if not isinstance(regions, list) or not all(isinstance(r, str) for r in regions):
+            raise DLEError(f"{config}: no run config with its regions; give --regions")
     result = probe(Path(args.run), regions, args.episodes, which=args.model)
     text = json.dumps(result, indent=2)
     if out is not None:

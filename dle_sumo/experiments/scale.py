@@ -29,7 +29,7 @@ import time
 from dataclasses import replace
 from pathlib import Path
 
-from dle_sumo.errors import writable_dir
+from dle_sumo.errors import DLEError, writable_dir
 from dle_sumo.experiments.common.flags import add_config_flags, config_from_args
 from dle_sumo.experiments.make_regions import (
     MARKER,
@@ -84,6 +84,14 @@ def ensure_regions(cfg: ScaleConfig, log=print) -> Path:
     return folder
 
 
+def latent_value(folder: str, field: str) -> float:
+    """A generated region's latent value, as built (its sampled.json)."""
+    value = sampled_values(folder).get(field)
+    if isinstance(value, bool) or not isinstance(value, int | float):
+        raise DLEError(f"{folder}/sampled.json: no number for the latent field {field!r}")
+    return float(value)
+
+
 def scale_study(cfg: ScaleConfig) -> dict:
     out = Path(cfg.out)
     out.mkdir(parents=True, exist_ok=True)
@@ -97,7 +105,7 @@ def scale_study(cfg: ScaleConfig) -> dict:
         train, held = region_folders(cfg)
         positions = {g: load_region(g).global_position for g in train + held}
         latent = FAMILIES[cfg.family].latent
-        latents = {g: sampled_values(g)[latent] for g in train + held} if latent else None
+        latents = {g: latent_value(g, latent) for g in train + held} if latent else None
         summary = {
             **summarise_scale(cfg, results, positions, latents),
             **timing(cfg, results, start),

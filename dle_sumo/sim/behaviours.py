@@ -74,6 +74,7 @@ class BehaviourRunner:
         self.cutting.clear()
         if not self.major and not self.minor:
             self._approaches(sumo)
+        self._check_net()  # every run: a session keeps the runner after a refusal
 
     def _approaches(self, sumo) -> None:
         """Each junction's incoming lanes, minor (only yielding links) or major, from SUMO."""
@@ -85,7 +86,6 @@ class BehaviourRunner:
             side = self.minor if not any(link[1] for link in links) else self.major
             side.setdefault(junction, []).append((lane, sumo.lane.getLength(lane)))
         self.ending = ending_lanes(sumo)
-        self._check_net()
 
     def _check_net(self) -> None:
         """A behaviour whose net has nothing for it to act on is refused, not left idle:

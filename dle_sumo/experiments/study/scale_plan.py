@@ -91,8 +91,14 @@ class ScaleConfig(Config):
             raise DLEError("scale study config: n_s needs at least one number of regions")
         if len(set(self.n_s)) != len(self.n_s):
             raise DLEError(f"scale study config: n_s = {self.n_s} repeats a value")
-        if FAMILIES[self.family].latent is not None:
-            where = f"{self.WHERE}: held_out_latent"
+        where = f"{self.WHERE}: held_out_latent"
+        if FAMILIES[self.family].latent is None:
+            if self.held_out_latent != self.OLD_VALUES["held_out_latent"]:
+                raise DLEError(
+                    f"{where} = {self.held_out_latent}: family {self.family} has no latent "
+                    "field to pin (only a family with Family.latent has)"
+                )
+        else:
             latent_values(self.family, self.held_out_latent, where)
             if len(self.held_out_latent) != self.held_out:
                 raise DLEError(
