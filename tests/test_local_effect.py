@@ -10,6 +10,7 @@ from dle_sumo.cli import main
 from dle_sumo.errors import DLEError
 from dle_sumo.experiments.local_effect import Trace, probe, same_states
 from dle_sumo.experiments.train import TrainConfig, train
+from dle_sumo.local.schema import STAT_NAMES
 
 PAIR = ["tjunction_hidden_1", "tjunction_hidden_2"]
 
@@ -35,6 +36,8 @@ def test_replays_pass_the_same_states_and_the_data_moves_the_q_values(tmp_path):
             # changes the Q-values of an untrained network, by little but not by nothing
             assert s["mean_q_change"] > 0
         assert found["mean_action_gap"] >= 0
+        seen = found["other"]["seen_stat_change"]
+        assert set(seen) == set(STAT_NAMES) and max(seen.values()) > 0  # the pair's data differ
 
 
 def test_a_policy_without_local_data_is_refused_by_the_api_and_the_command(tmp_path, capsys):

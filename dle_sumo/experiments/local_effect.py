@@ -14,8 +14,11 @@ conflict zone, where the hidden hazard is met): the mean largest change of a Q-v
 max_a |Q_own(s, a) - Q(s, a)|; the mean action gap of the own-data Q-values over the same
 decisions (best minus second best, the scale a change must reach to matter); and the
 share of decisions whose
-greedy action changes. A policy whose Q-values do not move is one whose local data
-cannot help it, whatever the data holds.
+greedy action changes. For the other region's data also each local statistic's mean
+largest change over the lane nodes in view (``seen_stat_change``; in the zone
+``zone_seen_stat_change``; the encoder's normalised units): whether the statistics that
+tell the regions apart reach the observation where the hazard is met. A policy whose
+Q-values do not move is one whose local data cannot help it, whatever the data holds.
 """
 
 from __future__ import annotations
@@ -28,12 +31,14 @@ from pathlib import Path
 
 import numpy as np
 
+from dle_sumo import spec
 from dle_sumo.agents.dqn import q_values
 from dle_sumo.errors import DLEError, positive_int, region_list, writable_file
 from dle_sumo.experiments.common.setup import make_env, set_threads
 from dle_sumo.experiments.evaluate import EVAL_SEED_BASE, env_regions, load_policy, region_ids
 from dle_sumo.experiments.study.runs import swapped
 from dle_sumo.files.atomic import write_text_atomic
+from dle_sumo.local.schema import N_STATS, STAT_NAMES
 
 REPLAYS = {"other": "another region's local data", "none": "no local data"}
 
@@ -141,6 +146,7 @@ def _probe_region(env, agent, name, donor, zone, episodes, seed_base) -> dict:
     replay_q: dict[str, list] = {k: [] for k in REPLAYS}
     zones: dict[str, list] = {k: [] for k in REPLAYS}
     gaps, gap_zone, diverged = [], [], {k: 0 for k in REPLAYS}
+    seen: list[np.ndarray] = []  # per decision: each statistic's largest change in view
     for i in range(episodes):
         seed = seed_base + i
         first, actions = drive(env, agent, seed, {"region": name, "local_data": True}, zone, None)
@@ -155,6 +161,8 @@ def _probe_region(env, agent, name, donor, zone, episodes, seed_base) -> dict:
             own_q[key].append(q_own[:n])
             replay_q[key].append(q_batch(agent, replay.obs[:n]) if n else q_own[:0])
             zones[key].append(np.asarray(first.in_zone[:n], dtype=bool))
+            if key == "other":
+                seen.extend(seen_change(first.obs[:n], replay.obs[:n]))
     result = {
         "local_data_from": donor,
         "mean_action_gap": float(np.mean(gaps)),
@@ -165,7 +173,27 @@ def _probe_region(env, agent, name, donor, zone, episodes, seed_base) -> dict:
             np.concatenate(own_q[key]), np.concatenate(replay_q[key]), np.concatenate(zones[key])
         )
         result[key] = {**found, "diverged_episodes": diverged[key]}
+    in_zone = np.concatenate(zones["other"])
+    changes = np.asarray(seen).reshape(-1, N_STATS)
+    for label, where in (("seen", np.ones(len(in_zone), dtype=bool)), ("zone_seen", in_zone)):
+        result["other"][f"{label}_stat_change"] = {
+            stat: float(changes[where, j].mean()) if where.any() else None
+            for j, stat in enumerate(STAT_NAMES)
+        }
     return result
+
+
+def seen_change(own: list[dict], other: list[dict]) -> list[np.ndarray]:
+    """Per decision, each local statistic's largest change over the lane nodes in the
+    observation (normalised units, as the encoder reads them): what swapping the data
+    puts in front of the network."""
+    stats = slice(spec.NODE_GEOMETRY, spec.NODE_GEOMETRY + N_STATS)
+    out = []
+    for a, b in zip(own, other, strict=True):
+        mask = np.asarray(a["node_mask"], dtype=bool)
+        diff = np.abs(np.asarray(a["nodes"])[mask, stats] - np.asarray(b["nodes"])[mask, stats])
+        out.append(diff.max(axis=0) if len(diff) else np.zeros(N_STATS))
+    return out
 
 
 def markdown(result: dict) -> str:
