@@ -49,7 +49,7 @@ def test_a_policy_without_local_data_is_refused_by_the_api_and_the_command(tmp_p
 
 def test_a_replay_is_cut_where_its_vehicles_first_differ():
     def trace(*rows):
-        return Trace(vehicles=[np.full((2, 3), v, dtype=np.float32) for v in rows])
+        return Trace(obs=[{"vehicles": np.full((2, 3), v, dtype=np.float32)} for v in rows])
 
     assert same_states(trace(0, 1, 2, 3), trace(0, 1, 2, 3)) == 4
     assert same_states(trace(0, 1, 2, 3), trace(0, 1, 9, 3)) == 2

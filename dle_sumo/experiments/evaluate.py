@@ -45,6 +45,7 @@ from dle_sumo.experiments.common.runner import run_episode
 from dle_sumo.experiments.common.setup import check_device, check_env_config, make_env, set_threads
 from dle_sumo.experiments.region_check import PARK, compare_policies
 from dle_sumo.files.atomic import write_text_atomic
+from dle_sumo.files.json_table import read_table
 from dle_sumo.files.lock import FolderLock
 from dle_sumo.regions import Region, distinct_regions, load_region
 
@@ -198,12 +199,7 @@ def check_against_run(saved: dict, path: Path, config: Path) -> None:
     copied in, edited env settings) is refused; a model file alone is checked by itself."""
     if not config.is_file():
         return
-    try:
-        run = json.loads(config.read_text())
-    except (OSError, ValueError) as exc:
-        raise DLEError(f"{config}: not readable as JSON ({exc})") from None
-    if not isinstance(run, dict):
-        raise DLEError(f"{config}: not a run config (a {type(run).__name__})")
+    run = read_table(config, "the run config")
     diff = differences({k: run.get(k) for k in RECORDED}, {k: saved[k] for k in RECORDED})
     if diff:
         shown = "; ".join(d.replace("(now ", f"({path.name}: ") for d in diff)

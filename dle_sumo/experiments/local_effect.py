@@ -45,11 +45,10 @@ REPLAYS = {"other": "another region's local data", "none": "no local data"}
 
 @dataclass
 class Trace:
-    """One replay's observations, the conflict-zone flags, the vehicles seen."""
+    """One replay's observations and, per decision, whether it was in the conflict zone."""
 
     obs: list[dict] = field(default_factory=list)
     in_zone: list[bool] = field(default_factory=list)
-    vehicles: list[np.ndarray] = field(default_factory=list)
 
 
 def drive(env, agent, seed: int, options: dict, zone, actions: list[int] | None) -> tuple:
@@ -61,7 +60,6 @@ def drive(env, agent, seed: int, options: dict, zone, actions: list[int] | None)
     while not done and (actions is None or len(taken) < len(actions)):
         trace.obs.append(obs)
         trace.in_zone.append(zone[0] <= info["ego_route_pos"] <= zone[1])
-        trace.vehicles.append(np.array(obs["vehicles"]))
         action = agent.act(obs, info, 0.0, None) if actions is None else actions[len(taken)]
         taken.append(int(action))
         obs, _, terminated, truncated, info = env.step(action)
@@ -71,10 +69,10 @@ def drive(env, agent, seed: int, options: dict, zone, actions: list[int] | None)
 
 def same_states(first: Trace, replay: Trace) -> int:
     """Decisions until the replay's vehicles first differ from the first run's."""
-    for i, (a, b) in enumerate(zip(first.vehicles, replay.vehicles, strict=False)):
-        if not np.array_equal(a, b):
+    for i, (a, b) in enumerate(zip(first.obs, replay.obs, strict=False)):
+        if not np.array_equal(a["vehicles"], b["vehicles"]):
             return i
-    return min(len(first.vehicles), len(replay.vehicles))
+    return min(len(first.obs), len(replay.obs))
 
 
 def q_batch(agent, observations: list[dict]) -> np.ndarray:
@@ -104,18 +102,20 @@ def summarise(own: np.ndarray, other: np.ndarray, zone: np.ndarray) -> dict:
 
 def probe(
     run_dir: Path,
-    regions: list[str],
+    regions: list[str] | None,
     episodes: int,
     seed_base: int = EVAL_SEED_BASE,
     which: str = "best",
 ) -> dict:
-    """The run's policy on each region's test seeds, its Q-values replayed (module doc)."""
+    """The run's policy on each region's test seeds, its Q-values replayed (module doc);
+    ``regions`` None: the ones it trained on."""
     if episodes < 1:
         raise DLEError(f"--episodes must be >= 1, got {episodes}")
     set_threads(1)
     agent, saved = load_policy(run_dir, which=which)
     if not agent.use_local:
         raise DLEError(f"{run_dir}: agent {saved['agent']!r} reads no local data; nothing to probe")
+    regions = list(saved["regions"]) if regions is None else regions
     if len(regions) < 2:
         raise DLEError("--regions: name at least two (each replay takes the next one's data)")
     donors = swapped(regions)
@@ -233,16 +233,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
 
 def main(args: argparse.Namespace) -> int:
     out = writable_file(args.out) if args.out is not None else None
-    regions = args.regions
-    if regions is None:
-        config = Path(args.run) / "config.json"
-        try:
-            regions = json.loads(config.read_text())["regions"]
-        except (OSError, ValueError, KeyError, TypeError):
-            regions = None
-        if not isinstance(regions, list) or not all(isinstance(r, str) for r in regions):
-            raise DLEError(f"{config}: no run config with its regions; give --regions")
-    result = probe(Path(args.run), regions, args.episodes, which=args.model)
+    result = probe(Path(args.run), args.regions, args.episodes, which=args.model)
     text = json.dumps(result, indent=2)
     if out is not None:
         write_text_atomic(out, text)

@@ -34,6 +34,7 @@ from tqdm import tqdm
 from dle_sumo.errors import DLEError, cli_number, nonneg_int, number, positive_int, writable_dir
 from dle_sumo.experiments.region_check import check_regions, markdown_table
 from dle_sumo.files.atomic import is_temp, remove_stale_temps, temp_path
+from dle_sumo.files.json_table import read_table
 from dle_sumo.files.lock import claim
 from dle_sumo.local.collect import collect_sumo
 from dle_sumo.local.container import save_container
@@ -190,14 +191,7 @@ def write_region(folder: Path, region_id: str, family: str, values: dict, pair: 
 
 def sampled_values(folder: str | Path) -> dict:
     """A generated region's values as built (its ``sampled.json``)."""
-    path = Path(folder) / SAMPLED
-    try:
-        values = json.loads(path.read_text())
-    except (OSError, ValueError) as exc:
-        raise DLEError(f"{path}: cannot read the region's sampled values ({exc})") from None
-    if not isinstance(values, dict):
-        raise DLEError(f"{path}: expected a table of sampled values")
-    return values
+    return read_table(Path(folder) / SAMPLED, "the region's sampled values")
 
 
 def collect_region(region: Region, cfg: GenerateConfig, progress: bool = False) -> None:
