@@ -88,13 +88,14 @@ def test_the_oracle_learns_values_that_differ_by_region_alone():
 
 
 def test_the_latent_oracle_is_told_the_true_parameter_on_a_region_it_never_trained_on():
-    """Its context is info["latent"] (a kind of BEHAVIOURS each, in order), not a one-hot:
+    """Its context is info["latent"] (a kind of LATENT_KINDS each, in order), not a one-hot:
     on a held-out region it is told as much as on a training one, and what it is told
     changes its values; the same slot layout as LM_oracle's, one entry per kind."""
     agent = make_agent("latent_oracle", small(), REGIONS)
     assert isinstance(agent, LatentOracleAgent) and isinstance(agent, OracleAgent)
     obs = random_obs(np.random.default_rng(4), False)
-    held = {"region": "held_out", "step": 0, "latent": {"pull_out": 0.9, "cut_in": 0.0}}
+    latent = {"pull_out": 0.9, "cut_in": 0.0, "tailgate": 0.4}  # tailgate: not a kind it reads
+    held = {"region": "held_out", "step": 0, "latent": latent}
     assert agent.context(held).tolist() == pytest.approx([0.9, 0.0])
     assert agent.act(obs, held, 0.0, None) in range(5)
     net = agent.learner.net
@@ -111,19 +112,21 @@ def test_the_latent_oracle_is_told_the_true_parameter_on_a_region_it_never_train
 
 def test_the_env_tells_a_shipped_hidden_regions_declared_probabilities():
     """info["latent"] is the manifest's: pull_out 1 at tjunction_hidden_2, 0 at _1 (no
-    cut_in in either); merge_hidden_2 declares a cut_in."""
+    cut_in in either); merge_hidden_2 declares a cut_in; tjunction_tailgate_1 a tailgate."""
     from dle_sumo.env.dle_env import DLESumoEnv
     from dle_sumo.regions import load_region
 
-    assert load_region("tjunction_hidden_1").latent == {"pull_out": 0.0, "cut_in": 0.0}
-    assert load_region("merge_hidden_2").latent == {"pull_out": 0.0, "cut_in": 1.0}
-    assert load_region("merge_1").latent == {"pull_out": 0.0, "cut_in": 0.0}
+    none = {"pull_out": 0.0, "cut_in": 0.0, "tailgate": 0.0}
+    assert load_region("tjunction_hidden_1").latent == none
+    assert load_region("merge_hidden_2").latent == {**none, "cut_in": 1.0}
+    assert load_region("merge_1").latent == none
+    assert load_region("tjunction_tailgate_1").latent == {**none, "tailgate": 1.0}
     env = DLESumoEnv("tjunction_hidden_2")
     try:
         _, info = env.reset(seed=0)
-        assert info["latent"] == {"pull_out": 1.0, "cut_in": 0.0}
+        assert info["latent"] == {**none, "pull_out": 1.0}
         *_, info = env.step(1)
-        assert info["latent"] == {"pull_out": 1.0, "cut_in": 0.0}
+        assert info["latent"] == {**none, "pull_out": 1.0}
     finally:
         env.close()
 

@@ -1,7 +1,7 @@
 """The hidden-style pairs (networks/README.md, "A hidden-style pair"): the same net and
 route file, regions that differ only in their manifests' declared behaviour (pull_out at
-the T-junctions, cut_in at the merge), which the runner applies through TraCI; and the
-cautious rule C that drives them."""
+the T-junctions, cut_in at the merge, tailgate against pull_out on tjunction_tailgate),
+which the runner applies through TraCI; and the cautious rule C that drives them."""
 
 from __future__ import annotations
 
@@ -22,7 +22,14 @@ from dle_sumo.sim.behaviours import BehaviourRunner
 from dle_sumo.sim.session import sumo_args
 
 OWN_FIELDS = {"id", "name", "global_position"}  # what names a region, not its traffic
-PAIRS = ("tjunction_hidden", "merge_hidden", "tjunction_corridor")
+# each pair's declared probabilities, region 1's behaviours then region 2's
+PROBS = {
+    "tjunction_hidden": [0.0, 1.0],
+    "merge_hidden": [0.0, 1.0],
+    "tjunction_corridor": [0.0, 1.0],
+    "tjunction_tailgate": [1.0, 0.0, 0.0, 1.0],  # tailgate and pull_out, swapped
+}
+PAIRS = tuple(PROBS)
 
 
 @pytest.mark.parametrize("pair", PAIRS)
@@ -32,7 +39,7 @@ def test_the_pair_validates_and_stays_out_of_the_paper_study(pair):
     assert all(r.hidden_context and not r.study for r in regions)
     assert regions[0].net_checksum() == regions[1].net_checksum()
     assert regions[0].route_checksum() == regions[1].route_checksum()
-    assert [b.prob for r in regions for b in r.behaviours] == [0.0, 1.0]
+    assert [b.prob for r in regions for b in r.behaviours] == PROBS[pair]
 
 
 @pytest.mark.parametrize("pair", PAIRS)
@@ -41,8 +48,9 @@ def test_manifests_differ_only_in_names_and_the_behaviours_probability(pair):
     first, second = (tomllib.loads((f / "region.toml").read_text()) for f in folders)
     differ = {k for k in first.keys() | second.keys() if first.get(k) != second.get(k)}
     assert differ == OWN_FIELDS | {"behaviour"}
-    (one,), (two,) = first["behaviour"], second["behaviour"]
-    assert {k for k in one if one[k] != two[k]} == {"prob"}
+    assert len(first["behaviour"]) == len(second["behaviour"])
+    for one, two in zip(first["behaviour"], second["behaviour"], strict=True):
+        assert {k for k in one | two if one.get(k) != two.get(k)} == {"prob"}
 
 
 def _with_behaviour(region_copy, text: str):
@@ -75,6 +83,22 @@ def _with_behaviour(region_copy, text: str):
             'kind = "cut_in"\ndrivers = ["ego"]\nprob = 0.5\nwait_range = 15.0\n',
             "'behaviour[0].wait_range' is pull_out's",
         ),
+        (
+            'kind = "tailgate"\ndrivers = ["ego"]\nprob = 0.5\nwait_range = 15.0\n',
+            "'behaviour[0].wait_range' is pull_out's",
+        ),
+        (
+            'kind = "pull_out"\ndrivers = ["ego"]\nprob = 0.5\nbehind = 30.0\n',
+            "'behaviour[0].behind' is tailgate's",
+        ),
+        (
+            'kind = "tailgate"\ndrivers = ["ego"]\nprob = 0.5\nbehind = nan\n',
+            "'behaviour[0].behind'",
+        ),
+        (
+            'kind = "tailgate"\ndrivers = ["ego"]\nprob = 0.5\nbehind = 0.0\n',
+            "'behaviour[0].behind'",
+        ),
     ],
 )
 def test_bad_behaviours_are_refused_in_one_line(region_copy, text, named):
@@ -90,6 +114,7 @@ def test_bad_behaviours_are_refused_in_one_line(region_copy, text, named):
     [
         ('kind = "cut_in"\ndrivers = ["ego"]\nprob = 0.5\n', "a lane that ends"),
         ('kind = "pull_out"\ndrivers = ["ego"]\nprob = 0.5\n', "a minor approach"),
+        ('kind = "tailgate"\ndrivers = ["ego"]\nprob = 0.5\n', "a junction with a minor"),
     ],
 )
 def test_a_behaviour_whose_net_has_nothing_to_act_on_is_refused(region_copy, text, needs):
@@ -120,8 +145,9 @@ def test_a_declared_behaviour_resolves_distributions_to_their_vtypes():
 
 
 def _acting(region_name: str, seconds: float = 300.0) -> tuple[set[str], set[str]]:
-    """Drivers the runner set going (pull_out) or cutting in (cut_in) in one seeded run
-    without the ego (as collect runs), and the lanes the cutting ones were seen on after."""
+    """Drivers the runner set going (pull_out), cutting in (cut_in) or tailgating in one
+    seeded run without the ego (as collect runs), and the lanes the cutting ones were seen
+    on after."""
     region = load_region(region_name)
     runner = BehaviourRunner(region)
     libsumo.start(["sumo", *sumo_args(region, 1)])
@@ -134,7 +160,7 @@ def _acting(region_name: str, seconds: float = 300.0) -> tuple[set[str], set[str
             if step % 10 == 0:
                 cutting = set(runner.cutting)
                 runner.apply(libsumo)
-                seen |= set(runner.going) | set(runner.cutting)
+                seen |= set(runner.going) | set(runner.cutting) | set(runner.tailing)
                 present = set(libsumo.vehicle.getIDList())
                 after |= {
                     libsumo.vehicle.getLaneID(v)
@@ -150,6 +176,36 @@ def _acting(region_name: str, seconds: float = 300.0) -> tuple[set[str], set[str
 def test_drivers_pull_out_in_front_of_targets_only_where_declared():
     assert _acting("tjunction_hidden_2")[0]  # in front of the "av" drivers
     assert not _acting("tjunction_hidden_1")[0]  # prob 0: they wait as SUMO has them
+
+
+def test_each_region_of_the_tailgate_pair_has_its_own_behaviour_only():
+    tailing, going = (_acting(f"tjunction_tailgate_{n}", 600.0)[0] for n in (1, 2))
+    # main-road drivers both ways, behind the "av" drivers
+    assert tailing and all(v.startswith(("main_", "opp")) for v in tailing)
+    assert going and all(v.startswith("side") for v in going)  # pulled out in front of them
+
+
+@pytest.mark.parametrize("seed", [16, 30, 31])
+def test_a_tailgater_runs_into_an_ego_that_slows_for_a_waiting_side_road_car(seed):
+    """Seeds on which C, slowing for a waiting side-road car, is hit from behind in
+    tjunction_tailgate_1; A, keeping up with the traffic, is not, nor is C on the same
+    seed and traffic without tailgaters (tjunction_hidden_1: the same net and routes)."""
+
+    def crash(name, policy):
+        env = gym.make(ENV_ID, region=name, config=EnvConfig())
+        region = env.unwrapped.regions[0]
+        try:
+            obs, info = env.reset(seed=seed)
+            terminated = truncated = False
+            while not (terminated or truncated):
+                obs, _, terminated, truncated, info = env.step(policy(obs, info, libsumo, region))
+        finally:
+            env.close()
+        return (info.get("crash") or {}).get("kind")
+
+    assert crash("tjunction_tailgate_1", region_check.cautious) == "hit_from_behind"
+    assert crash("tjunction_tailgate_1", region_check.keep_lane) is None
+    assert crash("tjunction_hidden_1", region_check.cautious) is None
 
 
 def test_ramp_drivers_cut_in_only_where_declared():

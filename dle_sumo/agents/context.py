@@ -11,8 +11,8 @@ with each replay slot (n_regions floats, a few bytes against a slot's ~3 KB).
 
 LM_oracle of a continuum (``latent_oracle``, the scaling study on a family with a latent
 field) is the same agent told instead the region's true parameter: the probability the
-region declares for each behaviour kind (``regions/behaviours.BEHAVIOURS``, 0 where it
-declares none), from ``info["latent"]``. Unlike the one-hot it means something on a
+region declares for each kind of ``LATENT_KINDS`` (0 where it declares none), from
+``info["latent"]``. Unlike the one-hot it means something on a
 region it never trained on, so it is the oracle of the held-out regions too.
 
 LM_hist reads the last ``AgentConfig.history`` = k observations (oldest first), each
@@ -37,8 +37,12 @@ from dle_sumo.agents.config import AgentConfig
 from dle_sumo.agents.dqn import DQNAgent, DQNLearner
 from dle_sumo.errors import DLEError
 from dle_sumo.models.qnet import BASIC_KEYS, CONTEXT_KEY, QNetwork
-from dle_sumo.regions.behaviours import BEHAVIOURS
 from dle_sumo.spec import Observation, StepInfo
+
+# the behaviour kinds a latent oracle is told, in order: its input width, so fixed (a
+# kind added to regions/behaviours.BEHAVIOURS later, as tailgate was, would otherwise
+# make every saved latent_oracle model unloadable); the continuum varies pull_out only
+LATENT_KINDS = ("pull_out", "cut_in")
 
 
 def with_context(obs: Observation, one_hot: np.ndarray) -> Observation:
@@ -129,15 +133,15 @@ class LatentOracleAgent(OracleAgent):
 
     @property
     def width(self) -> int:
-        return len(BEHAVIOURS)
+        return len(LATENT_KINDS)
 
     def context(self, info: StepInfo) -> np.ndarray:
-        """The region's declared probability of each kind of ``BEHAVIOURS``, in order."""
+        """The region's declared probability of each kind of ``LATENT_KINDS``, in order."""
         if "latent" not in info:
             raise DLEError(
                 "latent_oracle: the env's info has no 'latent', the region's parameter it is told"
             )
-        return np.array([info["latent"][kind] for kind in BEHAVIOURS], dtype=np.float32)
+        return np.array([info["latent"][kind] for kind in LATENT_KINDS], dtype=np.float32)
 
 
 class HistoryAgent(DQNAgent):

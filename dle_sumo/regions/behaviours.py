@@ -17,7 +17,9 @@ through TraCI by one code path (``dle_sumo/sim/behaviours.py``) in the env and i
     wait_range = 15.0                 # m: a driver this close to its stop line waits
 
 ``cut_in`` reads ``within`` as the target's distance behind the driver, along the lane
-beside the driver's (``wait_range`` is pull_out's only).
+beside the driver's. ``tailgate`` reads it as the target's distance to a junction with a
+side road, as pull_out does, and ``behind`` (m, its own field) as the largest gap from
+the driver to the target ahead of it. ``wait_range`` is pull_out's only.
 """
 
 from __future__ import annotations
@@ -33,8 +35,11 @@ BEHAVIOURS = {
     "disregarding right of way when a target approaches on a major road",
     "cut_in": "a driver on a lane that ends (an on-ramp's acceleration lane) changes into "
     "the lane beside it ahead of a target there, disregarding the gap",
+    "tailgate": "a driver close behind a target nearing a junction with a side road drives "
+    "on at its own desired speed, disregarding the target, until the target has passed it",
 }
-FIELDS = ("kind", "drivers", "targets", "prob", "within", "wait_range")
+FIELDS = ("kind", "drivers", "targets", "prob", "within", "wait_range", "behind")
+OWN_FIELDS = {"wait_range": "pull_out", "behind": "tailgate"}  # a field -> the kind it is for
 MAX_RANGE = 1_000.0  # m: within and wait_range (a junction's approach, not the net)
 
 
@@ -46,7 +51,8 @@ class Behaviour:
     prob: float  # per driver and approaching target
     # m: the target's distance to the junction (pull_out), or behind the driver (cut_in)
     within: tuple[float, float] = (25.0, 50.0)
-    wait_range: float = 15.0  # m: a driver's distance to its stop line
+    wait_range: float = 15.0  # m: a driver's distance to its stop line (pull_out)
+    behind: float = 40.0  # m: a driver's largest gap to the target ahead of it (tailgate)
 
 
 def parse_behaviours(raw, path: Path, routes: RouteFile, ego_vtype: str) -> tuple[Behaviour, ...]:
@@ -67,8 +73,9 @@ def _one(data: dict, at: str, path: Path, routes: RouteFile, ego_vtype: str) -> 
         )
     if "prob" not in data:
         raise DLEError(f"{path}: missing field '{at}.prob'")
-    if kind == "cut_in" and "wait_range" in data:
-        raise DLEError(f"{path}: field '{at}.wait_range' is pull_out's; a cut_in has none")
+    for key, owner in OWN_FIELDS.items():
+        if key in data and kind != owner:
+            raise DLEError(f"{path}: field '{at}.{key}' is {owner}'s; a {kind} has none")
     return Behaviour(
         kind=kind,
         drivers=_vtypes(data, "drivers", at, path, routes, required=True),
@@ -76,6 +83,7 @@ def _one(data: dict, at: str, path: Path, routes: RouteFile, ego_vtype: str) -> 
         prob=_number(data, "prob", at, path, 0.0, 1.0, False, None),
         within=_range(data, "within", at, path, (25.0, 50.0)),
         wait_range=_number(data, "wait_range", at, path, 0.0, MAX_RANGE, True, 15.0),
+        behind=_number(data, "behind", at, path, 0.0, MAX_RANGE, True, 40.0),
     )
 
 

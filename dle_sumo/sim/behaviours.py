@@ -15,6 +15,17 @@ behind it on the lane beside (to the left), ``within`` m back; with probability 
 it changes into that lane at once with SUMO's lane-change mode 0 (TraCI's request
 followed without regard to the others' gaps), ahead of the target. Until then it drives
 as every driver of its group does.
+
+``tailgate``: a driver of the listed vTypes that follows a target, at most ``behind`` m
+behind it, while the target is ``within`` (a range of distances) from a junction with a
+side road on one of its major approaches, draws once for that target; with probability
+``prob`` it gets SUMO's speed mode without "regard safe speed" (31 - 1) and paces itself
+on the traffic, not on the target: its own desired speed, or the speed of the car ahead
+of the target if that is slower. A driver that does not expect a car with right of way
+to slow for a side road, while nothing ahead gives it a reason to (``_close_leader``).
+It drives so until the target has crossed the junction, is no longer its leader, or
+has such a reason. An ego that keeps up with the traffic there meets nothing; one that
+slows for a side-road car is run into from behind.
 """
 
 from __future__ import annotations
@@ -23,12 +34,20 @@ import numpy as np
 
 from dle_sumo.errors import DLEError
 from dle_sumo.regions import MANIFEST, Region
+from dle_sumo.regions.behaviours import MAX_RANGE
 
 DEFAULT_SPEED_MODE = 31  # SUMO's: every check on
 PULL_OUT_SPEED_MODE = DEFAULT_SPEED_MODE - 8  # bit 3 off: right of way at junctions ignored
+TAILGATE_SPEED_MODE = DEFAULT_SPEED_MODE - 1  # bit 0 off: the safe speed to its leader ignored
 DEFAULT_LANE_CHANGE_MODE = 1621  # SUMO's default (0b011001010101)
 CUT_IN_LANE_CHANGE_MODE = 0  # TraCI's lane change followed whatever the gaps (bits 8-9: 0)
 CUT_IN_DURATION = 3.0  # s: how long the requested lane change stays in force
+# a target's leader nearer than CLOSE_AHEAD s (at the target's speed), or closed on
+# within CLOSING s, is a reason to slow that a tailgater sees
+CLOSE_AHEAD, CLOSING = 1.0, 5.0
+# s: a tailgater paces itself on a car this near ahead of its target (at the target's
+# speed, at least PACE_MIN m): one the target must keep behind
+PACE_AHEAD, PACE_MIN = 2.5, 10.0
 # m/s: a driver slower than this at its stop line waits; one still rolling up to it does
 # not pull out (an ego then meets only drivers it could see standing from afar)
 STANDING = 0.5
@@ -65,6 +84,7 @@ class BehaviourRunner:
         self.going: dict[str, str] = {}  # driver -> the approach lane it pulls out of
         self.ending: list[tuple[str, str]] = []  # (lane that ends, the lane to its left)
         self.cutting: dict[str, str] = {}  # driver -> the ending lane it cuts in from
+        self.tailing: dict[str, tuple[str, str]] = {}  # driver -> (target, target's lane)
 
     def new_run(self, seed: int, sumo) -> None:
         """A new episode or collection run: fresh draws, seeded."""
@@ -72,6 +92,7 @@ class BehaviourRunner:
         self.drawn.clear()
         self.going.clear()
         self.cutting.clear()
+        self.tailing.clear()
         if not self.major and not self.minor:
             self._approaches(sumo)
         self._check_net()  # every run: a session keeps the runner after a refusal
@@ -93,6 +114,7 @@ class BehaviourRunner:
         where = {
             "cut_in": (self.ending, "a lane that ends (an on-ramp's acceleration lane)"),
             "pull_out": (self.minor, "a minor approach (a side road that yields)"),
+            "tailgate": (self.minor, "a junction with a minor approach (a side road that yields)"),
         }
         for i, spec in enumerate(self.specs):
             found, what = where[spec.kind]
@@ -104,17 +126,48 @@ class BehaviourRunner:
 
     def apply(self, sumo) -> None:
         self._release(sumo)
+        self._release_tailing(sumo)
+        kinds = {"pull_out": self._pull_out, "cut_in": self._cut_in, "tailgate": self._tailgate}
         for i, spec in enumerate(self.specs):
-            if spec.kind == "cut_in":
-                self._cut_in(sumo, i, spec)
+            kinds[spec.kind](sumo, i, spec)
+
+    def _pull_out(self, sumo, i: int, spec) -> None:
+        for junction, minors in self.minor.items():
+            near = self._approaching(sumo, junction, spec)
+            for lane, length in minors if near else []:
+                driver = self._first_waiting(sumo, lane, length, spec)
+                if driver is not None and self._draws(i, driver, near, spec.prob):
+                    sumo.vehicle.setSpeedMode(driver, PULL_OUT_SPEED_MODE)
+                    self.going[driver] = lane
+
+    def _tailgate(self, sumo, i: int, spec) -> None:
+        """Followers of targets near a junction with a side road stop heeding them, if
+        their draw says so."""
+        for target, lane in self._nearing_side_roads(sumo, spec):
+            if _close_leader(sumo, target):
+                continue  # a car ahead of the target: a reason to slow that the driver sees
+            driver, gap = sumo.vehicle.getFollower(target, spec.behind)
+            if not driver or driver in self.tailing or gap > spec.behind:
                 continue
-            for junction, minors in self.minor.items():
-                near = self._approaching(sumo, junction, spec)
-                for lane, length in minors if near else []:
-                    driver = self._first_waiting(sumo, lane, length, spec)
-                    if driver is not None and self._draws(i, driver, near, spec.prob):
-                        sumo.vehicle.setSpeedMode(driver, PULL_OUT_SPEED_MODE)
-                        self.going[driver] = lane
+            if sumo.vehicle.getTypeID(driver) in spec.drivers and self._draws(
+                i, driver, [target], spec.prob
+            ):
+                sumo.vehicle.setSpeedMode(driver, TAILGATE_SPEED_MODE)
+                sumo.vehicle.setSpeed(driver, _pace(sumo, driver, target))
+                self.tailing[driver] = (target, lane)
+
+    def _nearing_side_roads(self, sumo, spec) -> list[tuple[str, str]]:
+        """(target, its lane) for each target on a major approach ``within`` from a
+        junction that has a minor one."""
+        near, far = spec.within
+        found = []
+        for junction in self.minor:
+            for lane, length in self.major.get(junction, []):
+                for v in sumo.lane.getLastStepVehicleIDs(lane):
+                    to_go = length - sumo.vehicle.getLanePosition(v)
+                    if near <= to_go <= far and sumo.vehicle.getTypeID(v) in spec.targets:
+                        found.append((v, lane))
+        return found
 
     def _cut_in(self, sumo, i: int, spec) -> None:
         """Drivers on an ending lane whose nearest follower beside them is a target within
@@ -178,6 +231,60 @@ class BehaviourRunner:
                 ).startswith(":"):
                     restore(driver)
                     del acting[driver]
+
+    def _release_tailing(self, sumo) -> None:
+        """Tailgaters whose target has crossed the junction, is no longer their leader,
+        or has a reason to slow get SUMO's own speed control back; the others pace again."""
+        if not self.tailing:
+            return
+        present = set(sumo.vehicle.getIDList())
+        for driver, (target, lane) in list(self.tailing.items()):
+            if driver not in present:
+                del self.tailing[driver]
+                continue
+            on_lane = target in present and (
+                sumo.vehicle.getLaneID(target) == lane
+                or sumo.vehicle.getRoadID(target).startswith(":")  # crossing the junction
+            )
+            heeded = on_lane and (
+                _leader(sumo, driver, MAX_RANGE) != target or _close_leader(sumo, target)
+            )
+            if not on_lane or heeded:
+                sumo.vehicle.setSpeed(driver, -1)
+                sumo.vehicle.setSpeedMode(driver, DEFAULT_SPEED_MODE)
+                del self.tailing[driver]
+            else:
+                sumo.vehicle.setSpeed(driver, _pace(sumo, driver, target))
+
+
+def _leader(sumo, vehicle: str, within: float) -> str:
+    """The vehicle's leader within ``within`` m ("" if none; SUMO's lookahead may reach
+    further, so its gap is checked)."""
+    found = sumo.vehicle.getLeader(vehicle, within)
+    return found[0] if found and found[0] and found[1] <= within else ""
+
+
+def _pace(sumo, driver: str, target: str) -> float:
+    """A tailgater's speed: its own desired speed, or the speed of the car ahead of its
+    target if slower (within PACE_AHEAD s): it expects the target to keep up with the
+    traffic ahead, not to slow below it."""
+    own = min(sumo.vehicle.getAllowedSpeed(driver), sumo.vehicle.getMaxSpeed(driver))
+    reach = max(sumo.vehicle.getSpeed(target) * PACE_AHEAD, PACE_MIN)
+    ahead = _leader(sumo, target, reach)
+    return min(own, sumo.vehicle.getSpeed(ahead)) if ahead else own
+
+
+def _close_leader(sumo, vehicle: str) -> str:
+    """Its leader if it gives the vehicle a reason to slow that a follower sees: nearer
+    than CLOSE_AHEAD s at the vehicle's speed, or closing on within CLOSING s."""
+    v = sumo.vehicle.getSpeed(vehicle)
+    found = sumo.vehicle.getLeader(vehicle, max(v * CLOSING, STANDING))
+    if not found or not found[0]:
+        return ""
+    leader, gap = found
+    closing = v - sumo.vehicle.getSpeed(leader)
+    near = gap <= v * CLOSE_AHEAD or (closing > 0 and gap <= closing * CLOSING)
+    return leader if near else ""
 
 
 def _nearest_target(sumo, found: list[tuple[float, str]], spec) -> list[str]:
