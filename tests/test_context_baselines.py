@@ -11,13 +11,20 @@ from fakes import FakeDLEEnv, random_obs
 
 from dle_sumo.agents import checkpoint as ckpt
 from dle_sumo.agents.config import AgentConfig
-from dle_sumo.agents.context import HistoryAgent, LatentOracleAgent, OracleAgent, with_context
+from dle_sumo.agents.context import (
+    LATENT_KINDS,
+    HistoryAgent,
+    LatentOracleAgent,
+    OracleAgent,
+    with_context,
+)
 from dle_sumo.agents.factory import AGENTS, make_agent
 from dle_sumo.agents.obs import to_torch
 from dle_sumo.errors import DLEError
 from dle_sumo.experiments.evaluate import evaluate
 from dle_sumo.experiments.train import TrainConfig, train
 from dle_sumo.models.qnet import CONTEXT_KEY
+from dle_sumo.regions.behaviours import BEHAVIOURS
 
 torch.set_num_threads(1)
 REGIONS = ["fake_1", "fake_2"]
@@ -94,9 +101,12 @@ def test_the_latent_oracle_is_told_the_true_parameter_on_a_region_it_never_train
     agent = make_agent("latent_oracle", small(), REGIONS)
     assert isinstance(agent, LatentOracleAgent) and isinstance(agent, OracleAgent)
     obs = random_obs(np.random.default_rng(4), False)
-    latent = {"pull_out": 0.9, "cut_in": 0.0, "tailgate": 0.4}  # tailgate: not a kind it reads
+    latent = {"pull_out": 0.9, "cut_in": 0.0, "tailgate": 0.0}  # tailgate: not a kind it reads
     held = {"region": "held_out", "step": 0, "latent": latent}
     assert agent.context(held).tolist() == pytest.approx([0.9, 0.0])
+    assert set(LATENT_KINDS) <= set(BEHAVIOURS)
+    with pytest.raises(DLEError, match="declares \\['tailgate'\\]"):  # it would be told nothing
+        agent.context({**held, "latent": {**latent, "tailgate": 0.4}})
     assert agent.act(obs, held, 0.0, None) in range(5)
     net = agent.learner.net
     told, untold = (

@@ -18,7 +18,7 @@ from dle_sumo.env.config import EnvConfig
 from dle_sumo.errors import DLEError
 from dle_sumo.experiments import region_check
 from dle_sumo.regions import NETWORKS_DIR, load_region, regions_of_pair
-from dle_sumo.sim.behaviours import BehaviourRunner
+from dle_sumo.sim.behaviours import DEFAULT_SPEED_MODE, BehaviourRunner
 from dle_sumo.sim.session import sumo_args
 
 OWN_FIELDS = {"id", "name", "global_position"}  # what names a region, not its traffic
@@ -88,6 +88,10 @@ def _with_behaviour(region_copy, text: str):
             "'behaviour[0].wait_range' is pull_out's",
         ),
         (
+            'kind = "tailgate"\ndrivers = ["ego"]\nprob = 0.5\n',
+            "'behaviour[0].drivers' names the ego's vType",
+        ),
+        (
             'kind = "pull_out"\ndrivers = ["ego"]\nprob = 0.5\nbehind = 30.0\n',
             "'behaviour[0].behind' is tailgate's",
         ),
@@ -114,7 +118,7 @@ def test_bad_behaviours_are_refused_in_one_line(region_copy, text, named):
     [
         ('kind = "cut_in"\ndrivers = ["ego"]\nprob = 0.5\n', "a lane that ends"),
         ('kind = "pull_out"\ndrivers = ["ego"]\nprob = 0.5\n', "a minor approach"),
-        ('kind = "tailgate"\ndrivers = ["ego"]\nprob = 0.5\n', "a junction with a minor"),
+        ('kind = "tailgate"\ndrivers = ["car"]\nprob = 0.5\n', "a junction with a minor"),
     ],
 )
 def test_a_behaviour_whose_net_has_nothing_to_act_on_is_refused(region_copy, text, needs):
@@ -144,14 +148,15 @@ def test_a_declared_behaviour_resolves_distributions_to_their_vtypes():
     assert spec.within == (25.0, 50.0) and math.isclose(spec.wait_range, 15.0)
 
 
-def _acting(region_name: str, seconds: float = 300.0) -> tuple[set[str], set[str]]:
-    """Drivers the runner set going (pull_out), cutting in (cut_in) or tailgating in one
-    seeded run without the ego (as collect runs), and the lanes the cutting ones were seen
-    on after."""
+def _acting(region_name: str, seconds: float = 300.0) -> tuple[dict[str, set[str]], set[str]]:
+    """Drivers the runner set acting in one seeded run without the ego (as collect runs),
+    by kind (pull_out: going, cut_in: cutting, tailgate: tailing), and the lanes the
+    cutting ones were seen on after. Every other driver keeps SUMO's own speed mode at
+    every period: a released one gets it back."""
     region = load_region(region_name)
     runner = BehaviourRunner(region)
     libsumo.start(["sumo", *sumo_args(region, 1)])
-    seen: set[str] = set()
+    seen: dict[str, set[str]] = {"pull_out": set(), "cut_in": set(), "tailgate": set()}
     after: set[str] = set()
     try:
         libsumo.simulationStep(region.warmup)
@@ -160,13 +165,19 @@ def _acting(region_name: str, seconds: float = 300.0) -> tuple[set[str], set[str
             if step % 10 == 0:
                 cutting = set(runner.cutting)
                 runner.apply(libsumo)
-                seen |= set(runner.going) | set(runner.cutting) | set(runner.tailing)
+                seen["pull_out"] |= set(runner.going)
+                seen["cut_in"] |= set(runner.cutting)
+                seen["tailgate"] |= set(runner.tailing)
                 present = set(libsumo.vehicle.getIDList())
                 after |= {
                     libsumo.vehicle.getLaneID(v)
                     for v in cutting - set(runner.cutting)
                     if v in present
                 }
+                held = set(runner.going) | set(runner.tailing)
+                assert all(
+                    libsumo.vehicle.getSpeedMode(v) == DEFAULT_SPEED_MODE for v in present - held
+                )
             libsumo.simulationStep()
     finally:
         libsumo.close()
@@ -174,15 +185,16 @@ def _acting(region_name: str, seconds: float = 300.0) -> tuple[set[str], set[str
 
 
 def test_drivers_pull_out_in_front_of_targets_only_where_declared():
-    assert _acting("tjunction_hidden_2")[0]  # in front of the "av" drivers
-    assert not _acting("tjunction_hidden_1")[0]  # prob 0: they wait as SUMO has them
+    assert _acting("tjunction_hidden_2")[0]["pull_out"]  # in front of the "av" drivers
+    assert not any(_acting("tjunction_hidden_1")[0].values())  # prob 0: they wait
 
 
 def test_each_region_of_the_tailgate_pair_has_its_own_behaviour_only():
-    tailing, going = (_acting(f"tjunction_tailgate_{n}", 600.0)[0] for n in (1, 2))
-    # main-road drivers both ways, behind the "av" drivers
-    assert tailing and all(v.startswith(("main_", "opp")) for v in tailing)
-    assert going and all(v.startswith("side") for v in going)  # pulled out in front of them
+    first, second = (_acting(f"tjunction_tailgate_{n}", 600.0)[0] for n in (1, 2))
+    # main-road drivers both ways, behind the "av" drivers; side-road ones in front of them
+    assert first["tailgate"] and all(v.startswith(("main_", "opp")) for v in first["tailgate"])
+    assert second["pull_out"] and all(v.startswith("side") for v in second["pull_out"])
+    assert not first["pull_out"] and not second["tailgate"]
 
 
 @pytest.mark.parametrize("seed", [16, 30, 31])
@@ -210,8 +222,8 @@ def test_a_tailgater_runs_into_an_ego_that_slows_for_a_waiting_side_road_car(see
 
 def test_ramp_drivers_cut_in_only_where_declared():
     seen, after = _acting("merge_hidden_2")
-    assert seen and after and after <= {"main_merge_1"}  # into the lane beside the ramp lane
-    assert not _acting("merge_hidden_1")[0]  # prob 0: they merge as SUMO has them
+    assert seen["cut_in"] and after and after <= {"main_merge_1"}  # into the lane beside
+    assert not any(_acting("merge_hidden_1")[0].values())  # prob 0: they merge as SUMO has them
 
 
 def test_rules_are_named_by_letter():

@@ -141,6 +141,11 @@ class LatentOracleAgent(OracleAgent):
             raise DLEError(
                 "latent_oracle: the env's info has no 'latent', the region's parameter it is told"
             )
+        unread = sorted(k for k, p in info["latent"].items() if k not in LATENT_KINDS and p)
+        if unread:  # told nothing of what sets its region apart, it would learn nothing
+            raise DLEError(
+                f"latent_oracle reads {', '.join(LATENT_KINDS)} only; the region declares {unread}"
+            )
         return np.array([info["latent"][kind] for kind in LATENT_KINDS], dtype=np.float32)
 
 

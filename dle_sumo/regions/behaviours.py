@@ -35,12 +35,12 @@ BEHAVIOURS = {
     "disregarding right of way when a target approaches on a major road",
     "cut_in": "a driver on a lane that ends (an on-ramp's acceleration lane) changes into "
     "the lane beside it ahead of a target there, disregarding the gap",
-    "tailgate": "a driver close behind a target nearing a junction with a side road drives "
-    "on at its own desired speed, disregarding the target, until the target has passed it",
+    "tailgate": "a driver close behind a target nearing a junction with a side road paces "
+    "itself on the traffic ahead, disregarding the target, until the target has crossed",
 }
 FIELDS = ("kind", "drivers", "targets", "prob", "within", "wait_range", "behind")
 OWN_FIELDS = {"wait_range": "pull_out", "behind": "tailgate"}  # a field -> the kind it is for
-MAX_RANGE = 1_000.0  # m: within and wait_range (a junction's approach, not the net)
+MAX_RANGE = 1_000.0  # m: within, wait_range and behind (a junction's approach, not the net)
 
 
 @dataclass(frozen=True)
@@ -49,7 +49,8 @@ class Behaviour:
     drivers: frozenset[str]  # the vType ids that have it (distributions resolved)
     targets: frozenset[str]  # the vType ids it is aimed at, the ego's included
     prob: float  # per driver and approaching target
-    # m: the target's distance to the junction (pull_out), or behind the driver (cut_in)
+    # m: the target's distance to the junction (pull_out, tailgate), or behind the driver
+    # (cut_in)
     within: tuple[float, float] = (25.0, 50.0)
     wait_range: float = 15.0  # m: a driver's distance to its stop line (pull_out)
     behind: float = 40.0  # m: a driver's largest gap to the target ahead of it (tailgate)
@@ -76,7 +77,7 @@ def _one(data: dict, at: str, path: Path, routes: RouteFile, ego_vtype: str) -> 
     for key, owner in OWN_FIELDS.items():
         if key in data and kind != owner:
             raise DLEError(f"{path}: field '{at}.{key}' is {owner}'s; a {kind} has none")
-    return Behaviour(
+    found = Behaviour(
         kind=kind,
         drivers=_vtypes(data, "drivers", at, path, routes, required=True),
         targets=_vtypes(data, "targets", at, path, routes) | {ego_vtype},
@@ -85,6 +86,10 @@ def _one(data: dict, at: str, path: Path, routes: RouteFile, ego_vtype: str) -> 
         wait_range=_number(data, "wait_range", at, path, 0.0, MAX_RANGE, True, 15.0),
         behind=_number(data, "behind", at, path, 0.0, MAX_RANGE, True, 40.0),
     )
+    if kind == "tailgate" and ego_vtype in found.drivers:
+        # the ego is a follower like any other: the runner would take its speed from the env
+        raise DLEError(f"{path}: field '{at}.drivers' names the ego's vType {ego_vtype!r}")
+    return found
 
 
 def _number(data, key, at, path, lo, hi, lo_open, default) -> float:

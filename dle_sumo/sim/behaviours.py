@@ -84,7 +84,8 @@ class BehaviourRunner:
         self.going: dict[str, str] = {}  # driver -> the approach lane it pulls out of
         self.ending: list[tuple[str, str]] = []  # (lane that ends, the lane to its left)
         self.cutting: dict[str, str] = {}  # driver -> the ending lane it cuts in from
-        self.tailing: dict[str, tuple[str, str]] = {}  # driver -> (target, target's lane)
+        # driver -> (its target, the target's approach lane, the junction it approaches)
+        self.tailing: dict[str, tuple[str, str, str]] = {}
 
     def new_run(self, seed: int, sumo) -> None:
         """A new episode or collection run: fresh draws, seeded."""
@@ -125,6 +126,8 @@ class BehaviourRunner:
                 )
 
     def apply(self, sumo) -> None:
+        """Once a decision period: releases first (a released driver may draw anew for
+        another target), then each declared behaviour in manifest order."""
         self._release(sumo)
         self._release_tailing(sumo)
         kinds = {"pull_out": self._pull_out, "cut_in": self._cut_in, "tailgate": self._tailgate}
@@ -143,22 +146,26 @@ class BehaviourRunner:
     def _tailgate(self, sumo, i: int, spec) -> None:
         """Followers of targets near a junction with a side road stop heeding them, if
         their draw says so."""
-        for target, lane in self._nearing_side_roads(sumo, spec):
+        for target, lane, junction in self._nearing_side_roads(sumo, spec):
             if _close_leader(sumo, target):
                 continue  # a car ahead of the target: a reason to slow that the driver sees
             driver, gap = sumo.vehicle.getFollower(target, spec.behind)
             if not driver or driver in self.tailing or gap > spec.behind:
                 continue
-            if sumo.vehicle.getTypeID(driver) in spec.drivers and self._draws(
-                i, driver, [target], spec.prob
+            # the release reads the driver's leader: trigger only where that is the target
+            mine = _leader(sumo, driver, spec.behind) == target
+            if (
+                mine
+                and sumo.vehicle.getTypeID(driver) in spec.drivers
+                and self._draws(i, driver, [target], spec.prob)
             ):
                 sumo.vehicle.setSpeedMode(driver, TAILGATE_SPEED_MODE)
                 sumo.vehicle.setSpeed(driver, _pace(sumo, driver, target))
-                self.tailing[driver] = (target, lane)
+                self.tailing[driver] = (target, lane, junction)
 
-    def _nearing_side_roads(self, sumo, spec) -> list[tuple[str, str]]:
-        """(target, its lane) for each target on a major approach ``within`` from a
-        junction that has a minor one."""
+    def _nearing_side_roads(self, sumo, spec) -> list[tuple[str, str, str]]:
+        """(target, its lane, the junction) for each target on a major approach ``within``
+        from a junction that has a minor one."""
         near, far = spec.within
         found = []
         for junction in self.minor:
@@ -166,7 +173,7 @@ class BehaviourRunner:
                 for v in sumo.lane.getLastStepVehicleIDs(lane):
                     to_go = length - sumo.vehicle.getLanePosition(v)
                     if near <= to_go <= far and sumo.vehicle.getTypeID(v) in spec.targets:
-                        found.append((v, lane))
+                        found.append((v, lane, junction))
         return found
 
     def _cut_in(self, sumo, i: int, spec) -> None:
@@ -238,13 +245,13 @@ class BehaviourRunner:
         if not self.tailing:
             return
         present = set(sumo.vehicle.getIDList())
-        for driver, (target, lane) in list(self.tailing.items()):
+        for driver, (target, lane, junction) in list(self.tailing.items()):
             if driver not in present:
                 del self.tailing[driver]
                 continue
             on_lane = target in present and (
                 sumo.vehicle.getLaneID(target) == lane
-                or sumo.vehicle.getRoadID(target).startswith(":")  # crossing the junction
+                or sumo.vehicle.getRoadID(target).startswith(f":{junction}_")  # crossing it
             )
             heeded = on_lane and (
                 _leader(sumo, driver, MAX_RANGE) != target or _close_leader(sumo, target)
@@ -267,7 +274,8 @@ def _leader(sumo, vehicle: str, within: float) -> str:
 def _pace(sumo, driver: str, target: str) -> float:
     """A tailgater's speed: its own desired speed, or the speed of the car ahead of its
     target if slower (within PACE_AHEAD s): it expects the target to keep up with the
-    traffic ahead, not to slow below it."""
+    traffic ahead, not to slow below it. (SUMO's getAllowedSpeed is the lane's limit
+    times the driver's speed factor: 12.9-13.6 m/s for the tailgate pair's drivers.)"""
     own = min(sumo.vehicle.getAllowedSpeed(driver), sumo.vehicle.getMaxSpeed(driver))
     reach = max(sumo.vehicle.getSpeed(target) * PACE_AHEAD, PACE_MIN)
     ahead = _leader(sumo, target, reach)
@@ -278,7 +286,7 @@ def _close_leader(sumo, vehicle: str) -> str:
     """Its leader if it gives the vehicle a reason to slow that a follower sees: nearer
     than CLOSE_AHEAD s at the vehicle's speed, or closing on within CLOSING s."""
     v = sumo.vehicle.getSpeed(vehicle)
-    found = sumo.vehicle.getLeader(vehicle, max(v * CLOSING, STANDING))
+    found = sumo.vehicle.getLeader(vehicle, max(v * CLOSING, PACE_MIN))
     if not found or not found[0]:
         return ""
     leader, gap = found
