@@ -128,8 +128,10 @@ class BehaviourRunner:
     def apply(self, sumo) -> None:
         """Once a decision period: releases first (a released driver may draw anew for
         another target), then each declared behaviour in manifest order."""
-        self._release(sumo)
-        self._release_tailing(sumo)
+        acting = self.going or self.cutting or self.tailing
+        present = set(sumo.vehicle.getIDList()) if acting else set()
+        self._release(sumo, present)
+        self._release_tailing(sumo, present)
         kinds = {"pull_out": self._pull_out, "cut_in": self._cut_in, "tailgate": self._tailgate}
         for i, spec in enumerate(self.specs):
             kinds[spec.kind](sumo, i, spec)
@@ -167,14 +169,20 @@ class BehaviourRunner:
         """(target, its lane, the junction) for each target on a major approach ``within``
         from a junction that has a minor one."""
         near, far = spec.within
-        found = []
-        for junction in self.minor:
-            for lane, length in self.major.get(junction, []):
-                for v in sumo.lane.getLastStepVehicleIDs(lane):
-                    to_go = length - sumo.vehicle.getLanePosition(v)
-                    if near <= to_go <= far and sumo.vehicle.getTypeID(v) in spec.targets:
-                        found.append((v, lane, junction))
-        return found
+        return [
+            (v, lane, junction)
+            for junction in self.minor
+            for to_go, v, lane in self._on_major(sumo, junction)
+            if near <= to_go <= far and sumo.vehicle.getTypeID(v) in spec.targets
+        ]
+
+    def _on_major(self, sumo, junction: str) -> list[tuple[float, str, str]]:
+        """(distance to the junction, vehicle, its lane) on the junction's major approaches."""
+        return [
+            (length - sumo.vehicle.getLanePosition(v), v, lane)
+            for lane, length in self.major.get(junction, [])
+            for v in sumo.lane.getLastStepVehicleIDs(lane)
+        ]
 
     def _cut_in(self, sumo, i: int, spec) -> None:
         """Drivers on an ending lane whose nearest follower beside them is a target within
@@ -196,11 +204,7 @@ class BehaviourRunner:
         """The vehicle nearest the junction on its major approaches, if it is a target
         between ``within``'s ends from it: a driver misjudges the car it would yield to
         first, not one behind it."""
-        found = [
-            (length - sumo.vehicle.getLanePosition(v), v)
-            for lane, length in self.major.get(junction, [])
-            for v in sumo.lane.getLastStepVehicleIDs(lane)
-        ]
+        found = [(dist, v) for dist, v, _ in self._on_major(sumo, junction)]
         return _nearest_target(sumo, found, spec)
 
     def _first_waiting(self, sumo, lane: str, length: float, spec) -> str | None:
@@ -220,12 +224,9 @@ class BehaviourRunner:
                 self.drawn[key] = bool(self.rng.random() < prob)
         return any(self.drawn[(i, driver, t)] for t in targets)
 
-    def _release(self, sumo) -> None:
+    def _release(self, sumo, present: set[str]) -> None:
         """Drivers that have left their approach (or their ending lane) get SUMO's default
         speed mode (lane-change mode) back."""
-        if not self.going and not self.cutting:
-            return
-        present = set(sumo.vehicle.getIDList())
         for acting, restore in (
             (self.going, lambda d: sumo.vehicle.setSpeedMode(d, DEFAULT_SPEED_MODE)),
             (self.cutting, lambda d: sumo.vehicle.setLaneChangeMode(d, DEFAULT_LANE_CHANGE_MODE)),
@@ -239,12 +240,9 @@ class BehaviourRunner:
                     restore(driver)
                     del acting[driver]
 
-    def _release_tailing(self, sumo) -> None:
+    def _release_tailing(self, sumo, present: set[str]) -> None:
         """Tailgaters whose target has crossed the junction, is no longer their leader,
         or has a reason to slow get SUMO's own speed control back; the others pace again."""
-        if not self.tailing:
-            return
-        present = set(sumo.vehicle.getIDList())
         for driver, (target, lane, junction) in list(self.tailing.items()):
             if driver not in present:
                 del self.tailing[driver]
@@ -264,11 +262,16 @@ class BehaviourRunner:
                 sumo.vehicle.setSpeed(driver, _pace(sumo, driver, target))
 
 
-def _leader(sumo, vehicle: str, within: float) -> str:
-    """The vehicle's leader within ``within`` m ("" if none; SUMO's lookahead may reach
-    further, so its gap is checked)."""
+def _ahead(sumo, vehicle: str, within: float) -> tuple[str, float]:
+    """(the vehicle's leader, the gap) within ``within`` m, ("", inf) if none: SUMO's
+    lookahead may reach further, so its gap is checked."""
     found = sumo.vehicle.getLeader(vehicle, within)
-    return found[0] if found and found[0] and found[1] <= within else ""
+    return (found[0], found[1]) if found and found[0] and found[1] <= within else ("", np.inf)
+
+
+def _leader(sumo, vehicle: str, within: float) -> str:
+    """The vehicle's leader within ``within`` m ("" if none)."""
+    return _ahead(sumo, vehicle, within)[0]
 
 
 def _pace(sumo, driver: str, target: str) -> float:
@@ -286,10 +289,9 @@ def _close_leader(sumo, vehicle: str) -> str:
     """Its leader if it gives the vehicle a reason to slow that a follower sees: nearer
     than CLOSE_AHEAD s at the vehicle's speed, or closing on within CLOSING s."""
     v = sumo.vehicle.getSpeed(vehicle)
-    found = sumo.vehicle.getLeader(vehicle, max(v * CLOSING, PACE_MIN))
-    if not found or not found[0]:
+    leader, gap = _ahead(sumo, vehicle, max(v * CLOSING, PACE_MIN))
+    if not leader:
         return ""
-    leader, gap = found
     closing = v - sumo.vehicle.getSpeed(leader)
     near = gap <= v * CLOSE_AHEAD or (closing > 0 and gap <= closing * CLOSING)
     return leader if near else ""
