@@ -6,9 +6,10 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from dle_sumo import spec
 from dle_sumo.cli import main
 from dle_sumo.errors import DLEError
-from dle_sumo.experiments.local_effect import Trace, probe, same_states
+from dle_sumo.experiments.local_effect import Trace, action_shares, probe, same_states
 from dle_sumo.experiments.train import TrainConfig, train
 from dle_sumo.local.schema import STAT_NAMES
 
@@ -41,7 +42,7 @@ def test_replays_pass_the_same_states_and_the_data_moves_the_q_values(tmp_path):
 
 
 def test_a_policy_without_local_data_is_refused_by_the_api_and_the_command(tmp_path, capsys):
-    with pytest.raises(DLEError, match="reads no local data"):
+    with pytest.raises(DLEError, match="reads no local data and no region one-hot"):
         probe(_run(tmp_path, "lm"), PAIR, episodes=1)
     assert main(["local-effect", str(tmp_path / "lm"), "--regions", PAIR[0]]) == 2
     assert "reads no local data" in capsys.readouterr().err
@@ -54,3 +55,31 @@ def test_a_replay_is_cut_where_its_vehicles_first_differ():
     assert same_states(trace(0, 1, 2, 3), trace(0, 1, 2, 3)) == 4
     assert same_states(trace(0, 1, 2, 3), trace(0, 1, 9, 3)) == 2
     assert same_states(trace(0, 1, 2, 3), trace(0, 1)) == 2  # the replay ended first
+
+
+def test_an_oracle_is_probed_on_its_one_hot_at_the_same_states(tmp_path):
+    result = probe(_run(tmp_path, "oracle"), PAIR, episodes=1)
+    assert result["swapped"] == "region one-hot"
+    for name, other in zip(PAIR, reversed(PAIR), strict=True):
+        found = result["regions"][name]
+        assert found["local_data_from"] == other
+        for replay in ("other", "none"):
+            s = found[replay]
+            assert s["diverged_episodes"] == 0 and s["decisions"] > 0
+            # the one-hot enters the first layer: telling another region (or none)
+            # moves an untrained network's Q-values, by little but not by nothing
+            assert s["mean_q_change"] > 0
+            assert 0 <= s["greedy_changed"] <= 1
+
+
+def test_an_oracle_is_refused_a_region_it_did_not_train_on(tmp_path):
+    with pytest.raises(DLEError, match="did not train on tjunction_1"):
+        probe(_run(tmp_path, "oracle"), [PAIR[0], "tjunction_1"], episodes=1)
+
+
+def test_action_shares_say_which_way_the_greedy_actions_go():
+    q = np.zeros((4, len(spec.ACTIONS)))
+    q[:3, spec.ACTIONS.index("faster")] = 1.0  # three of four decisions: faster
+    shares = action_shares(q)
+    assert shares["faster"] == 0.75 and shares["lane_left"] == 0.25  # ties: the first
+    assert action_shares(q[:0]) is None

@@ -19,6 +19,13 @@ largest change over the lane nodes in view (``seen_stat_change``; in the zone
 ``zone_seen_stat_change``; the encoder's normalised units): whether the statistics that
 tell the regions apart reach the observation where the hazard is met. A policy whose
 Q-values do not move is one whose local data cannot help it, whatever the data holds.
+
+An LM_oracle run (``oracle``) is probed the same way on its one-hot instead: the same
+states with its region's one-hot, the next region's and all zeros (told nothing). Its
+context is not part of the env's observation, so these need no replay: the Q-values are
+read again on the first run's states. Whether the oracle's Q-values move with what it is
+told says whether its training ever taught it to use the region, where the oracle fails
+to close a context gap that the scripted rules show.
 """
 
 from __future__ import annotations
@@ -32,6 +39,7 @@ from pathlib import Path
 import numpy as np
 
 from dle_sumo import spec
+from dle_sumo.agents.context import OracleAgent, with_context
 from dle_sumo.agents.dqn import q_values
 from dle_sumo.errors import DLEError, positive_int, region_list, writable_file
 from dle_sumo.experiments.common.setup import make_env, set_threads
@@ -41,6 +49,7 @@ from dle_sumo.files.atomic import write_text_atomic
 from dle_sumo.local.schema import N_STATS, STAT_NAMES
 
 REPLAYS = {"other": "another region's local data", "none": "no local data"}
+TOLD = {"other": "another region's one-hot", "none": "no region (zeros)"}  # an oracle's
 
 
 @dataclass
@@ -75,7 +84,7 @@ def same_states(first: Trace, replay: Trace) -> int:
     return min(len(first.obs), len(replay.obs))
 
 
-def q_batch(agent, observations: list[dict]) -> np.ndarray:
+def q_batch(agent, observations: list) -> np.ndarray:
     """The Q-values the agent's greedy act reads, for a list of observations."""
     batch = {k: np.stack([np.asarray(o[k]) for o in observations]) for k in observations[0]}
     return q_values(agent.policy, batch, agent.device, single=False).numpy().astype(np.float64)
@@ -92,12 +101,25 @@ def summarise(own: np.ndarray, other: np.ndarray, zone: np.ndarray) -> dict:
     everywhere = np.ones(len(own), dtype=bool)
     return {
         "decisions": int(len(own)),
+        # which way the changes go: each action's share of the greedy ones, both ways
+        "own_greedy_share": action_shares(own),
+        "greedy_share": action_shares(other),
         "mean_q_change": mean(change, everywhere),
         "greedy_changed": mean(flipped.astype(float), everywhere),
         "zone_decisions": int(zone.sum()),
         "zone_mean_q_change": mean(change, zone),
         "zone_greedy_changed": mean(flipped.astype(float), zone),
+        "zone_own_greedy_share": action_shares(own[zone]),
+        "zone_greedy_share": action_shares(other[zone]),
     }
+
+
+def action_shares(q: np.ndarray) -> dict[str, float] | None:
+    """Each action's share of the greedy actions of a batch of Q-values (None if empty)."""
+    if not len(q):
+        return None
+    counts = np.bincount(q.argmax(axis=1), minlength=len(spec.ACTIONS)) / len(q)
+    return {a: float(counts[i]) for i, a in enumerate(spec.ACTIONS)}
 
 
 def probe(
@@ -113,8 +135,12 @@ def probe(
         raise DLEError(f"--episodes must be >= 1, got {episodes}")
     set_threads(1)
     agent, saved = load_policy(run_dir, which=which)
-    if not agent.use_local:
-        raise DLEError(f"{run_dir}: agent {saved['agent']!r} reads no local data; nothing to probe")
+    oracle = type(agent) is OracleAgent  # a latent_oracle's parameter is no region swap
+    if not (agent.use_local or oracle):
+        raise DLEError(
+            f"{run_dir}: agent {saved['agent']!r} reads no local data and no region one-hot; "
+            "nothing to probe"
+        )
     regions = list(saved["regions"]) if regions is None else regions
     if len(regions) < 2:
         raise DLEError("--regions: name at least two (each replay takes the next one's data)")
@@ -122,19 +148,57 @@ def probe(
     env = make_env(regions, saved["env_config"])
     try:
         known = env_regions(env)
+        ids = dict(zip(regions, region_ids(env, regions), strict=True))
+        untold = [name for name, i in ids.items() if oracle and i not in agent.ids]
+        if untold:
+            raise DLEError(f"--regions: the oracle did not train on {', '.join(untold)}")
         out = {}
-        for name, region_id in zip(regions, region_ids(env, regions), strict=True):
+        for name, region_id in ids.items():
             zone = known[region_id].ego.conflict_zone
-            out[name] = _probe_region(env, agent, name, donors[name], zone, episodes, seed_base)
+            if oracle:
+                told = (region_id, ids[donors[name]])
+                out[name] = _probe_told(env, agent, name, told, zone, episodes, seed_base)
+                out[name]["local_data_from"] = donors[name]
+            else:
+                out[name] = _probe_region(env, agent, name, donors[name], zone, episodes, seed_base)
     finally:
         env.close()
     return {
         "run": str(run_dir),
         "model": saved["model"],
+        "swapped": "region one-hot" if oracle else "local data",
         "episodes": episodes,
         "seeds": [seed_base, seed_base + episodes - 1],
         "regions": out,
     }
+
+
+def _probe_told(env, agent, name, told, zone, episodes, seed_base) -> dict:
+    """An oracle's Q-values on its greedy run's states, told its region (``told[0]``'s
+    one-hot), the next one (``told[1]``'s) and nothing (zeros)."""
+    contexts = {
+        "own": agent.one_hot(told[0]),
+        "other": agent.one_hot(told[1]),
+        "none": np.zeros(agent.width, dtype=np.float32),
+    }
+    q: dict[str, list] = {k: [] for k in contexts}
+    zones = []
+    for i in range(episodes):
+        first, _ = drive(env, agent, seed_base + i, {"region": name}, zone, None)
+        for key, one_hot in contexts.items():
+            q[key].append(q_batch(agent, [with_context(o, one_hot) for o in first.obs]))
+        zones.append(np.asarray(first.in_zone, dtype=bool))
+    own, in_zone = np.concatenate(q["own"]), np.concatenate(zones)
+    top = np.sort(own, axis=1)
+    gap = top[:, -1] - top[:, -2]
+    result: dict = {
+        "mean_action_gap": float(gap.mean()),
+        "zone_mean_action_gap": float(gap[in_zone].mean()) if in_zone.any() else None,
+    }
+    for key in REPLAYS:
+        found = summarise(own, np.concatenate(q[key]), in_zone)
+        result[key] = {**found, "diverged_episodes": 0}
+    return result
 
 
 def _probe_region(env, agent, name, donor, zone, episodes, seed_base) -> dict:
@@ -202,8 +266,9 @@ def markdown(result: dict) -> str:
         "decisions | action gap | Q change | greedy changed |",
         "|---|---|---|---|---|---|---|---|---|---|",
     ]
+    labels = TOLD if result.get("swapped") == "region one-hot" else REPLAYS
     for name, r in result["regions"].items():
-        for key, what in REPLAYS.items():
+        for key, what in labels.items():
             s = r[key]
             what = f"{what} ({r['local_data_from']})" if key == "other" else what
             cells = [
@@ -217,7 +282,9 @@ def markdown(result: dict) -> str:
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
-    p.add_argument("run", type=Path, help="a training run directory of a policy with local data")
+    p.add_argument(
+        "run", type=Path, help="a training run directory of a policy with local data, or an oracle"
+    )
     p.add_argument(
         "--regions",
         type=region_list,
