@@ -114,6 +114,17 @@ def summarise(own: np.ndarray, other: np.ndarray, zone: np.ndarray) -> dict:
     }
 
 
+def action_gaps(q_own: np.ndarray, in_zone: np.ndarray) -> dict:
+    """The mean action gap (best minus second best Q-value) of the own Q-values, over all
+    decisions and over those in the conflict zone: the size a change must reach to matter."""
+    top = np.sort(q_own, axis=1)
+    gap = top[:, -1] - top[:, -2]
+    return {
+        "mean_action_gap": float(gap.mean()),
+        "zone_mean_action_gap": float(gap[in_zone].mean()) if in_zone.any() else None,
+    }
+
+
 def action_shares(q: np.ndarray) -> dict[str, float] | None:
     """Each action's share of the greedy actions of a batch of Q-values (None if empty)."""
     if not len(q):
@@ -189,12 +200,7 @@ def _probe_told(env, agent, name, told, zone, episodes, seed_base) -> dict:
             q[key].append(q_batch(agent, [with_context(o, one_hot) for o in first.obs]))
         zones.append(np.asarray(first.in_zone, dtype=bool))
     own, in_zone = np.concatenate(q["own"]), np.concatenate(zones)
-    top = np.sort(own, axis=1)
-    gap = top[:, -1] - top[:, -2]
-    result: dict = {
-        "mean_action_gap": float(gap.mean()),
-        "zone_mean_action_gap": float(gap[in_zone].mean()) if in_zone.any() else None,
-    }
+    result = action_gaps(own, in_zone)
     for key in REPLAYS:
         found = summarise(own, np.concatenate(q[key]), in_zone)
         result[key] = {**found, "diverged_episodes": 0}
@@ -209,15 +215,14 @@ def _probe_region(env, agent, name, donor, zone, episodes, seed_base) -> dict:
     own_q: dict[str, list] = {k: [] for k in REPLAYS}
     replay_q: dict[str, list] = {k: [] for k in REPLAYS}
     zones: dict[str, list] = {k: [] for k in REPLAYS}
-    gaps, gap_zone, diverged = [], [], {k: 0 for k in REPLAYS}
+    firsts, first_zones, diverged = [], [], {k: 0 for k in REPLAYS}
     seen: list[np.ndarray] = []  # per decision: each statistic's largest change in view
     for i in range(episodes):
         seed = seed_base + i
         first, actions = drive(env, agent, seed, {"region": name, "local_data": True}, zone, None)
         q_own = q_batch(agent, first.obs)
-        top = np.sort(q_own, axis=1)
-        gaps.extend(top[:, -1] - top[:, -2])
-        gap_zone.extend((top[:, -1] - top[:, -2])[np.asarray(first.in_zone, dtype=bool)])
+        firsts.append(q_own)
+        first_zones.append(np.asarray(first.in_zone, dtype=bool))
         for key, opts in options.items():
             replay, _ = drive(env, agent, seed, opts, zone, actions)
             n = same_states(first, replay)
@@ -229,8 +234,7 @@ def _probe_region(env, agent, name, donor, zone, episodes, seed_base) -> dict:
                 seen.extend(seen_change(first.obs[:n], replay.obs[:n]))
     result = {
         "local_data_from": donor,
-        "mean_action_gap": float(np.mean(gaps)),
-        "zone_mean_action_gap": float(np.mean(gap_zone)) if gap_zone else None,
+        **action_gaps(np.concatenate(firsts), np.concatenate(first_zones)),
     }
     for key in REPLAYS:
         found = summarise(
