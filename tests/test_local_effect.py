@@ -25,17 +25,26 @@ def _run(tmp_path, agent: str):
     return tmp_path / agent
 
 
+def _same_states_and_moved(result: dict, name: str, other: str) -> dict:
+    """The region's probe: the next region's as donor, both replays on the first run's
+    states, and the Q-values moved by each (by little but not by nothing: an untrained
+    network reads whatever it is given)."""
+    found = result["regions"][name]
+    assert found["local_data_from"] == other
+    for replay in ("other", "none"):
+        s = found[replay]
+        assert s["diverged_episodes"] == 0 and s["decisions"] > 0
+        assert s["mean_q_change"] > 0
+        assert 0 <= s["greedy_changed"] <= 1
+    return found
+
+
 def test_replays_pass_the_same_states_and_the_data_moves_the_q_values(tmp_path):
     result = probe(_run(tmp_path, "dle"), PAIR, episodes=1)
     for name, other in zip(PAIR, reversed(PAIR), strict=True):
-        found = result["regions"][name]
-        assert found["local_data_from"] == other
-        for replay in ("other", "none"):
-            s = found[replay]
-            assert s["diverged_episodes"] == 0 and s["decisions"] > 0
-            # the encoder reads the lane nodes' statistics: withholding or swapping them
-            # changes the Q-values of an untrained network, by little but not by nothing
-            assert s["mean_q_change"] > 0
+        # the encoder reads the lane nodes' statistics: withholding or swapping them
+        # changes the Q-values
+        found = _same_states_and_moved(result, name, other)
         assert found["mean_action_gap"] >= 0
         seen = found["other"]["seen_stat_change"]
         assert set(seen) == set(STAT_NAMES) and max(seen.values()) > 0  # the pair's data differ
@@ -61,15 +70,8 @@ def test_an_oracle_is_probed_on_its_one_hot_at_the_same_states(tmp_path):
     result = probe(_run(tmp_path, "oracle"), PAIR, episodes=1)
     assert result["swapped"] == "region one-hot"
     for name, other in zip(PAIR, reversed(PAIR), strict=True):
-        found = result["regions"][name]
-        assert found["local_data_from"] == other
-        for replay in ("other", "none"):
-            s = found[replay]
-            assert s["diverged_episodes"] == 0 and s["decisions"] > 0
-            # the one-hot enters the first layer: telling another region (or none)
-            # moves an untrained network's Q-values, by little but not by nothing
-            assert s["mean_q_change"] > 0
-            assert 0 <= s["greedy_changed"] <= 1
+        # the one-hot enters the head: telling another region (or none) moves the Q-values
+        _same_states_and_moved(result, name, other)
 
 
 def test_an_oracle_is_refused_a_region_it_did_not_train_on(tmp_path):

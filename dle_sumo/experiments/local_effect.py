@@ -166,12 +166,13 @@ def probe(
         out = {}
         for name, region_id in ids.items():
             zone = known[region_id].ego.conflict_zone
+            donor = donors[name]
             if oracle:
-                told = (region_id, ids[donors[name]])
-                out[name] = _probe_told(env, agent, name, told, zone, episodes, seed_base)
-                out[name]["local_data_from"] = donors[name]
+                told = (region_id, ids[donor])
+                found = _probe_told(env, agent, name, told, zone, episodes, seed_base)
             else:
-                out[name] = _probe_region(env, agent, name, donors[name], zone, episodes, seed_base)
+                found = _probe_region(env, agent, name, donor, zone, episodes, seed_base)
+            out[name] = {"local_data_from": donor, **found}
     finally:
         env.close()
     return {
@@ -232,10 +233,7 @@ def _probe_region(env, agent, name, donor, zone, episodes, seed_base) -> dict:
             zones[key].append(np.asarray(first.in_zone[:n], dtype=bool))
             if key == "other":
                 seen.extend(seen_change(first.obs[:n], replay.obs[:n]))
-    result = {
-        "local_data_from": donor,
-        **action_gaps(np.concatenate(firsts), np.concatenate(first_zones)),
-    }
+    result = action_gaps(np.concatenate(firsts), np.concatenate(first_zones))
     for key in REPLAYS:
         found = summarise(
             np.concatenate(own_q[key]), np.concatenate(replay_q[key]), np.concatenate(zones[key])
