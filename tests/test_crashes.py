@@ -7,6 +7,8 @@ from dle_sumo import spec
 from dle_sumo.env import ENV_ID, crashes
 from dle_sumo.env.config import EnvConfig
 from dle_sumo.env.stall import StallConfig
+from dle_sumo.experiments.common.metrics import choices
+from dle_sumo.experiments.common.runner import EpisodeStats, run_episode
 from dle_sumo.sim.session import EGO
 
 
@@ -124,6 +126,59 @@ def test_a_car_driving_into_the_ego_is_hit_from_behind(road_region):
     assert found is not None
     other, crash = found
     assert crash == {**crash, "kind": "hit_from_behind", "other": other}
+
+
+def test_the_actions_before_a_crash_are_tallied_by_its_kind():
+    """Made-up episodes: the last two decisions of each crash, by kind; every action's
+    share of all decisions; no crash, no entry."""
+    lane_left, idle, faster, slower = (spec.ACTIONS.index(a) for a in
+                                       ("lane_left", "idle", "faster", "slower"))  # fmt: skip
+    behind = {"kind": "hit_from_behind"}
+    episodes = [
+        EpisodeStats(actions=[faster, idle, slower, slower], crash=behind),
+        EpisodeStats(actions=[idle, faster, slower], crash=behind),
+        EpisodeStats(actions=[lane_left], crash={"kind": "rear_end"}),  # shorter than two
+        EpisodeStats(actions=[idle, idle]),
+    ]
+    found = choices(episodes)
+    assert list(found["actions_before_crash"]) == ["rear_end", "hit_from_behind"]  # KINDS order
+    assert found["actions_before_crash"]["hit_from_behind"] == {
+        "lane_left": 0, "idle": 0, "lane_right": 0, "faster": 1, "slower": 3}  # fmt: skip
+    assert found["actions_before_crash"]["rear_end"]["lane_left"] == 1
+    shares = found["action_shares"]
+    assert list(shares) == list(spec.ACTIONS) and sum(shares.values()) == 1.0
+    assert shares["idle"] == 4 / 10 and shares["lane_right"] == 0.0
+    assert choices([EpisodeStats()])["actions_before_crash"] == {}
+
+
+def test_an_ego_that_brakes_in_front_of_a_follower_is_tallied_braking(road_region):
+    """On SUMO: the follower unleashed at the reset, the ego braking at every decision;
+    the hit from behind has "slower" in each of its last decisions (up to two)."""
+
+    def unleash(obs, info):
+        follower = libsumo.vehicle.getFollower(EGO, 60.0)
+        if follower and follower[0]:
+            libsumo.vehicle.setSpeedMode(follower[0], 0)
+            libsumo.vehicle.setSpeed(follower[0], 20.0)
+
+    env = gym.make(ENV_ID, region=str(road_region))
+    runs = []
+    try:
+        for seed in range(40):
+            policy = lambda obs, info: spec.SLOWER  # noqa: E731
+            runs.append(run_episode(env, policy, seed=seed, on_reset=unleash, max_steps=8))
+            if runs[-1].crash is not None:
+                break
+    finally:
+        env.close()
+    found = choices(runs)
+    hits = sum(r.crash is not None for r in runs)
+    assert hits == 1 and runs[-1].crash["kind"] == "hit_from_behind"
+    last = min(2, runs[-1].steps)
+    assert found["actions_before_crash"] == {
+        "hit_from_behind": {a: last * (a == "slower") for a in spec.ACTIONS}
+    }
+    assert found["action_shares"]["slower"] == 1.0
 
 
 def test_a_normal_episode_has_no_crash_record(road_region):

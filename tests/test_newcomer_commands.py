@@ -16,6 +16,7 @@ from fakes import FakeDLEEnv
 from dle_sumo import cli
 from dle_sumo.agents import checkpoint as ckpt
 from dle_sumo.agents.config import AgentConfig
+from dle_sumo.env import crashes
 from dle_sumo.experiments import region_check
 from dle_sumo.experiments.common.metrics import driving_score, driving_scores, paired_winner
 from dle_sumo.experiments.train import TrainConfig, train
@@ -143,6 +144,8 @@ def test_evaluate_prints_json_on_stdout_and_a_summary_on_stderr(tiny_run, road_r
     assert region["scripted"]["park"]["D"] == 0.0
     assert region["D"] is None or np.isfinite(region["D"])
     assert {"pass_rate", "distance", "mean_speed"} <= set(region)
+    assert sum(region["action_shares"].values()) == pytest.approx(1.0)
+    assert set(region["actions_before_crash"]) <= set(crashes.KINDS)
     lines = captured.err.splitlines()
     assert "lm run " in lines[0] and "best.pt, kept at step 40 of 40" in lines[0]
     assert lines[1].startswith("  test_road: return ") and "passes " in lines[1]

@@ -4,10 +4,12 @@ Per region: mean episode reward with a 90 % confidence interval (Student t,
 ``metrics.CI_LEVEL``), collision rate, rear-end rate and the crashes by kind with the
 other vehicle's origin (``env/crashes.py``), the driving metrics (``metrics.driving``:
 mean speed, distance along the route, the share of episodes that pass the region), lane
-changes per episode; plus the policy's parameter count and its decision latency (median
-and p99 of one greedy decision, observation to action, on this machine). The command also
-drives the region's scripted rules and a parked car on the same test seeds
-(``region_check``), for scale: the driving score D (0 the parked car, 1 the better rule).
+changes per episode, each action's share of the decisions and the actions of the two
+decisions before each kind of crash (``metrics.choices``); plus the policy's parameter
+count and its decision latency (median and p99 of one greedy decision, observation to
+action, on this machine). The command also drives the region's scripted rules and a
+parked car on the same test seeds (``region_check``), for scale: the driving score D (0
+the parked car, 1 the better rule).
 ``--model best`` (default) tests the best validation evaluation's weights, ``--model
 final`` the last ones. The JSON goes to stdout and into the run folder, a short summary
 to stderr. Training's periodic evaluation uses the same ``evaluate_agent``, on the
@@ -35,7 +37,9 @@ from dle_sumo.env.config import EnvConfig, differences
 from dle_sumo.errors import DLEError, positive_int, region_list, writable_dir
 from dle_sumo.experiments.common.metrics import (
     CI_LEVEL,
+    PRECURSOR_DECISIONS,
     better_rule,
+    choices,
     driving,
     driving_scores,
     mean_ci,
@@ -118,6 +122,7 @@ def region_summary(env, runs: list, level: float) -> dict:
         "rear_end_rate": crashes.share([r.crash for r in runs], "rear_end"),
         **driving(runs, conflict_end(env, runs[0].region)),
         "lane_changes_per_episode": float(np.mean([r.lane_changes for r in runs])),
+        **choices(runs),
         "mean_steps": float(np.mean([r.steps for r in runs])),
         "rewards": [r.reward for r in runs],
     }
@@ -403,6 +408,9 @@ def summary_lines(result: dict) -> list[str]:
                 f"{scripted[rule]['mean_return']:.3f} (D 1), parked car "
                 f"{scripted[PARK]['mean_return']:.3f} (D 0)"
             )
+        for kind, counts in s.get("actions_before_crash", {}).items():
+            chosen = ", ".join(f"{a} {n}" for a, n in counts.items() if n)
+            lines.append(f"    {kind}: the last {PRECURSOR_DECISIONS} decisions chose {chosen}")
     return lines
 
 

@@ -1,6 +1,7 @@
 """The study's metrics (docs/method.md §8): APR and the collision rate over seeds; and the
 driving metrics that evaluate and check-regions both report (the driving score D, mean
-speed, distance along the route, the share of episodes that pass the region).
+speed, distance along the route, the share of episodes that pass the region), and what a
+policy chose (each action's share, and the actions just before each kind of crash).
 
 APR = sum_i G^i_pi / sum_i G^i_ref over the test regions i, with G^i the mean episode
 reward in region i and G^i_ref that of a reference policy: the region's own optimal
@@ -16,7 +17,13 @@ from statistics import NormalDist
 
 import numpy as np
 
+from dle_sumo.env.crashes import KINDS
+from dle_sumo.spec import ACTIONS
+
 CI_LEVEL = 0.9  # the paper's intervals: training curves' shading, the study's ± over seeds
+# the decisions before a crash whose actions are tallied: a hit from behind within two
+# decisions of a "slower" is an ego that braked in front of its follower (docs/learner.md)
+PRECURSOR_DECISIONS = 2
 
 
 def apr(policy_means: dict[str, float], reference_means: dict[str, float]) -> float:
@@ -99,6 +106,23 @@ def driving(episodes, zone_end: float | None) -> dict[str, float | None]:
         "distance": float(np.mean([e.route_end - e.route_start for e in episodes])),
         "pass_rate": float(np.mean(passed)) if passed else None,
     }
+
+
+def choices(episodes, before: int = PRECURSOR_DECISIONS) -> dict[str, dict]:
+    """What a policy chose over episodes (``runner.EpisodeStats``): each action's share of
+    all decisions, and per crash kind how often each action was among the last ``before``
+    decisions of a crash of that kind (kinds with no crash left out)."""
+    taken = [a for e in episodes for a in e.actions]
+    shares = {name: taken.count(i) / len(taken) if taken else 0.0 for i, name in enumerate(ACTIONS)}
+    before_crash: dict[str, dict[str, int]] = {}
+    for e in episodes:
+        if e.crash is None or not e.actions:
+            continue
+        counts = before_crash.setdefault(e.crash["kind"], dict.fromkeys(ACTIONS, 0))
+        for a in e.actions[-before:]:
+            counts[ACTIONS[a]] += 1
+    ordered = {kind: before_crash[kind] for kind in KINDS if kind in before_crash}
+    return {"action_shares": shares, "actions_before_crash": ordered}
 
 
 def paired_winner(diff, names: tuple[str, str], level: float = CI_LEVEL) -> dict:

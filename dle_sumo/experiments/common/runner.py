@@ -29,6 +29,7 @@ class EpisodeStats:
     route_start: float = 0.0  # m along the ego's route after the reset (info's ego_route_pos)
     route_end: float = 0.0  # ... and after the last step (metrics.driving: distance, pass)
     lane_changes: int = 0
+    actions: list[int] = field(default_factory=list)  # each decision's action, in order
     steps: int = 0
     complete: bool = False  # ended by the env (terminated / truncated), not by max_steps
     policy_seconds: list[float] = field(default_factory=list, repr=False)
@@ -72,6 +73,7 @@ def run_episode(
         else:
             action = int(policy(obs, info))
         next_obs, reward, terminated, truncated, info = env.step(action)
+        stats.actions.append(action)
         stats.steps += 1
         stats.reward += float(reward)
         for key in REWARD_TERMS:
