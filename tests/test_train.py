@@ -158,12 +158,30 @@ def test_evaluation_file_named_after_region_folders(tmp_path):
     assert (run / "evaluation_final_nolocal_fake_1.json").is_file()
 
 
-def test_best_validation_model_is_kept_and_tested_by_default(tmp_path):
-    run = train(config(tmp_path, "lm", "lm", steps=450), env=FakeDLEEnv(list(REGIONS)))
+def test_the_selection_rules_rank_a_crash_against_a_higher_reward():
+    from dle_sumo.experiments.train import selection_score
+
+    clean, bold = {"collision_rate": 0.0, "mean_reward": 50.0}, {"collision_rate": 0.025,
+                                                                 "mean_reward": 53.0}  # fmt: skip
+    assert selection_score(clean, "collisions") > selection_score(bold, "collisions")
+    assert selection_score(bold, "reward") > selection_score(clean, "reward")
+    tie = dict(bold, collision_rate=0.05)  # equal rewards: fewer collisions first
+    assert selection_score(bold, "reward") > selection_score(tie, "reward")
+
+
+@pytest.mark.parametrize("select_by", ["collisions", "reward"])
+def test_best_validation_model_is_kept_and_tested_by_default(tmp_path, select_by):
+    from dataclasses import replace
+
+    cfg = replace(config(tmp_path, "lm", "lm", steps=450), select_by=select_by)
+    run = train(cfg, env=FakeDLEEnv(list(REGIONS)))
     evals = [json.loads(x) for x in (run / "evals.jsonl").read_text().splitlines()]
     eligible = [e for e in evals if e["step"] >= 0.5 * 450]  # select_after: half the run
-    # the fewest collisions, then the highest reward; the first of equal scores
-    best = max(eligible, key=lambda e: (-e["collision_rate"], e["mean_reward"]))
+    # by the rule; the first of equal scores
+    fewer = {"collisions": True, "reward": False}[select_by]
+    rank = (lambda e: (-e["collision_rate"], e["mean_reward"])) if fewer else (
+        lambda e: (e["mean_reward"], -e["collision_rate"]))  # fmt: skip
+    best = max(eligible, key=rank)
     assert len(eligible) == 2 and all(e["step"] >= 225 for e in eligible)
     saved = ckpt.load(run / "best.pt")
     assert saved["step"] == best["step"] == ckpt.load(run / "checkpoint.pt")["loop"]["best_step"]

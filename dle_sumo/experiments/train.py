@@ -68,6 +68,8 @@ from dle_sumo.files.lock import FolderLock
 from dle_sumo.files.paths import outside_regions
 from dle_sumo.regions import distinct_regions
 
+SELECT_BY = ("collisions", "reward")  # TrainConfig.select_by: what ranks best.pt first
+
 
 @dataclass(frozen=True)
 class TrainConfig(Config):
@@ -84,6 +86,10 @@ class TrainConfig(Config):
     # episodes per region of the evaluations that select it (from select_after on): a few
     # crashes decide, so these need more than the curve's; 0: eval_episodes
     select_episodes: int = 0
+    # what makes an evaluation the best: "collisions" (the fewest, then the highest
+    # reward: a driver first) or "reward" (the highest mean reward, then the fewest
+    # collisions: the return already charges a crash the rest of its episode)
+    select_by: str = "collisions"
     checkpoint_every: int = 2_500  # env steps between checkpoints (resume points)
     device: str = "cpu"  # cpu or cuda[:N]
     threads: int = 1  # torch threads: runs go in parallel, one per core
@@ -102,10 +108,12 @@ class TrainConfig(Config):
         "checkpoint_every": (1, None),
         "threads": (1, None),
     }
-    CHOICES: ClassVar[dict] = {"agent": AGENTS}  # the registry itself: a new entry is a choice
+    # the agent registry itself: a new entry is a choice
+    CHOICES: ClassVar[dict] = {"agent": AGENTS, "select_by": SELECT_BY}
     WHERE: ClassVar[str] = "train config"
-    # added in 6e841ff; 0: the selecting evaluations run eval_episodes, as before it
-    OLD_VALUES: ClassVar[dict] = {"select_episodes": 0}
+    # added in 6e841ff; 0: the selecting evaluations run eval_episodes, as before it;
+    # select_by: the one rule before it
+    OLD_VALUES: ClassVar[dict] = {"select_episodes": 0, "select_by": "collisions"}
 
     def __post_init__(self):
         if not isinstance(self.regions, tuple) or not all(isinstance(r, str) for r in self.regions):
@@ -138,7 +146,7 @@ class LoopState:
     done: bool = False  # the run finished
     next_eval: int = 0  # the env step of the next evaluation ...
     next_ckpt: int = 0  # ... and of the next checkpoint
-    best_score: list[float] | None = None  # [-collision rate, mean reward] of best.pt
+    best_score: list[float] | None = None  # best.pt's selection_score
     best_step: int | None = None
 
 
@@ -367,9 +375,8 @@ def evaluate_and_select(
     env, agent: Agent, cfg: TrainConfig, loop: LoopState, files: RunFiles
 ) -> tuple[dict, bool]:
     """A validation evaluation (its evals.jsonl line) and whether best.pt now holds it:
-    best.pt follows the best one from ``select_after`` of the run on. A driver first: the
-    fewest collisions, then the highest reward, on the validation seeds (disjoint from
-    the test seeds)."""
+    best.pt follows the best one from ``select_after`` of the run on, by ``select_by``, on
+    the validation seeds (disjoint from the test seeds)."""
     eligible = loop.step >= cfg.select_after * cfg.steps
     episodes = cfg.select_episodes if eligible and cfg.select_episodes else cfg.eval_episodes
     result = evaluate_agent(
@@ -385,12 +392,18 @@ def evaluate_and_select(
         "regions": per_region,
     }
     append_line(files.evals, line)
-    score = [-line["collision_rate"], line["mean_reward"]]
+    score = selection_score(line, cfg.select_by)
     kept = eligible and score > (loop.best_score or [-math.inf, -math.inf])
     if kept:
         loop.best_score, loop.best_step = score, loop.step
         save_atomic(model_record(agent, cfg, loop.step), files.best)
     return line, kept
+
+
+def selection_score(line: dict, select_by: str) -> list[float]:
+    """An evaluation's rank for best.pt, compared as a list: higher is better."""
+    fewer, reward = -line["collision_rate"], line["mean_reward"]
+    return [fewer, reward] if select_by == "collisions" else [reward, fewer]
 
 
 def learning_step(
