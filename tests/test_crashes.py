@@ -2,6 +2,7 @@
 
 import gymnasium as gym
 import libsumo
+import pytest
 
 from dle_sumo import spec
 from dle_sumo.env import ENV_ID, crashes
@@ -146,9 +147,15 @@ def test_the_actions_before_a_crash_are_tallied_by_its_kind():
         "lane_left": 0, "idle": 0, "lane_right": 0, "faster": 1, "slower": 3}  # fmt: skip
     assert found["actions_before_crash"]["rear_end"]["lane_left"] == 1
     shares = found["action_shares"]
-    assert list(shares) == list(spec.ACTIONS) and sum(shares.values()) == 1.0
+    assert list(shares) == list(spec.ACTIONS) and sum(shares.values()) == pytest.approx(1.0)
     assert shares["idle"] == 4 / 10 and shares["lane_right"] == 0.0
     assert choices([EpisodeStats()])["actions_before_crash"] == {}
+    # a crash with no decision recorded still names its kind, with nothing chosen
+    empty = choices([EpisodeStats(crash=behind)])
+    assert empty["actions_before_crash"] == {"hit_from_behind": dict.fromkeys(spec.ACTIONS, 0)}
+    assert set(empty["action_shares"].values()) == {0.0}
+    with pytest.raises(ValueError, match="before must be at least 1"):
+        choices(episodes, before=0)  # [-0:] would take the whole episode
 
 
 def test_an_ego_that_brakes_in_front_of_a_follower_is_tallied_braking(road_region):
@@ -161,12 +168,14 @@ def test_an_ego_that_brakes_in_front_of_a_follower_is_tallied_braking(road_regio
             libsumo.vehicle.setSpeedMode(follower[0], 0)
             libsumo.vehicle.setSpeed(follower[0], 20.0)
 
+    def brake(obs, info):
+        return spec.SLOWER
+
     env = gym.make(ENV_ID, region=str(road_region))
     runs = []
     try:
         for seed in range(40):
-            policy = lambda obs, info: spec.SLOWER  # noqa: E731
-            runs.append(run_episode(env, policy, seed=seed, on_reset=unleash, max_steps=8))
+            runs.append(run_episode(env, brake, seed=seed, on_reset=unleash, max_steps=8))
             if runs[-1].crash is not None:
                 break
     finally:

@@ -22,12 +22,12 @@ from dle_sumo.sim.session import SimConfig
 torch.set_num_threads(1)
 REGIONS = ("fake_1", "fake_2")
 # the fields added after the first saved runs (observation layout 2), as config.json nests them
-NEWEST = ("select_episodes", "agent_config.priority_alpha", "agent_config.priority_beta")
-NEWEST += ("agent_config.size.dueling",)
+NEWEST = ("select_episodes", "select_by", "agent_config.priority_alpha")
+NEWEST += ("agent_config.priority_beta", "agent_config.size.dueling")
 FILLED_LINE = (
-    "config.json: written before select_episodes, agent_config.priority_alpha, "
+    "config.json: written before select_episodes, select_by, agent_config.priority_alpha, "
     "agent_config.priority_beta, agent_config.size.dueling; filled with their old values "
-    "(0, 0.0, 0.4, False)"
+    "(0, 'collisions', 0.0, 0.4, False)"
 )
 
 

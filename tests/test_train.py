@@ -167,21 +167,40 @@ def test_the_selection_rules_rank_a_crash_against_a_higher_reward():
     assert selection_score(bold, "reward") > selection_score(clean, "reward")
     tie = dict(bold, collision_rate=0.05)  # equal rewards: fewer collisions first
     assert selection_score(bold, "reward") > selection_score(tie, "reward")
+    with pytest.raises(DLEError, match="select_by must be one of"):
+        selection_score(clean, "speed")
 
 
-@pytest.mark.parametrize("select_by", ["collisions", "reward"])
-def test_best_validation_model_is_kept_and_tested_by_default(tmp_path, select_by):
+@pytest.mark.parametrize(("select_by", "kept"), [("collisions", 1), ("reward", 0)])
+def test_select_by_decides_which_evaluation_best_pt_keeps(tmp_path, monkeypatch, select_by, kept):
+    """The two eligible evaluations made up: a crash with the higher reward, then none
+    with a lower one; each rule keeps its own, through train's own selection."""
     from dataclasses import replace
 
+    from dle_sumo.experiments import train as train_module
+
+    made_up = iter([(1.0, 0.0), (1.0, 0.0), (0.025, 53.0), (0.0, 50.0)])  # (collisions, reward)
+
+    def evaluate_agent(env, agent, regions, *args, **kwargs):
+        collisions, reward = next(made_up)
+        summary = {"mean_reward": reward, "collision_rate": collisions}
+        return {"regions": {r: summary for r in regions}}
+
+    monkeypatch.setattr(train_module, "evaluate_agent", evaluate_agent)
     cfg = replace(config(tmp_path, "lm", "lm", steps=450), select_by=select_by)
     run = train(cfg, env=FakeDLEEnv(list(REGIONS)))
     evals = [json.loads(x) for x in (run / "evals.jsonl").read_text().splitlines()]
     eligible = [e for e in evals if e["step"] >= 0.5 * 450]  # select_after: half the run
-    # by the rule; the first of equal scores
-    fewer = {"collisions": True, "reward": False}[select_by]
-    rank = (lambda e: (-e["collision_rate"], e["mean_reward"])) if fewer else (
-        lambda e: (e["mean_reward"], -e["collision_rate"]))  # fmt: skip
-    best = max(eligible, key=rank)
+    assert [e["mean_reward"] for e in eligible] == [53.0, 50.0]
+    assert ckpt.load(run / "best.pt")["step"] == eligible[kept]["step"]
+
+
+def test_best_validation_model_is_kept_and_tested_by_default(tmp_path):
+    run = train(config(tmp_path, "lm", "lm", steps=450), env=FakeDLEEnv(list(REGIONS)))
+    evals = [json.loads(x) for x in (run / "evals.jsonl").read_text().splitlines()]
+    eligible = [e for e in evals if e["step"] >= 0.5 * 450]  # select_after: half the run
+    # the fewest collisions, then the highest reward; the first of equal scores
+    best = max(eligible, key=lambda e: (-e["collision_rate"], e["mean_reward"]))
     assert len(eligible) == 2 and all(e["step"] >= 225 for e in eligible)
     saved = ckpt.load(run / "best.pt")
     assert saved["step"] == best["step"] == ckpt.load(run / "checkpoint.pt")["loop"]["best_step"]

@@ -409,8 +409,12 @@ def summary_lines(result: dict) -> list[str]:
                 f"{scripted[PARK]['mean_return']:.3f} (D 0)"
             )
         for kind, counts in s.get("actions_before_crash", {}).items():
-            chosen = ", ".join(f"{a} {n}" for a, n in counts.items() if n)
-            lines.append(f"    {kind}: the last {PRECURSOR_DECISIONS} decisions chose {chosen}")
+            n_crashes = sum(s["crashes"].get(kind, {}).values())
+            chosen = ", ".join(f"{a} {n}" for a, n in counts.items() if n) or "nothing"
+            lines.append(
+                f"    {kind}: the last {PRECURSOR_DECISIONS} decisions of its {n_crashes} "
+                f"crash(es) chose {chosen}"
+            )
     return lines
 
 

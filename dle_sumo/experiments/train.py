@@ -401,9 +401,15 @@ def evaluate_and_select(
 
 
 def selection_score(line: dict, select_by: str) -> list[float]:
-    """An evaluation's rank for best.pt, compared as a list: higher is better."""
+    """An evaluation's rank for best.pt, compared as a list (higher is better), so that
+    the checkpoint keeps one comparable score whichever rule (``TrainConfig.select_by``)
+    the run uses."""
     fewer, reward = -line["collision_rate"], line["mean_reward"]
-    return [fewer, reward] if select_by == "collisions" else [reward, fewer]
+    if select_by == "collisions":
+        return [fewer, reward]
+    if select_by == "reward":
+        return [reward, fewer]
+    raise DLEError(f"train config: select_by must be one of {SELECT_BY}, got {select_by!r}")
 
 
 def learning_step(

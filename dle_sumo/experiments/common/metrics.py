@@ -110,19 +110,24 @@ def driving(episodes, zone_end: float | None) -> dict[str, float | None]:
 
 def choices(episodes, before: int = PRECURSOR_DECISIONS) -> dict[str, dict]:
     """What a policy chose over episodes (``runner.EpisodeStats``): each action's share of
-    all decisions, and per crash kind how often each action was among the last ``before``
-    decisions of a crash of that kind (kinds with no crash left out)."""
+    all decisions (all 0 with none), and per crash kind how many of the decisions among
+    the last ``before`` of its crashes chose each action (kinds with no crash left out;
+    a count of decisions, not crashes: ``crashes.tally`` has those). A crash rate alone
+    cannot tell an ego that braked in front of its follower from one hit while holding."""
+    if before < 1:
+        raise ValueError(f"choices: before must be at least 1, got {before}")
     taken = [a for e in episodes for a in e.actions]
     shares = {name: taken.count(i) / len(taken) if taken else 0.0 for i, name in enumerate(ACTIONS)}
     before_crash: dict[str, dict[str, int]] = {}
     for e in episodes:
-        if e.crash is None or not e.actions:
+        if e.crash is None:
             continue
         counts = before_crash.setdefault(e.crash["kind"], dict.fromkeys(ACTIONS, 0))
         for a in e.actions[-before:]:
             counts[ACTIONS[a]] += 1
-    ordered = {kind: before_crash[kind] for kind in KINDS if kind in before_crash}
-    return {"action_shares": shares, "actions_before_crash": ordered}
+    known = [kind for kind in KINDS if kind in before_crash]  # KINDS' order, then any other
+    order = known + [kind for kind in before_crash if kind not in KINDS]
+    return {"action_shares": shares, "actions_before_crash": {k: before_crash[k] for k in order}}
 
 
 def paired_winner(diff, names: tuple[str, str], level: float = CI_LEVEL) -> dict:
