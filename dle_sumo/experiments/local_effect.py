@@ -42,6 +42,7 @@ from dle_sumo import spec
 from dle_sumo.agents.context import OracleAgent, with_context
 from dle_sumo.agents.dqn import q_values
 from dle_sumo.errors import DLEError, positive_int, region_list, writable_file
+from dle_sumo.experiments.common.metrics import shares_of
 from dle_sumo.experiments.common.setup import make_env, set_threads
 from dle_sumo.experiments.evaluate import EVAL_SEED_BASE, env_regions, load_policy, region_ids
 from dle_sumo.experiments.study.runs import swapped
@@ -127,10 +128,7 @@ def action_gaps(q_own: np.ndarray, in_zone: np.ndarray) -> dict:
 
 def action_shares(q: np.ndarray) -> dict[str, float] | None:
     """Each action's share of the greedy actions of a batch of Q-values (None if empty)."""
-    if not len(q):
-        return None
-    counts = np.bincount(q.argmax(axis=1), minlength=len(spec.ACTIONS)) / len(q)
-    return {a: float(counts[i]) for i, a in enumerate(spec.ACTIONS)}
+    return shares_of(q.argmax(axis=1))
 
 
 def probe(

@@ -108,6 +108,15 @@ def driving(episodes, zone_end: float | None) -> dict[str, float | None]:
     }
 
 
+def shares_of(actions) -> dict[str, float] | None:
+    """Each action's share of a sequence of action indices (None if it is empty)."""
+    taken = np.asarray(actions, dtype=np.int64)
+    if not taken.size:
+        return None
+    counts = np.bincount(taken, minlength=len(ACTIONS)) / taken.size
+    return {name: float(counts[i]) for i, name in enumerate(ACTIONS)}
+
+
 def choices(episodes, before: int = PRECURSOR_DECISIONS) -> dict[str, dict]:
     """What a policy chose over episodes (``runner.EpisodeStats``): each action's share of
     all decisions (all 0 with none), and per crash kind how many of the decisions among
@@ -117,7 +126,7 @@ def choices(episodes, before: int = PRECURSOR_DECISIONS) -> dict[str, dict]:
     if before < 1:
         raise ValueError(f"choices: before must be at least 1, got {before}")
     taken = [a for e in episodes for a in e.actions]
-    shares = {name: taken.count(i) / len(taken) if taken else 0.0 for i, name in enumerate(ACTIONS)}
+    shares = shares_of(taken) or dict.fromkeys(ACTIONS, 0.0)
     before_crash: dict[str, dict[str, int]] = {}
     for e in episodes:
         if e.crash is None:
