@@ -251,8 +251,10 @@ def open_run(
 
 
 # what a resumed run may change in config.json: where the run is, how it shows progress,
-# which device runs it; everything else must be what its checkpoint was trained with
-WHERE_IT_RUNS = ("out", "progress", "device")
+# which device runs it, how often it saves (a checkpoint draws nothing: a run saved every
+# 2,500 steps has a study job's weights, saved every eval_every); everything else must be
+# what its checkpoint was trained with
+WHERE_IT_RUNS = ("out", "progress", "device", "checkpoint_every")
 
 
 def resume_run(
