@@ -136,21 +136,6 @@ def test_a_resume_with_an_edited_config_is_refused_naming_the_field(runs, tmp_pa
     assert (run / "metrics.jsonl").read_bytes() == before
 
 
-def test_a_resume_may_save_less_often_and_ends_with_the_uninterrupted_weights(runs, tmp_path):
-    run = copy(runs["cut"], tmp_path)
-    cfg = edit_config(run, lambda d: d.update(checkpoint_every=150))
-    train(cfg, env=FakeDLEEnv(list(REGIONS)), resume=True)
-    ours = torch.load(run / "model.pt", weights_only=True)["policy"]
-    theirs = torch.load(runs["lm"] / "model.pt", weights_only=True)["policy"]
-    flat = [
-        (a, b)
-        for part in ours
-        for a, b in zip(ours[part].values(), theirs[part].values(), strict=True)
-    ]
-    assert ours.keys() == theirs.keys() and flat
-    assert all(torch.equal(a, b) for a, b in flat)
-
-
 def test_another_agents_checkpoint_is_refused(runs, tmp_path):
     run = copy(runs["cut"], tmp_path)
     state = ckpt.load(run / "checkpoint.pt")

@@ -1,5 +1,6 @@
 """Training runs end to end on the fake env; resume is exact; checkpoints are atomic."""
 
+import dataclasses
 import json
 
 import pytest
@@ -262,6 +263,19 @@ def test_a_model_evaluated_in_an_env_of_other_settings_is_refused(tmp_path, road
             evaluate(run, [str(road_region)], 1, env=env)
     finally:
         env.close()
+
+
+def test_a_resume_may_save_on_another_schedule_and_ends_with_the_same_weights(tmp_path):
+    """As a study resumes a run that ``train`` saved every 2,500 steps at its eval_every."""
+    full = train(config(tmp_path, "lm", "full"), env=FakeDLEEnv(list(REGIONS)))
+    cut = config(tmp_path, "lm", "cut")
+    train(cut, env=FakeDLEEnv(list(REGIONS)), stop_after_steps=200)
+    resumed = dataclasses.replace(cut, checkpoint_every=250)
+    train(resumed, env=FakeDLEEnv(list(REGIONS)), resume=True)
+    assert_same_weights(weights(full), weights(tmp_path / "cut"))
+    assert_same_weights(
+        ckpt.load(full / "best.pt")["policy"], ckpt.load(tmp_path / "cut" / "best.pt")["policy"]
+    )
 
 
 def test_a_checkpoint_of_another_layout_is_not_resumed(tmp_path):
