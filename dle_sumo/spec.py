@@ -159,6 +159,10 @@ class StepInfo(TypedDict):
     ego_heading: float  # rad
     local_data: bool  # local data given this episode
     step: int  # decisions taken this episode
+    # (len(ACTIONS),) bool: the actions that change anything now (highway-env's
+    # get_available_actions): a lane change to a lane that leads on along the route,
+    # faster below the top speed level, slower above the lowest; idle always
+    action_mask: np.ndarray
     # behaviour kind (regions/behaviours.BEHAVIOURS) -> the probability the region's
     # manifest declares, 0 where none: its true parameter (Region.latent), for an oracle
     latent: dict[str, float]

@@ -70,6 +70,8 @@ class FakeDLEEnv(gym.Env):
             "speed": speed,
             "lane_changed": changed,
             "local_data": self.local,
+            # a two-lane road on its right lane: lane_right does nothing (as the real env)
+            "action_mask": np.array([True, True, False, True, True]),
         }
 
     def reset(self, *, seed=None, options=None):

@@ -166,3 +166,24 @@ def test_same_seed_same_episode_across_processes(road_region):
         )  # fmt: skip
         outputs.append(done.stdout)
     assert outputs[0] == outputs[1] and len(outputs[0].splitlines()) > 5
+
+
+def test_the_action_mask_opens_exactly_the_actions_that_change_anything(env):
+    """info["action_mask"]: a masked lane change is a no-op, an open one changes lanes;
+    faster is masked at the top speed level only, slower at the lowest, idle never."""
+    _, info = env.reset(seed=3)
+    seen = set()
+    for action in [spec.FASTER] * 4 + [spec.LANE_LEFT] * 2 + [spec.SLOWER] * 8:
+        mask = info["action_mask"]
+        assert mask.dtype == bool and mask.shape == (len(spec.ACTIONS),) and mask[spec.IDLE]
+        level_before = info["target_speed"]
+        _, _, terminated, truncated, info = env.step(action)
+        if action in (spec.LANE_LEFT, spec.LANE_RIGHT):
+            assert info["lane_changed"] == bool(mask[action])
+        else:  # a closed speed action keeps the level, an open one moves it
+            assert (info["target_speed"] != level_before) == bool(mask[action])
+        seen.add((action, bool(mask[action])))
+        if terminated or truncated:
+            break
+    # the sequence met both states of every action it took
+    assert {(a, m) for a in (spec.FASTER, spec.LANE_LEFT, spec.SLOWER) for m in (0, 1)} <= seen

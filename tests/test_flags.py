@@ -54,7 +54,15 @@ def test_given_flags_replace_only_their_fields():
 
 @pytest.mark.parametrize(
     "argv",
-    [["--lr", "nan"], ["--gamma", "1.5"], ["--n-step", "0"], ["--loss", "l1"], ["--steps", "x"]],
+    [
+        ["--lr", "nan"],
+        ["--gamma", "1.5"],
+        ["--n-step", "0"],
+        ["--loss", "l1"],
+        ["--steps", "x"],
+        ["--average-horizon", "-1"],
+        ["--average-horizon", "1.5"],
+    ],
 )
 def test_bad_values_are_refused_while_parsing(argv):
     with pytest.raises(argparse.ArgumentError):

@@ -118,7 +118,7 @@ def test_a_checkpoint_holds_tensors_and_plain_data_only(runs):
 @pytest.mark.parametrize(
     ("change", "field"),
     [
-        (lambda d: d["agent_config"].update(lr=1e-3), r"agent_config.lr=0.0005 \(now 0.001\)"),
+        (lambda d: d["agent_config"].update(lr=2e-3), r"agent_config.lr=0.001 \(now 0.002\)"),
         (lambda d: d["env_config"]["reward"].update(mode="raw"), r"env_config.reward.mode="),
         (lambda d: d.update(regions=d["regions"][::-1]), r"regions=\['fake_1.* \(now \['fake_2'"),
         (lambda d: d.update(agent="gm"), r"agent='lm' \(now 'gm'\)"),
@@ -383,7 +383,7 @@ def test_an_out_inside_a_region_folder_is_refused(tmp_path):
     ("change", "field"),
     [
         (lambda d: d.update(steps=400), r"steps=200 \(now 400\)"),
-        (lambda d: d["agent_config"].update(lr=0.5), r"agent_config.lr=0.0005 \(now 0.5\)"),
+        (lambda d: d["agent_config"].update(lr=0.5), r"agent_config.lr=0.001 \(now 0.5\)"),
     ],
     ids=["steps", "lr"],
 )

@@ -41,8 +41,16 @@ class Agent(Protocol):
         """An action, epsilon-greedy (greedy with epsilon 0, when rng may be None)."""
         ...
 
-    def store(self, action: int, reward: float, terminated: bool, next_obs: Observation) -> None:
-        """The step taken from the last stored observation, and the one it led to."""
+    def store(
+        self,
+        action: int,
+        reward: float,
+        terminated: bool,
+        next_obs: Observation,
+        info: StepInfo | None = None,
+    ) -> None:
+        """The step taken from the last stored observation, and the one it led to, with
+        that observation's info (its open actions, for an agent that masks them)."""
         ...
 
     def update(

@@ -27,7 +27,9 @@ MAX_HISTORY = 16  # history: observations stacked (each one more encoder pass pe
 class AgentConfig(Config):
     # DQN
     gamma: float = 0.95  # the paper's discount
-    lr: float = 5e-4  # Adam
+    # Adam; 1e-3 with the averaged policy below (Polyak-Ruppert: a larger step, its noise
+    # averaged out): both together drove better in all four regions (docs/learner.md)
+    lr: float = 1e-3
     batch_size: int = 64  # transitions per learner update
     # transitions (~3 KB each); GM splits it over its experts. Large enough to keep the
     # whole run: crash examples must not age out once the policy stops crashing
@@ -51,6 +53,15 @@ class AgentConfig(Config):
     # its importance-sampling exponent at the start of the run, raised linearly to 1 by
     # the end (full correction of the sampling bias once the values settle)
     priority_beta: float = 0.4
+    # the evaluated and saved policy: an exponential moving average of the trained
+    # weights over about this many learner updates (agents/averaging.py; 1,000 updates:
+    # 4,000 env steps); 0: the trained weights themselves. Training never reads it
+    average_horizon: int = 1_000
+    # act and bootstrap over info["action_mask"] only (highway-env's available actions):
+    # a lane change off the route, faster at the top level, slower at the lowest are
+    # never chosen, so no lane change is learned as a way of holding the lane. False:
+    # all five always, the paper's
+    mask_actions: bool = False
     # DLE
     local_prob: float = 0.5  # share of DLE's episodes that get local data
     alpha: float = 1.0  # weight of I(Y; X_l) against I(S; X_c)
@@ -80,6 +91,7 @@ class AgentConfig(Config):
         "eps_fraction": (0.0, 1.0),
         "priority_alpha": (0.0, 1.0),
         "priority_beta": (0.0, 1.0),
+        "average_horizon": (0, None),
         "local_prob": (0.0, 1.0),
         "alpha": (0.0, None),
         "beta_start": (0.0, None),
@@ -98,8 +110,16 @@ class AgentConfig(Config):
     WHERE: ClassVar[str] = "agent config"
     # the fields added after the first saved runs, at the values that replay the code
     # before them: uniform replay (30d2e46); its importance exponent is then unused;
-    # history: only LM_hist, which came after it, reads it (the default: no old run differs)
-    OLD_VALUES: ClassVar[dict] = {"priority_alpha": 0.0, "priority_beta": 0.4, "history": 4}
+    # history: only LM_hist, which came after it, reads it (the default: no old run differs);
+    # average_horizon: the trained weights were the policy before it; mask_actions: all
+    # five actions were always open
+    OLD_VALUES: ClassVar[dict] = {
+        "priority_alpha": 0.0,
+        "priority_beta": 0.4,
+        "history": 4,
+        "average_horizon": 0,
+        "mask_actions": False,
+    }
 
     def epsilon(self, step: int, total: int) -> float:
         span = max(1, int(self.eps_fraction * total))

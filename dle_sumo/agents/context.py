@@ -98,8 +98,15 @@ class OracleAgent(DQNAgent):
     ) -> int:
         return super().act(with_context(obs, self.context(info)), info, epsilon, rng)
 
-    def store(self, action: int, reward: float, terminated: bool, next_obs: Observation) -> None:
-        super().store(action, reward, terminated, with_context(next_obs, self.current))
+    def store(
+        self,
+        action: int,
+        reward: float,
+        terminated: bool,
+        next_obs: Observation,
+        info: StepInfo | None = None,
+    ) -> None:
+        super().store(action, reward, terminated, with_context(next_obs, self.current), info)
 
     def state_dict(self) -> dict:
         return {**super().state_dict(), "region_ids": dict(self.ids)}

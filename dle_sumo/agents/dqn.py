@@ -18,7 +18,7 @@ from gymnasium import spaces
 from dle_sumo import spec
 from dle_sumo.agents.base import Agent
 from dle_sumo.agents.config import AgentConfig
-from dle_sumo.agents.obs import to_torch
+from dle_sumo.agents.obs import MASK_KEY, action_mask, to_torch, with_mask
 from dle_sumo.agents.replay import ReplayBuffer
 from dle_sumo.models.encoders import with_road_inputs
 from dle_sumo.models.qnet import QNetwork, count_parameters
@@ -41,6 +41,9 @@ class DQNLearner:
         self._online_params: list[torch.Tensor] = list(net.parameters())
         self._target_params: list[torch.Tensor] = list(self.target.parameters())
         space = spec.observation_space() if space is None else space
+        if cfg.mask_actions:  # each slot keeps its open actions, for the targets' argmax
+            box = spaces.Box(0.0, 1.0, shape=(len(spec.ACTIONS),), dtype=np.float32)
+            space = spaces.Dict({**space.spaces, MASK_KEY: box})
         self.buffer = ReplayBuffer(capacity, space, cfg.priority_alpha)
         if net.frames > 1:  # a stacked state reads its slot's frames - 1 predecessors
             self.window = max(self.window or 0, net.frames - 1)
@@ -71,7 +74,11 @@ class DQNLearner:
         else:
             idx = self.buffer.sample_indices(self.cfg.batch_size, rng, self.window)
         keys, frames = self.net.input_keys, self.net.frames
+        if self.cfg.mask_actions:
+            keys = (*keys, MASK_KEY)
         raw = self.buffer.batch(idx, self.cfg.n_step, self.cfg.gamma, keys, frames)
+        raw["obs"].pop(MASK_KEY, None)
+        open_next = raw["next_obs"].pop(MASK_KEY, None)
         pair = [to_torch(raw[k], self.device) for k in ("obs", "next_obs")]
         if self.net.use_local:
             pair = with_road_inputs(*pair)
@@ -80,6 +87,9 @@ class DQNLearner:
             batch[key] = torch.as_tensor(raw[key], device=self.device)
         if weights is not None:
             batch["weight"] = torch.as_tensor(weights, device=self.device)
+        if open_next is not None:  # a stacked state's (LM_hist) mask: its newest frame's
+            open_next = open_next[:, -1] if open_next.ndim == 3 else open_next
+            batch["next_open"] = torch.as_tensor(open_next > 0.5, device=self.device)
         return idx, batch
 
     def td_loss(self, batch, x: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor | None]:
@@ -88,7 +98,10 @@ class DQNLearner:
         for the new priorities (else None). ``x``: the encoded state of ``batch["obs"]``."""
         q = self.net.head(x).gather(1, batch["action"].view(-1, 1)).squeeze(1)
         with torch.no_grad():
-            best = self.net(batch["next_obs"]).argmax(dim=1, keepdim=True)
+            q_online = self.net(batch["next_obs"])
+            if "next_open" in batch:  # bootstrap from the actions open in s' only
+                q_online = q_online.masked_fill(~batch["next_open"], -torch.inf)
+            best = q_online.argmax(dim=1, keepdim=True)
             q_next = self.target(batch["next_obs"]).gather(1, best).squeeze(1)
             target = batch["reward"] + batch["discount"] * q_next
         loss = F.mse_loss if self.cfg.loss == "mse" else F.smooth_l1_loss
@@ -152,19 +165,29 @@ def q_values(net: QNetwork, obs: dict, device: torch.device, single: bool = True
         return net(to_torch(inputs, device, single=single))
 
 
-def greedy(net: QNetwork, obs: dict, device: torch.device) -> int:
-    return int(q_values(net, obs, device).argmax(dim=1)[0])
+def greedy(net: QNetwork, obs: dict, device: torch.device, mask: np.ndarray | None = None) -> int:
+    """The best action; with ``mask``, the best of the open ones."""
+    q = q_values(net, obs, device)
+    if mask is not None:
+        q = q.masked_fill(~torch.as_tensor(mask, device=q.device), -torch.inf)
+    return int(q.argmax(dim=1)[0])
 
 
-def epsilon_greedy(net, obs, epsilon: float, rng: np.random.Generator | None, device) -> int:
-    """Greedy when ``rng`` is None (evaluation)."""
+def epsilon_greedy(
+    net, obs, epsilon: float, rng: np.random.Generator | None, device, mask=None
+) -> int:
+    """Greedy when ``rng`` is None (evaluation); ``mask``: only its open actions."""
     if rng is None:
-        return greedy(net, obs, device)
+        return greedy(net, obs, device, mask)
     # the random draw comes first and always happens, so the rng stream does not depend
     # on the network's outputs
     explore = rng.random() < epsilon
-    random_action = int(rng.integers(len(spec.ACTIONS)))
-    return random_action if explore else greedy(net, obs, device)
+    if mask is None:
+        random_action = int(rng.integers(len(spec.ACTIONS)))
+    else:
+        open_actions = np.flatnonzero(mask)
+        random_action = int(open_actions[rng.integers(len(open_actions))])
+    return random_action if explore else greedy(net, obs, device, mask)
 
 
 class DQNAgent(Agent):
@@ -195,15 +218,31 @@ class DQNAgent(Agent):
         return count_parameters(self.policy)
 
     def begin_episode(self, obs: Observation, info: StepInfo, region: str) -> None:
-        self.learner.buffer.start_episode(obs)
+        self.learner.buffer.start_episode(self.stored(obs, info))
+
+    def stored(self, obs: Observation, info: StepInfo | None) -> Observation:
+        """What the buffer keeps of an observation: with its open actions when masking."""
+        return with_mask(obs, info) if self.cfg.mask_actions else obs
+
+    def open_actions(self, info: StepInfo) -> np.ndarray | None:
+        """The actions it may choose: info's mask when masking, else None (all)."""
+        return action_mask(info) if self.cfg.mask_actions else None
 
     def act(
         self, obs: Observation, info: StepInfo, epsilon: float, rng: np.random.Generator | None
     ) -> int:
-        return epsilon_greedy(self.learner.net, obs, epsilon, rng, self.device)
+        mask = self.open_actions(info)
+        return epsilon_greedy(self.learner.net, obs, epsilon, rng, self.device, mask)
 
-    def store(self, action: int, reward: float, terminated: bool, next_obs: Observation) -> None:
-        self.learner.buffer.add(action, reward, terminated, next_obs)
+    def store(
+        self,
+        action: int,
+        reward: float,
+        terminated: bool,
+        next_obs: Observation,
+        info: StepInfo | None = None,
+    ) -> None:
+        self.learner.buffer.add(action, reward, terminated, self.stored(next_obs, info))
 
     def update(
         self, rng: np.random.Generator, beta: float, importance: float = 1.0

@@ -8,7 +8,34 @@ from typing import Any
 import numpy as np
 import torch
 
-from dle_sumo.spec import INDEX_KEYS
+from dle_sumo import spec
+from dle_sumo.errors import DLEError
+from dle_sumo.spec import INDEX_KEYS, Observation, StepInfo
+
+# where an agent that masks its actions (AgentConfig.mask_actions) keeps the env's
+# info["action_mask"] beside each stored observation; no network reads it
+MASK_KEY = "action_mask"
+
+
+def action_mask(info: StepInfo | None) -> np.ndarray:
+    """The env's open actions at this decision, checked: a bool per action, idle open."""
+    mask = None if info is None else info.get("action_mask")
+    if mask is None:
+        raise DLEError("mask_actions: the env's info has no 'action_mask' (the open actions)")
+    mask = np.asarray(mask)
+    if mask.shape != (len(spec.ACTIONS),) or mask.dtype != bool or not mask[spec.IDLE]:
+        raise DLEError(
+            f"mask_actions: info['action_mask'] must be {len(spec.ACTIONS)} bools with idle "
+            f"open, got {mask!r}"
+        )
+    return mask
+
+
+def with_mask(obs: Observation, info: StepInfo | None) -> Observation:
+    """``obs`` with the env's open actions under ``MASK_KEY`` (a copy of the dict)."""
+    out: dict[str, Any] = dict(obs)
+    out[MASK_KEY] = action_mask(info).astype(np.float32)
+    return out  # type: ignore[return-value]
 
 
 def to_torch(obs: Mapping[str, Any], device: torch.device, single: bool = False):

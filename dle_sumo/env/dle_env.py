@@ -408,14 +408,28 @@ class DLESumoEnv(gym.Env):
         moved = self._session.sumo.vehicle.getDistance(EGO) + ep.depart - ep.route_pos
         return "teleported" if abs(moved) > self._reach() else None
 
+    def _lane_target(self, action: int) -> int | None:
+        """The lane a lane change would go to; None off the route (or in a junction)."""
+        edge_id, _, index = self._ep.ego.lane_id.rpartition("_")
+        target = int(index) + (1 if action == spec.LANE_LEFT else -1)
+        return target if target in self._now.allowed_lanes.get(edge_id, ()) else None
+
+    def _action_mask(self) -> np.ndarray:
+        """``info["action_mask"]``: which actions would change anything (spec.StepInfo)."""
+        ep = self._ep
+        mask = np.ones(len(spec.ACTIONS), dtype=bool)
+        for action in (spec.LANE_LEFT, spec.LANE_RIGHT):
+            mask[action] = self._lane_target(action) is not None
+        mask[spec.FASTER] = ep.level < len(ep.levels) - 1
+        mask[spec.SLOWER] = ep.level > 0
+        return mask
+
     def _apply(self, action: int, vehicle) -> bool:
         """Sends the meta-action to SUMO; a lane change off the route is a no-op."""
         ep = self._ep
         if action in (spec.LANE_LEFT, spec.LANE_RIGHT):
-            lane_id = ep.ego.lane_id
-            edge_id, _, index = lane_id.rpartition("_")
-            target = int(index) + (1 if action == spec.LANE_LEFT else -1)
-            if target in self._now.allowed_lanes.get(edge_id, ()):
+            target = self._lane_target(action)
+            if target is not None:
                 vehicle.changeLane(EGO, target, self._now.region.decision_period)
                 return True
             return False
@@ -560,6 +574,7 @@ class DLESumoEnv(gym.Env):
             "local_data": ep.local is not None,
             "step": ep.steps,
             "latent": region.latent,
+            "action_mask": self._action_mask(),
         }
 
     # -- rendering, closing ----------------------------------------------------------

@@ -39,6 +39,7 @@ import torch
 from tqdm import tqdm
 
 from dle_sumo import spec
+from dle_sumo.agents.averaging import PolicyAverage
 from dle_sumo.agents.base import Agent
 from dle_sumo.agents.checkpoint import check_finite, load, restore, save_atomic
 from dle_sumo.agents.config import AgentConfig
@@ -258,10 +259,16 @@ WHERE_IT_RUNS = ("out", "progress", "device", "checkpoint_every")
 
 
 def resume_run(
-    files: RunFiles, agent: Agent, rng: np.random.Generator, cfg: TrainConfig, lock: FolderLock
+    files: RunFiles,
+    agent: Agent,
+    average: PolicyAverage,
+    rng: np.random.Generator,
+    cfg: TrainConfig,
+    lock: FolderLock,
 ) -> LoopState:
-    """The loop state, agent, RNGs and logs as the last checkpoint left them, in the locked
-    run folder; a checkpoint trained with other settings than ``cfg`` is refused."""
+    """The loop state, agent, policy average, RNGs and logs as the last checkpoint left
+    them, in the locked run folder; a checkpoint trained with other settings than ``cfg``
+    is refused."""
     if not files.checkpoint.is_file():
         raise DLEError(f"{files.checkpoint}: no checkpoint to resume from")
     lock.acquire()
@@ -278,6 +285,9 @@ def resume_run(
         raise DLEError(f"{files.checkpoint}: not a dle-sumo checkpoint (missing agent)")
     restore(files.checkpoint, "its agent state", agent.load_state_dict, state["agent"])
     check_finite(agent.policy.state_dict(), files.checkpoint, "policy weight")
+    # a checkpoint written before the average existed holds none, as a run without one
+    restore(files.checkpoint, "its policy average", average.load_state_dict, state.get("average"))
+    check_finite(average.weights(), files.checkpoint, "averaged policy weight")
 
     def set_numpy_rng(saved) -> None:
         rng.bit_generator.state = saved
@@ -351,12 +361,19 @@ def model_record(agent: Agent, cfg: TrainConfig, step: int) -> dict:
 
 
 def save_checkpoint(
-    files: RunFiles, agent: Agent, cfg: TrainConfig, loop: LoopState, rng, done: bool
+    files: RunFiles,
+    agent: Agent,
+    average: PolicyAverage,
+    cfg: TrainConfig,
+    loop: LoopState,
+    rng,
+    done: bool,
 ) -> None:
-    """model.pt and checkpoint.pt; the logs are fsynced first, so they are never shorter
-    than the checkpoint records. A finished run's checkpoint drops the agent (its buffer
-    is the bulk)."""
-    save_atomic(model_record(agent, cfg, loop.step), files.model)
+    """model.pt (the policy, averaged where the run averages it) and checkpoint.pt; the
+    logs are fsynced first, so they are never shorter than the checkpoint records. A
+    finished run's checkpoint drops the agent (its buffer is the bulk)."""
+    with average.in_use():
+        save_atomic(model_record(agent, cfg, loop.step), files.model)
     for path in (files.metrics, files.evals):
         sync(path)
     state = {
@@ -370,21 +387,24 @@ def save_checkpoint(
     }
     if not done:
         state["agent"] = agent.state_dict()
+        state["average"] = average.state_dict()
     save_atomic(state, files.checkpoint)
 
 
 def evaluate_and_select(
-    env, agent: Agent, cfg: TrainConfig, loop: LoopState, files: RunFiles
+    env, agent: Agent, average: PolicyAverage, cfg: TrainConfig, loop: LoopState, files: RunFiles
 ) -> tuple[dict, bool]:
-    """A validation evaluation (its evals.jsonl line) and whether best.pt now holds it:
-    best.pt follows the best one from ``select_after`` of the run on, by ``select_by``, on
-    the validation seeds (disjoint from the test seeds)."""
+    """A validation evaluation of the policy (averaged where the run averages it; its
+    evals.jsonl line) and whether best.pt now holds it: best.pt follows the best one from
+    ``select_after`` of the run on, by ``select_by``, on the validation seeds (disjoint
+    from the test seeds)."""
     eligible = loop.step >= cfg.select_after * cfg.steps
     episodes = cfg.select_episodes if eligible and cfg.select_episodes else cfg.eval_episodes
-    result = evaluate_agent(
-        env, agent, cfg.regions, episodes, agent.use_local, CURVE_SEED_BASE, level=CI_LEVEL,
-        progress=cfg.progress,
-    )  # fmt: skip
+    with average.in_use():
+        result = evaluate_agent(
+            env, agent, cfg.regions, episodes, agent.use_local, CURVE_SEED_BASE,
+            level=CI_LEVEL, progress=cfg.progress,
+        )  # fmt: skip
     per_region = result["regions"]
     line = {
         "step": loop.step,
@@ -398,7 +418,8 @@ def evaluate_and_select(
     kept = eligible and score > (loop.best_score or [-math.inf, -math.inf])
     if kept:
         loop.best_score, loop.best_step = score, loop.step
-        save_atomic(model_record(agent, cfg, loop.step), files.best)
+        with average.in_use():
+            save_atomic(model_record(agent, cfg, loop.step), files.best)
     return line, kept
 
 
@@ -439,7 +460,9 @@ def learning_step(
     return losses, time.perf_counter() - t0
 
 
-def train_episode(env, agent: Agent, cfg: TrainConfig, loop: LoopState, rng) -> dict:
+def train_episode(
+    env, agent: Agent, average: PolicyAverage, cfg: TrainConfig, loop: LoopState, rng
+) -> dict:
     """One training episode, learning as it goes; returns its metrics.jsonl line."""
     acfg = cfg.agent_config
     region = cfg.regions[int(rng.integers(len(cfg.regions)))]
@@ -447,7 +470,7 @@ def train_episode(env, agent: Agent, cfg: TrainConfig, loop: LoopState, rng) -> 
     log = EpisodeLog(acfg.epsilon(loop.step, cfg.steps), acfg.beta(loop.step, cfg.steps))
 
     def on_step(obs, action, reward, next_obs, terminated, truncated, info):
-        agent.store(action, reward, terminated, next_obs)
+        agent.store(action, reward, terminated, next_obs, info)
         loop.step += 1
         log.epsilon = acfg.epsilon(loop.step, cfg.steps)
         log.beta = acfg.beta(loop.step, cfg.steps)
@@ -457,6 +480,8 @@ def train_episode(env, agent: Agent, cfg: TrainConfig, loop: LoopState, rng) -> 
             losses, seconds = learned
             log.learner_seconds += seconds
             loop.updates += int(bool(losses))
+            if losses:
+                average.update()
             for key, value in losses.items():
                 log.losses.setdefault(key, []).append(value)
 
@@ -529,12 +554,13 @@ def train(
     if not resume:
         refuse_existing_run(files)
     agent = make_agent(cfg.agent, cfg.agent_config, list(cfg.regions), cfg.device, cfg.seed)
+    average = PolicyAverage(agent, cfg.agent_config.average_horizon)
     rng = np.random.default_rng(cfg.seed)
     lock = FolderLock(files.out, "run folder")  # taken once the folder exists
     try:
         loop = LoopState(next_ckpt=cfg.checkpoint_every)
         if resume:
-            loop = resume_run(files, agent, rng, cfg, lock)
+            loop = resume_run(files, agent, average, rng, cfg, lock)
             if loop.done:
                 monitor.finished_already(files, loop)
                 return files.out
@@ -542,7 +568,7 @@ def train(
         env = make_env(cfg.regions, cfg.env_config) if own_env else env
         try:
             open_run(env, agent, cfg, files, resume, lock)
-            run_loop(env, agent, cfg, files, loop, rng, monitor, stop_after_steps)
+            run_loop(env, agent, average, cfg, files, loop, rng, monitor, stop_after_steps)
         finally:
             monitor.close()
             if own_env:
@@ -555,6 +581,7 @@ def train(
 def run_loop(
     env,
     agent: Agent,
+    average: PolicyAverage,
     cfg: TrainConfig,
     files: RunFiles,
     loop: LoopState,
@@ -570,17 +597,17 @@ def run_loop(
         # a run that ends with no evaluation from select_after on (one shorter than
         # eval_every) is evaluated at its end, so that best.pt comes from an evaluation
         if loop.step >= loop.next_eval or (finished and loop.best_step is None):
-            line, kept = evaluate_and_select(env, agent, cfg, loop, files)
+            line, kept = evaluate_and_select(env, agent, average, cfg, loop, files)
             loop.next_eval = past(loop.step, loop.next_eval, cfg.eval_every)
             monitor.evaluated(line, kept)
         if finished or loop.step >= loop.next_ckpt:
             loop.next_ckpt = past(loop.step, loop.next_ckpt, cfg.checkpoint_every)
-            save_checkpoint(files, agent, cfg, loop, rng, done=finished)
+            save_checkpoint(files, agent, average, cfg, loop, rng, done=finished)
             if stop_after_steps is not None and loop.step >= stop_after_steps:
                 return
         if finished:
             return
-        line = train_episode(env, agent, cfg, loop, rng)
+        line = train_episode(env, agent, average, cfg, loop, rng)
         append_line(files.metrics, line)
         monitor.trained(line)
 

@@ -40,7 +40,7 @@ def benchmark(
     try:
 
         def on_step(obs, action, reward, next_obs, terminated, truncated, info):
-            learner.store(action, reward, terminated, next_obs)
+            learner.store(action, reward, terminated, next_obs, info)
             count["steps"] += 1
             count["learn_steps"] += int(count["steps"] >= cfg.learning_starts)
             beta = cfg.beta(count["steps"], steps)
