@@ -5,7 +5,9 @@ minutes on one CPU core), not copied from the paper, which gives none but the di
 The DQN settings (n-step returns, MSE loss, soft target updates, a buffer that holds the
 whole run, a shorter exploration phase) replaced plain one-step DQN with Huber loss and
 hard target copies after the learned drivers kept rear-ending their leaders under the
-paper's [0, 1] reward: docs/learner.md has the measurements behind each.
+paper's [0, 1] reward; the averaged policy with Adam at 1e-3 replaced the trained
+weights at 5e-4 when the drivers stayed slower than the scripted rules: docs/learner.md
+has the measurements behind each.
 """
 
 from __future__ import annotations
