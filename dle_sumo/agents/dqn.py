@@ -18,7 +18,7 @@ from gymnasium import spaces
 from dle_sumo import spec
 from dle_sumo.agents.base import Agent
 from dle_sumo.agents.config import AgentConfig
-from dle_sumo.agents.obs import MASK_KEY, action_mask, to_torch, with_mask
+from dle_sumo.agents.obs import MASK_KEY, buffered, open_actions, to_torch
 from dle_sumo.agents.replay import ReplayBuffer
 from dle_sumo.models.encoders import with_road_inputs
 from dle_sumo.models.qnet import QNetwork, count_parameters
@@ -218,20 +218,12 @@ class DQNAgent(Agent):
         return count_parameters(self.policy)
 
     def begin_episode(self, obs: Observation, info: StepInfo, region: str) -> None:
-        self.learner.buffer.start_episode(self.stored(obs, info))
-
-    def stored(self, obs: Observation, info: StepInfo | None) -> Observation:
-        """What the buffer keeps of an observation: with its open actions when masking."""
-        return with_mask(obs, info) if self.cfg.mask_actions else obs
-
-    def open_actions(self, info: StepInfo) -> np.ndarray | None:
-        """The actions it may choose: info's mask when masking, else None (all)."""
-        return action_mask(info) if self.cfg.mask_actions else None
+        self.learner.buffer.start_episode(buffered(obs, info, self.cfg.mask_actions))
 
     def act(
         self, obs: Observation, info: StepInfo, epsilon: float, rng: np.random.Generator | None
     ) -> int:
-        mask = self.open_actions(info)
+        mask = open_actions(info, self.cfg.mask_actions)
         return epsilon_greedy(self.learner.net, obs, epsilon, rng, self.device, mask)
 
     def store(
@@ -242,7 +234,8 @@ class DQNAgent(Agent):
         next_obs: Observation,
         info: StepInfo | None = None,
     ) -> None:
-        self.learner.buffer.add(action, reward, terminated, self.stored(next_obs, info))
+        stored = buffered(next_obs, info, self.cfg.mask_actions)
+        self.learner.buffer.add(action, reward, terminated, stored)
 
     def update(
         self, rng: np.random.Generator, beta: float, importance: float = 1.0

@@ -17,7 +17,7 @@ import torch
 from dle_sumo.agents.base import Agent
 from dle_sumo.agents.config import AgentConfig
 from dle_sumo.agents.dqn import DQNLearner, epsilon_greedy
-from dle_sumo.agents.obs import action_mask, with_mask
+from dle_sumo.agents.obs import buffered, open_actions
 from dle_sumo.models.moe import MixtureOfExperts
 from dle_sumo.models.qnet import QNetwork, count_parameters
 from dle_sumo.spec import Observation, StepInfo
@@ -48,17 +48,14 @@ class GMAgent(Agent):
     def begin_episode(self, obs: Observation, info: StepInfo, region: str) -> None:
         self.moe.set_position(region, info["global_position"])
         self.current = self.regions.index(region)
-        self.learners[self.current].buffer.start_episode(self.stored(obs, info))
-
-    def stored(self, obs: Observation, info: StepInfo | None) -> Observation:
-        """What a buffer keeps of an observation: with its open actions when masking."""
-        return with_mask(obs, info) if self.cfg.mask_actions else obs
+        stored = buffered(obs, info, self.cfg.mask_actions)
+        self.learners[self.current].buffer.start_episode(stored)
 
     def act(
         self, obs: Observation, info: StepInfo, epsilon: float, rng: np.random.Generator | None
     ) -> int:
         expert = self.moe.experts[self.moe.route(info["global_position"])]
-        mask = action_mask(info) if self.cfg.mask_actions else None
+        mask = open_actions(info, self.cfg.mask_actions)
         return epsilon_greedy(expert, obs, epsilon, rng, self.device, mask)
 
     def store(
@@ -69,7 +66,7 @@ class GMAgent(Agent):
         next_obs: Observation,
         info: StepInfo | None = None,
     ) -> None:
-        stored = self.stored(next_obs, info)
+        stored = buffered(next_obs, info, self.cfg.mask_actions)
         self.learners[self.current].buffer.add(action, reward, terminated, stored)
 
     def update(

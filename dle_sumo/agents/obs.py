@@ -31,8 +31,17 @@ def action_mask(info: StepInfo | None) -> np.ndarray:
     return mask
 
 
-def with_mask(obs: Observation, info: StepInfo | None) -> Observation:
-    """``obs`` with the env's open actions under ``MASK_KEY`` (a copy of the dict)."""
+def open_actions(info: StepInfo | None, masking: bool) -> np.ndarray | None:
+    """The actions an agent may choose: info's mask when it masks them
+    (``AgentConfig.mask_actions``), else None (all five)."""
+    return action_mask(info) if masking else None
+
+
+def buffered(obs: Observation, info: StepInfo | None, masking: bool) -> Observation:
+    """What a replay buffer keeps of an observation: when masking, a copy of the dict with
+    the env's open actions under ``MASK_KEY``; else ``obs`` itself."""
+    if not masking:
+        return obs
     out: dict[str, Any] = dict(obs)
     out[MASK_KEY] = action_mask(info).astype(np.float32)
     return out  # type: ignore[return-value]
