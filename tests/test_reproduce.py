@@ -51,9 +51,9 @@ def test_table_is_written_and_well_formed(study):
     by_width: dict[int, list[str]] = {}
     for line in lines:
         by_width.setdefault(line.count("|"), []).append(line)
-    # the main table (16 columns), the scripted references (9: two rules and the parked
+    # the main table (14 columns), the scripted references (9: two rules and the parked
     # car per region), the crash taxonomy (5 + one per kind), the checks (7), the curves' end (5)
-    assert len(by_width[17]) == len(saved["rows"])
+    assert len(by_width[15]) == len(saved["rows"])
     assert len(by_width[10]) == 2 * 3
     assert len(by_width[6 + len(crashes.KINDS)]) == len(saved["taxonomy"])
     assert len(by_width[6]) == len(saved["curves"]) == len(POLICIES)
@@ -71,11 +71,12 @@ def test_table_is_written_and_well_formed(study):
         rewards = [json.loads(line)["mean_reward"] for line in run.read_text().splitlines()]
         q = max(1, len(rewards) // 4)
         assert row["late_mean"][0] == pytest.approx(np.mean(rewards[-q:]))
-    # the final weights are tested beside the selected ones
+    # the final weights are tested, and nothing beside them
     lm1 = next(r for r in saved["rows"] if r["policy"] == "LM_1" and r["tested_on"] == "1")
-    assert set(lm1["final"]) >= {"apr_own", "collision_rate", "rear_end_rate", "D"}
+    assert "final" not in lm1
     # D from the run's own test return and the scripted references on the same seeds
     test = json.loads((out / "merge" / "LM_1" / "seed_0" / "test.json").read_text())
+    assert test["best_step"] >= cfg.steps and set(test["tests"]) == {"default"}
     refs = json.loads((out / "merge" / "scripted.json").read_text())["regions"]["merge_1"]
     g_rule = max(p["mean_return"] for p in refs["policies"].values())
     g, g_park = test["tests"]["default"]["merge_1"]["mean_reward"], refs["park"]["mean_return"]
@@ -83,6 +84,27 @@ def test_table_is_written_and_well_formed(study):
     assert lm1["mean_speed"][0] == test["tests"]["default"]["merge_1"]["mean_speed"] >= 0
     checks = {c["check"] for c in saved["checks"] if c["policy"] == "LM_1"}
     assert {"D", "D pooled", "R_c vs the better rule"} <= checks
+
+
+def test_a_study_of_the_selected_weights_tests_the_final_ones_beside_them(tmp_path):
+    """``test_weights = "best"``: best.pt from the selecting evaluations is the tested
+    policy, and the final weights' scores are the table's last two columns."""
+    cfg = StudyConfig(
+        pairs=("merge",), seeds=1, steps=300, test_episodes=2, eval_every=100,
+        eval_episodes=1, select_episodes=2, test_weights="best", out=str(tmp_path), jobs=2,
+    )  # fmt: skip
+    summary = reproduce(cfg)
+    lm1 = next(r for r in summary["rows"] if r["policy"] == "LM_1" and r["tested_on"] == "1")
+    assert set(lm1["final"]) >= {"apr_own", "collision_rate", "rear_end_rate", "D"}
+    test = json.loads((tmp_path / "merge" / "LM_1" / "seed_0" / "test.json").read_text())
+    assert {"default", "final"} <= set(test["tests"])
+    evals = [json.loads(line) for line in (tmp_path / "merge" / "LM_1" / "seed_0" /
+             "evals.jsonl").read_text().splitlines()]  # fmt: skip
+    kept = [e for e in evals if e["step"] >= 150]  # from half the run on: 2 episodes
+    assert kept and all(e["regions"]["merge_1"]["episodes"] == 2 for e in kept)
+    assert test["best_step"] in {e["step"] for e in kept}
+    header = next(line for line in markdown(summary).splitlines() if line.startswith("| pair"))
+    assert header.endswith("| final weights: APR (own) | final weights: R_c |")
 
 
 def test_driving_checks_hold_the_own_region_models_to_the_rule():

@@ -21,6 +21,7 @@ CASE_SEED = 3_000_000  # the case study's one fixed episode seed
 
 # the policy sets a study runs, by name; a pair's manifests pick one (hidden_context)
 POLICY_SETS = ("paper", "hidden")
+TEST_WEIGHTS = ("final", "best")  # StudyConfig.test_weights: which saved policy is tested
 
 
 @dataclass(frozen=True)
@@ -33,7 +34,10 @@ class StudyConfig(Config):
     test_episodes: int = 100  # per policy, region and seed
     eval_every: int = 5_000  # env steps between training-curve / validation evaluations ...
     eval_episodes: int = 10  # ... of this many episodes per region (validation seeds) ...
-    select_episodes: int = 40  # ... this many in the second half, where the test model is picked
+    # the weights each run is tested with: "final" (the averaged policy at the end of
+    # training), or "best" (best.pt: the best validation evaluation's, from half the run on)
+    test_weights: str = "final"
+    select_episodes: int = 0  # with "best": episodes per region of the selecting evaluations
     jobs: int = 0  # parallel processes; 0: one per CPU core
     executor: str = "pool"  # or "ray": each run a Ray task of one CPU (study/executors.py)
     address: str | None = None  # Ray: an existing cluster's address; none: a local Ray
@@ -53,8 +57,13 @@ class StudyConfig(Config):
         "jobs": (0, None),
     }
     ALIASES: ClassVar[dict] = {"pairs": ("--pair",), "test_episodes": ("--episodes",)}
-    CHOICES: ClassVar[dict] = {"executor": EXECUTORS, "policies": ("auto", *POLICY_SETS)}
-    OLD_VALUES: ClassVar[dict] = {"policies": "paper"}  # a study saved before: Table II's
+    CHOICES: ClassVar[dict] = {
+        "executor": EXECUTORS,
+        "policies": ("auto", *POLICY_SETS),
+        "test_weights": TEST_WEIGHTS,
+    }
+    # a study saved before: Table II's policies, tested with best.pt
+    OLD_VALUES: ClassVar[dict] = {"policies": "paper", "test_weights": "best"}
     WHERE: ClassVar[str] = "study config"
 
 
@@ -64,7 +73,6 @@ QUICK: dict[str, Any] = {
     "test_episodes": 10,
     "eval_every": 1_000,
     "eval_episodes": 3,
-    "select_episodes": 3,
 }
 
 
@@ -123,6 +131,7 @@ def jobs_of(cfg: StudyConfig) -> list[Job]:
                         eval_every=cfg.eval_every,
                         eval_episodes=cfg.eval_episodes,
                         select_episodes=cfg.select_episodes,
+                        test_weights=cfg.test_weights,
                     )
                 )
     # the slowest runs (several regions, bigger models) first: better packing on few cores

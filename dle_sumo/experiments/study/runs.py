@@ -103,10 +103,12 @@ def _train_config(job: Job, run_dir: Path) -> TrainConfig:
 
 
 def _test(job: Job, run_dir: Path, env) -> dict[str, dict]:
-    """The policy of the best validation evaluation on the test seeds, and the final
-    weights beside it (so the selection can be judged); a policy that uses local data
-    also without (its ``nolocal`` variant) and with each region given the pair's other
-    region's data (``swapped``: what the right region's data adds over any region's)."""
+    """The run's tested policy (``job.test_weights``) on the test seeds; with the best
+    validation evaluation's weights, the final ones beside them (so the selection can be
+    judged); a policy that uses local data also without (its ``nolocal`` variant) and with
+    each region given the pair's other region's data (``swapped``: what the right region's
+    data add over any region's)."""
+    which = job.test_weights
 
     def test(which: str, local: bool | None = None, local_from=None) -> dict:
         return evaluate(
@@ -114,13 +116,14 @@ def _test(job: Job, run_dir: Path, env) -> dict[str, dict]:
             local_from=local_from,
         )  # fmt: skip
 
-    tests = {"default": test("best")}
-    selected_final = tests["default"]["trained_steps"] == job.steps
-    tests["final"] = tests["default"] if selected_final else test("final")
+    tests = {"default": test(which)}
+    if which == "best":
+        selected_final = tests["default"]["trained_steps"] == job.steps
+        tests["final"] = tests["default"] if selected_final else test("final")
     if "nolocal" in job.variants:
-        tests["nolocal"] = test("best", local=False)
+        tests["nolocal"] = test(which, local=False)
     if "swapped" in job.variants:
-        tests["swapped"] = test("best", local=True, local_from=swapped(list(job.regions)))
+        tests["swapped"] = test(which, local=True, local_from=swapped(list(job.regions)))
     return tests
 
 

@@ -113,7 +113,7 @@ def _pair(
                 "per_seed": values,
                 "params": next(r["params"] for r in runs if r["policy"] == policy),
             }
-            if test == "default":  # the final weights, for judging the selection
+            if test == "default" and cfg.test_weights == "best":  # judging the selection
                 final = _scores(_per_seed(runs, policy, "final"), tested, own, gm, refs)
                 row["final"] = {k: mean_ci(v, CI_LEVEL) for k, v in final.items()}
             rows.append(row)
@@ -447,23 +447,30 @@ def _results_table(summary: dict, rows: list[dict]) -> list[str]:
         if cfg["quick"]
         else ""
     )
+    selected = cfg.get("test_weights", "best") == "best"  # a study saved before: best.pt
+    tested = (
+        "Each run is tested with the weights of its best validation evaluation; the final "
+        "weights' scores are in the last two columns."
+        if selected
+        else "Each run is tested with its final weights (the averaged policy at the end of "
+        "training)."
+    )
     head += (
         f"Study: {cfg['seeds']} seed(s) x {cfg['steps']} training steps per run, "
         f"{cfg['test_episodes']} test episodes per policy, region and seed; "
         f"± is the {int(100 * summary['ci_level'])}% confidence half-width over seeds "
-        "(none with one seed). Each run is tested with the weights of its best validation "
-        "evaluation; the final weights' scores are in the last two columns. D = (G - G_park) "
+        f"(none with one seed). {tested} D = (G - G_park) "
         "/ (G_rule - G_park): 0 drives as well as a parked car, 1 as well as the better "
         "scripted rule on the same test seeds; speed is the mean over decisions (m/s), "
         "distance the ego's progress along its route per episode, passes the share of "
         "episodes that pass the conflict zone without a collision.\n"
     )
+    columns = " | final weights: APR (own) | final weights: R_c |" if selected else " |"
     lines = [
         head,
         "| pair | policy | trained on | tested on | APR (own-optimal) | APR (GM) | R_c "
-        "| rear-ends | mean reward | D | speed | distance (m) | passes | params "
-        "| final weights: APR (own) | final weights: R_c |",
-        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|",
+        "| rear-ends | mean reward | D | speed | distance (m) | passes | params" + columns,
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|" + "---|---|" * selected,
     ]
     for row in rows:
         final = row.get("final")
@@ -476,8 +483,13 @@ def _results_table(summary: dict, rows: list[dict]) -> list[str]:
             f"| {_fmt(row.get('mean_speed', (None, None)), digits=1)} "
             f"| {_fmt(row.get('distance', (None, None)), digits=0)} "
             f"| {_fmt(row.get('pass_rate', (None, None)), percent=True)} "
-            f"| {row['params']:,} | {_fmt(final['apr_own']) if final else ''} "
-            f"| {_fmt(final['collision_rate'], percent=True) if final else ''} |"
+            f"| {row['params']:,} |"
+            + (
+                f" {_fmt(final['apr_own']) if final else ''} "
+                f"| {_fmt(final['collision_rate'], percent=True) if final else ''} |"
+                if selected
+                else ""
+            )
         )
     return lines
 
@@ -548,9 +560,11 @@ def _curves_table(curves: list[dict]) -> list[str]:
         "",
         "Training curves' end (mean evaluation reward over the policy's training regions, "
         "on the validation seeds): the last quarter of the evaluations, and its change from "
-        "the quarter before; the step of each seed's best validation evaluation.",
+        "the quarter before; the step of each seed's tested weights (its best validation "
+        "evaluation's, or its last).",
         "",
-        "| pair | policy | curve, last quarter | change from the quarter before | best at step |",
+        "| pair | policy | curve, last quarter | change from the quarter before "
+        "| tested weights' step |",
         "|---|---|---|---|---|",
     ]
     for row in curves:
