@@ -83,7 +83,7 @@ def test_table_is_written_and_well_formed(study):
     assert lm1["D"][0] == pytest.approx((g - g_park) / (g_rule - g_park))
     assert lm1["mean_speed"][0] == test["tests"]["default"]["merge_1"]["mean_speed"] >= 0
     checks = {c["check"] for c in saved["checks"] if c["policy"] == "LM_1"}
-    assert {"D", "D pooled", "R_c vs the better rule"} <= checks
+    assert {"D", "D pooled", "R_c vs the better rule", "R_c pooled vs the better rule"} <= checks
 
 
 def test_a_study_of_the_selected_weights_tests_the_final_ones_beside_them(tmp_path):
@@ -135,9 +135,10 @@ def test_driving_checks_hold_the_own_region_models_to_the_rule():
     }}  # fmt: skip
     assert references(scripted, ["merge_1"])["merge_1"]["rule_name"] == "A"
     assert references(scripted, ["merge_2"])["merge_2"]["rule_name"] == "B"
-    # LM_1: D 0.95 and 0.80 (pooled 0.875 fails, the second seed fails), R_c 3 % (bar 2 + 2:
-    # passes); LM_2: D 1.0 twice, R_c 5 % (bar 0 + 2: fails)
-    results = [run("LM_1", 0, 48.0, 0.0, 0.03), run("LM_1", 1, 42.0, 0.0, 0.03),
+    # LM_1: D 0.95 and 0.80 (pooled 0.875 fails, the second seed fails), R_c 1 % and 5 %
+    # (bar 2 + 2: the second seed fails, pooled 3 % passes); LM_2: D 1.0 twice, R_c 5 %
+    # (bar 0 + 2: fails, per seed and pooled)
+    results = [run("LM_1", 0, 48.0, 0.0, 0.01), run("LM_1", 1, 42.0, 0.0, 0.05),
                run("LM_2", 0, 0.0, 40.0, 0.05), run("LM_2", 1, 0.0, 40.0, 0.05)]  # fmt: skip
     for policy in ("LM_12", "GM", "DLE"):
         results += [run(policy, 0, 45.0, 45.0), run(policy, 1, 45.0, 45.0)]
@@ -148,8 +149,12 @@ def test_driving_checks_hold_the_own_region_models_to_the_rule():
     assert not got[("LM_1", "D pooled", None)]["ok"]
     assert got[("LM_1", "D pooled", None)]["value"] == pytest.approx(0.875)
     assert got[("LM_1", "R_c vs the better rule", 0)]["ok"]
+    assert not got[("LM_1", "R_c vs the better rule", 1)]["ok"]
+    pooled = got[("LM_1", "R_c pooled vs the better rule", None)]
+    assert pooled["ok"] and pooled["value"] == pytest.approx(0.03)
     assert got[("LM_2", "D pooled", None)]["ok"]
     assert not got[("LM_2", "R_c vs the better rule", 1)]["ok"]
+    assert not got[("LM_2", "R_c pooled vs the better rule", None)]["ok"]
     row = next(r for r in summary_["rows"] if r["policy"] == "GM" and r["tested_on"] == "1&2")
     # pooled over the regions as APR is: (45 + 45 - 30) / (50 + 40 - 30), not the mean of
     # the regions' D (0.875 and 2.5)

@@ -294,16 +294,20 @@ def _pooled_check(pair, policy, tested, what, value, bar, seeds) -> dict:
 
 def _driver_checks(pair, policy, tested, row, ref: dict | None) -> list[dict]:
     """LM_i in its own region against the rule: D per seed and pooled, and R_c against
-    the better rule's (none without the scripted references)."""
+    the better rule's, per seed and pooled (none without the scripted references). The
+    pooled R_c is the learner issue's bar; one seed's 100 episodes are a noisy test of it
+    (a driver exactly as safe as a 4 % rule exceeds 6 % in 11 % of the seeds)."""
     if ref is None:
         return []
+    rc_bar = ref["rule_collision_rate"] + DRIVER_MARGIN
+    seeds = row.get("seeds")
     return [
         *_seed_checks(pair, policy, tested, "D", row["per_seed"]["D"], D_SEED_BAR),
-        _pooled_check(pair, policy, tested, "D pooled", row["D"][0], D_POOLED_BAR,
-                      row.get("seeds")),
+        _pooled_check(pair, policy, tested, "D pooled", row["D"][0], D_POOLED_BAR, seeds),
         *_seed_checks(pair, policy, tested, "R_c vs the better rule",
-                      row["per_seed"]["collision_rate"],
-                      ref["rule_collision_rate"] + DRIVER_MARGIN),
+                      row["per_seed"]["collision_rate"], rc_bar),
+        _pooled_check(pair, policy, tested, "R_c pooled vs the better rule",
+                      row["collision_rate"][0], rc_bar, seeds),
     ]  # fmt: skip
 
 
