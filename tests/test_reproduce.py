@@ -107,6 +107,12 @@ def test_a_study_of_the_selected_weights_tests_the_final_ones_beside_them(tmp_pa
     assert header.endswith("| final weights: APR (own) | final weights: R_c |")
 
 
+def test_selecting_episodes_without_testing_best_pt_are_refused():
+    with pytest.raises(DLEError, match="select_episodes 40 picks best.pt"):
+        StudyConfig(select_episodes=40)
+    assert StudyConfig(select_episodes=40, test_weights="best").select_episodes == 40
+
+
 def test_driving_checks_hold_the_own_region_models_to_the_rule():
     """D per seed (bar 0.85) and pooled (0.95) and R_c against the better rule's + 2
     points: constructed scripted references and runs with known answers."""
@@ -155,6 +161,9 @@ def test_driving_checks_hold_the_own_region_models_to_the_rule():
     assert got[("LM_2", "D pooled", None)]["ok"]
     assert not got[("LM_2", "R_c vs the better rule", 1)]["ok"]
     assert not got[("LM_2", "R_c pooled vs the better rule", None)]["ok"]
+    assert "| merge | LM_1 | 1 | R_c pooled vs the better rule | 3.0% | <= 4.0% | 1/1 |" in (
+        markdown(summary_)
+    )
     row = next(r for r in summary_["rows"] if r["policy"] == "GM" and r["tested_on"] == "1&2")
     # pooled over the regions as APR is: (45 + 45 - 30) / (50 + 40 - 30), not the mean of
     # the regions' D (0.875 and 2.5)

@@ -26,7 +26,7 @@ class Job:
     eval_every: int = 0  # env steps between validation evaluations ...
     eval_episodes: int = 0  # ... of this many episodes per region ...
     select_episodes: int = 0  # ... this many in the second half, where the model is picked
-    test_weights: str = "best"  # the saved policy tested: best (best.pt) or final (model.pt)
+    test_weights: str = "final"  # the saved policy tested: final (model.pt) or best (best.pt)
     n_s: int = 0  # the scaling study: its number of training regions
     held_out: tuple[str, ...] = ()  # the scaling study: tested regions no policy trained on
 

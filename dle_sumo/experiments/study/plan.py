@@ -66,6 +66,14 @@ class StudyConfig(Config):
     OLD_VALUES: ClassVar[dict] = {"policies": "paper", "test_weights": "best"}
     WHERE: ClassVar[str] = "study config"
 
+    def __post_init__(self):
+        super().__post_init__()
+        if self.test_weights == "final" and self.select_episodes:
+            raise DLEError(
+                f"{self.WHERE}: select_episodes {self.select_episodes} picks best.pt, which "
+                "test_weights 'final' does not test; give --test-weights best or drop it"
+            )
+
 
 QUICK: dict[str, Any] = {
     "seeds": 1,

@@ -517,6 +517,10 @@ def _taxonomy_table(taxonomy: list[dict]) -> list[str]:
     return lines
 
 
+# the checks whose values are rates, shown in percent
+PERCENT_CHECKS = ("R_c", "rear-end rate", "R_c vs the better rule", "R_c pooled vs the better rule")
+
+
 def _checks_table(checks: list[dict]) -> list[str]:
     if not checks:
         return []
@@ -525,7 +529,7 @@ def _checks_table(checks: list[dict]) -> list[str]:
         "Safety and driving checks (per seed; the bar for R_c is the safer scripted "
         f"policy's rate in that region + {100 * SAFETY_MARGIN:.0f} points, for 'R_c vs "
         f"the better rule' the rate of the rule D's 1 is + {100 * DRIVER_MARGIN:.0f}; "
-        "'D pooled' is the mean over the seeds):",
+        "'D pooled' and 'R_c pooled vs the better rule' are the means over the seeds):",
         "",
         "| pair | policy | tested on | check | values per seed | bar | passed |",
         "|---|---|---|---|---|---|---|",
@@ -534,14 +538,15 @@ def _checks_table(checks: list[dict]) -> list[str]:
     for c in checks:
         groups.setdefault((c["pair"], c["policy"], c["tested_on"], c["check"]), []).append(c)
     for (pair, policy, tested, what), found in groups.items():
-        percent = what in ("R_c", "rear-end rate", "R_c vs the better rule")
+        percent = what in PERCENT_CHECKS
+        digits = 1 if found[0]["seed"] is None else 0  # a mean over seeds: one decimal
         values = ", ".join(
             "n/a" if c["value"] is None or c["value"] != c["value"]
-            else (f"{100 * c['value']:.0f}%" if percent else f"{c['value']:.2f}")
+            else (f"{100 * c['value']:.{digits}f}%" if percent else f"{c['value']:.2f}")
             for c in found
         )  # fmt: skip
         bar = found[0]["bar"]
-        bar_text = f"{100 * bar:.0f}%" if percent else f"{bar:.2f}"
+        bar_text = f"{100 * bar:.{digits}f}%" if percent else f"{bar:.2f}"
         bound = ">=" if what in LOWER_BOUNDS else "<="
         lines.append(
             f"| {pair} | {policy} | {tested} | {what} | {values} | {bound} {bar_text} "
