@@ -110,9 +110,9 @@ def _test(job: Job, run_dir: Path, env) -> dict[str, dict]:
     data add over any region's)."""
     which = job.test_weights
 
-    def test(which: str, local: bool | None = None, local_from=None) -> dict:
+    def test(weights: str, local: bool | None = None, local_from=None) -> dict:
         return evaluate(
-            run_dir, list(job.regions), job.test_episodes, local, env=env, which=which,
+            run_dir, list(job.regions), job.test_episodes, local, env=env, which=weights,
             local_from=local_from,
         )  # fmt: skip
 

@@ -11,6 +11,7 @@ from dataclasses import asdict
 import numpy as np
 
 from dle_sumo.env.crashes import KINDS
+from dle_sumo.errors import OLD_VALUES
 from dle_sumo.experiments.common.metrics import (
     CI_LEVEL,
     apr,
@@ -451,7 +452,8 @@ def _results_table(summary: dict, rows: list[dict]) -> list[str]:
         if cfg["quick"]
         else ""
     )
-    selected = cfg.get("test_weights", "best") == "best"  # a study saved before: best.pt
+    # a study saved before test_weights existed reads as its old value (best.pt)
+    selected = cfg.get("test_weights", OLD_VALUES["test_weights"]) == "best"
     tested = (
         "Each run is tested with the weights of its best validation evaluation; the final "
         "weights' scores are in the last two columns."
