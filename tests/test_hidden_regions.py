@@ -201,7 +201,8 @@ def test_each_region_of_the_tailgate_pair_has_its_own_behaviour_only():
 def test_a_tailgater_runs_into_an_ego_that_slows_for_a_waiting_side_road_car(seed):
     """Seeds on which C, slowing for a waiting side-road car, is hit from behind in
     tjunction_tailgate_1; A, keeping up with the traffic, is not, nor is C on the same
-    seed and traffic without tailgaters (tjunction_hidden_1: the same net and routes)."""
+    seed and traffic without tailgaters (tjunction_hidden_1: the same net and routes), nor
+    is F, which slows only where no car follows close."""
 
     def crash(name, policy):
         env = gym.make(ENV_ID, region=name, config=EnvConfig())
@@ -218,6 +219,8 @@ def test_a_tailgater_runs_into_an_ego_that_slows_for_a_waiting_side_road_car(see
     assert crash("tjunction_tailgate_1", region_check.cautious) == "hit_from_behind"
     assert crash("tjunction_tailgate_1", region_check.keep_lane) is None
     assert crash("tjunction_hidden_1", region_check.cautious) is None
+    # F, C but A while a car follows close, sees the tailgater closing in and is not hit
+    assert crash("tjunction_tailgate_1", region_check.cautious_unfollowed) is None
 
 
 def test_ramp_drivers_cut_in_only_where_declared():
@@ -228,6 +231,7 @@ def test_ramp_drivers_cut_in_only_where_declared():
 
 def test_rules_are_named_by_letter():
     assert region_check.rules_named(["A", "C"]) == ("A keep_lane", "C cautious")
+    assert region_check.rules_named(["C", "F"]) == ("C cautious", "F cautious_unfollowed")
     for bad in (["A"], ["A", "A"], ["A", "Z"]):
         with pytest.raises(DLEError, match="--rules"):
             region_check.rules_named(bad)

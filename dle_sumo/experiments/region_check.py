@@ -24,6 +24,9 @@ Policies (functions of ``(obs, info, sumo, region=None) -> action``):
   stop line approach at ``cautious_speed``, and brake to stop before the junction while
   one pulls out; and keep a gap to a car that must merge into the ego's lane from an
   ending lane (networks/README.md, "A hidden-style pair").
+- ``cautious_unfollowed`` (policy F, by ``--rules``): as C, but as A while a car follows
+  within ``FOLLOW_NEAR`` m: the best a driver without context does where the hazard of
+  slowing comes from behind (the tailgate pair).
 
 Both rules read ``info["speed"]``, ``info["ego_lane"]``, ``info["ego_route_pos"]`` and the
 region's manifest: ``region`` where the caller has it (a generated region's id names no
@@ -289,12 +292,27 @@ def cautious(obs, info: dict, sumo=libsumo, region: Region | None = None) -> int
     return action
 
 
+# -- policy F: the cautious rule where no car follows close --------------------------------
+FOLLOW_NEAR = 20.0  # m: F drives as A while a car follows the ego this close
+
+
+def cautious_unfollowed(obs, info: dict, sumo=libsumo, region: Region | None = None) -> int:
+    """Policy F: C, but A while a car follows within FOLLOW_NEAR m. A rule without context
+    that reads what the scene does show, the follower's gap: it slows for a side-road car
+    only where no follower can run into it. On tjunction_tailgate it is near-optimal in
+    both regions, which a comparison of A with C alone does not reveal (networks/README.md)."""
+    found = sumo.vehicle.getFollower(EGO, FOLLOW_NEAR)
+    if found and found[0] and found[1] <= FOLLOW_NEAR:
+        return keep_lane(obs, info, sumo, region)
+    return cautious(obs, info, sumo, region)
+
+
 POLICIES = {"A keep_lane": keep_lane, "B anticipate": anticipate}  # the rules compared
 PARK = "park"
 SCRIPTED = {**POLICIES, PARK: park}  # what each region is driven by
-# every rule --rules may name (by its letter); C only for the hidden-style pair, whose
-# comparison is A against C: adding it to POLICIES would change every region's report
-RULES = {**POLICIES, "C cautious": cautious}
+# every rule --rules may name (by its letter); C and F only for the hidden-style pairs,
+# whose comparison is A against C: adding them to POLICIES would change every region's report
+RULES = {**POLICIES, "C cautious": cautious, "F cautious_unfollowed": cautious_unfollowed}
 if sorted(name.split()[0] for name in RULES) != sorted(RULE_LETTERS):  # a manifest names them
     raise TypeError(f"RULES {list(RULES)} and the manifests' RULE_LETTERS {RULE_LETTERS} differ")
 DEFAULT_RULES = ("A keep_lane", "B anticipate")  # POLICIES, the comparison of every pair
