@@ -25,8 +25,9 @@ Policies (functions of ``(obs, info, sumo, region=None) -> action``):
   one pulls out; and keep a gap to a car that must merge into the ego's lane from an
   ending lane (networks/README.md, "A hidden-style pair").
 - ``cautious_unfollowed`` (policy F, by ``--rules``): as C, but as A while a car follows
-  within ``FOLLOW_NEAR`` m: the best a driver without context does where the hazard of
-  slowing comes from behind (the tailgate pair).
+  within ``FOLLOW_NEAR`` m: a driver without context that reads the follower's gap; over the
+  tailgate pair, where slowing is hit from behind, it earns 0.45 % less than the best
+  rule in each region.
 
 Both rules read ``info["speed"]``, ``info["ego_lane"]``, ``info["ego_route_pos"]`` and the
 region's manifest: ``region`` where the caller has it (a generated region's id names no
