@@ -122,15 +122,18 @@ def test_the_latent_oracle_is_told_the_true_parameter_on_a_region_it_never_train
 
 def test_the_env_tells_a_shipped_hidden_regions_declared_probabilities():
     """info["latent"] is the manifest's: pull_out 1 at tjunction_hidden_2, 0 at _1 (no
-    cut_in in either); merge_hidden_2 declares a cut_in; tjunction_tailgate_1 a tailgate."""
+    cut_in in either); merge_hidden_2 declares a cut_in; tjunction_tailgate_1 a tailgate;
+    tjunction_blindside_1 a tailgate and a cut_behind."""
     from dle_sumo.env.dle_env import DLESumoEnv
     from dle_sumo.regions import load_region
 
-    none = {"pull_out": 0.0, "cut_in": 0.0, "tailgate": 0.0}
+    none = {"pull_out": 0.0, "cut_in": 0.0, "tailgate": 0.0, "cut_behind": 0.0}
     assert load_region("tjunction_hidden_1").latent == none
     assert load_region("merge_hidden_2").latent == {**none, "cut_in": 1.0}
     assert load_region("merge_1").latent == none
     assert load_region("tjunction_tailgate_1").latent == {**none, "tailgate": 1.0}
+    both = {**none, "tailgate": 1.0, "cut_behind": 1.0}
+    assert load_region("tjunction_blindside_1").latent == both
     env = DLESumoEnv("tjunction_hidden_2")
     try:
         _, info = env.reset(seed=0)

@@ -1,6 +1,7 @@
 """The hidden-style pairs (networks/README.md, "A hidden-style pair"): the same net and
 route file, regions that differ only in their manifests' declared behaviour (pull_out at
-the T-junctions, cut_in at the merge, tailgate against pull_out on tjunction_tailgate),
+the T-junctions, cut_in at the merge, tailgate against pull_out on tjunction_tailgate,
+tailgate and cut_behind against it on tjunction_blindside),
 which the runner applies through TraCI; and the cautious rule C that drives them."""
 
 from __future__ import annotations
@@ -28,6 +29,8 @@ PROBS = {
     "merge_hidden": [0.0, 1.0],
     "tjunction_corridor": [0.0, 1.0],
     "tjunction_tailgate": [1.0, 0.0, 0.0, 1.0],  # tailgate and pull_out, swapped
+    # tailgate and cut_behind against pull_out
+    "tjunction_blindside": [1.0, 1.0, 0.0, 0.0, 0.0, 1.0],
 }
 PAIRS = tuple(PROBS)
 
@@ -93,7 +96,19 @@ def _with_behaviour(region_copy, text: str):
         ),
         (
             'kind = "pull_out"\ndrivers = ["ego"]\nprob = 0.5\nbehind = 30.0\n',
-            "'behaviour[0].behind' is tailgate's",
+            "'behaviour[0].behind' is tailgate and cut_behind's",
+        ),
+        (
+            'kind = "cut_behind"\ndrivers = ["ego"]\nprob = 0.5\n',
+            "'behaviour[0].drivers' names the ego's vType",
+        ),
+        (
+            'kind = "cut_behind"\ndrivers = ["car"]\nprob = 0.5\nbehind = inf\n',
+            "'behaviour[0].behind'",
+        ),
+        (
+            'kind = "cut_behind"\ndrivers = ["car"]\nprob = 0.5\nwait_range = 15.0\n',
+            "'behaviour[0].wait_range' is pull_out's",
         ),
         (
             'kind = "tailgate"\ndrivers = ["ego"]\nprob = 0.5\nbehind = nan\n',
@@ -119,6 +134,7 @@ def test_bad_behaviours_are_refused_in_one_line(region_copy, text, named):
         ('kind = "cut_in"\ndrivers = ["ego"]\nprob = 0.5\n', "a lane that ends"),
         ('kind = "pull_out"\ndrivers = ["ego"]\nprob = 0.5\n', "a minor approach"),
         ('kind = "tailgate"\ndrivers = ["car"]\nprob = 0.5\n', "a junction with a minor"),
+        ('kind = "cut_behind"\ndrivers = ["car"]\nprob = 0.5\n', "a junction with a minor"),
     ],
 )
 def test_a_behaviour_whose_net_has_nothing_to_act_on_is_refused(region_copy, text, needs):
@@ -150,13 +166,14 @@ def test_a_declared_behaviour_resolves_distributions_to_their_vtypes():
 
 def _acting(region_name: str, seconds: float = 300.0) -> tuple[dict[str, set[str]], set[str]]:
     """Drivers the runner set acting in one seeded run without the ego (as collect runs),
-    by kind (pull_out: going, cut_in: cutting, tailgate: tailing), and the lanes the
+    by kind (pull_out: going, cut_in: cutting, tailgate and cut_behind: tailing, from the
+    target's lane or the one beside), and the lanes the
     cutting ones were seen on after. Every other driver keeps SUMO's own speed mode at
     every period: a released one gets it back."""
     region = load_region(region_name)
     runner = BehaviourRunner(region)
     libsumo.start(["sumo", *sumo_args(region, 1)])
-    seen: dict[str, set[str]] = {"pull_out": set(), "cut_in": set(), "tailgate": set()}
+    seen: dict[str, set[str]] = {k: set() for k in ("pull_out", "cut_in", "tailgate", "cut_behind")}
     after: set[str] = set()
     try:
         libsumo.simulationStep(region.warmup)
@@ -167,7 +184,11 @@ def _acting(region_name: str, seconds: float = 300.0) -> tuple[dict[str, set[str
                 runner.apply(libsumo)
                 seen["pull_out"] |= set(runner.going)
                 seen["cut_in"] |= set(runner.cutting)
-                seen["tailgate"] |= set(runner.tailing)
+                new = set(runner.tailing) - seen["tailgate"] - seen["cut_behind"]
+                # a cut_behind driver is still in the lane beside its target's until the step
+                beside = {v for v in new if libsumo.vehicle.getLaneID(v) != runner.tailing[v][1]}
+                seen["cut_behind"] |= beside
+                seen["tailgate"] |= new - beside
                 present = set(libsumo.vehicle.getIDList())
                 after |= {
                     libsumo.vehicle.getLaneID(v)
@@ -197,6 +218,27 @@ def test_each_region_of_the_tailgate_pair_has_its_own_behaviour_only():
     assert not first["pull_out"] and not second["tailgate"]
 
 
+def test_each_region_of_the_blindside_pair_has_its_own_behaviours_only():
+    first, second = (_acting(f"tjunction_blindside_{n}", 600.0)[0] for n in (1, 2))
+    assert first["tailgate"] and first["cut_behind"] and second["pull_out"]
+    assert all(v.startswith(("main_", "opp")) for v in first["cut_behind"])
+    assert not first["pull_out"] and not second["tailgate"] and not second["cut_behind"]
+
+
+def _crash(name: str, policy, seed: int) -> str | None:
+    """The kind of the ego's crash (None: none) in one seeded episode driven by a rule."""
+    env = gym.make(ENV_ID, region=name, config=EnvConfig())
+    region = env.unwrapped.regions[0]
+    try:
+        obs, info = env.reset(seed=seed)
+        terminated = truncated = False
+        while not (terminated or truncated):
+            obs, _, terminated, truncated, info = env.step(policy(obs, info, libsumo, region))
+    finally:
+        env.close()
+    return (info.get("crash") or {}).get("kind")
+
+
 @pytest.mark.parametrize("seed", [16, 30, 31])
 def test_a_tailgater_runs_into_an_ego_that_slows_for_a_waiting_side_road_car(seed):
     """Seeds on which C, slowing for a waiting side-road car, is hit from behind in
@@ -204,23 +246,26 @@ def test_a_tailgater_runs_into_an_ego_that_slows_for_a_waiting_side_road_car(see
     seed and traffic without tailgaters (tjunction_hidden_1: the same net and routes), nor
     is F, which slows only where no car follows close."""
 
-    def crash(name, policy):
-        env = gym.make(ENV_ID, region=name, config=EnvConfig())
-        region = env.unwrapped.regions[0]
-        try:
-            obs, info = env.reset(seed=seed)
-            terminated = truncated = False
-            while not (terminated or truncated):
-                obs, _, terminated, truncated, info = env.step(policy(obs, info, libsumo, region))
-        finally:
-            env.close()
-        return (info.get("crash") or {}).get("kind")
-
-    assert crash("tjunction_tailgate_1", region_check.cautious) == "hit_from_behind"
-    assert crash("tjunction_tailgate_1", region_check.keep_lane) is None
-    assert crash("tjunction_hidden_1", region_check.cautious) is None
+    assert _crash("tjunction_tailgate_1", region_check.cautious, seed) == "hit_from_behind"
+    assert _crash("tjunction_tailgate_1", region_check.keep_lane, seed) is None
+    assert _crash("tjunction_hidden_1", region_check.cautious, seed) is None
     # F, C but A while a car follows close, sees the tailgater closing in and is not hit
-    assert crash("tjunction_tailgate_1", region_check.cautious_unfollowed) is None
+    assert _crash("tjunction_tailgate_1", region_check.cautious_unfollowed, seed) is None
+
+
+@pytest.mark.parametrize("seed", [10, 34])
+def test_a_driver_from_the_next_lane_runs_into_an_ego_that_slows(seed):
+    """Seeds on which C is hit from behind in tjunction_blindside_1 but not in
+    tjunction_tailgate_1 (the same net, routes and tailgaters, no cut_behind): a faster
+    car changed in behind it. F, which reads only its own lane's follower, is hit too; G,
+    which keeps up while a car is close behind in the next lane as well, is not, nor A."""
+    assert _crash("tjunction_blindside_1", region_check.cautious, seed) == "hit_from_behind"
+    assert _crash("tjunction_tailgate_1", region_check.cautious, seed) is None
+    assert _crash("tjunction_blindside_1", region_check.cautious_unfollowed, seed) == (
+        "hit_from_behind"
+    )
+    assert _crash("tjunction_blindside_1", region_check.cautious_clear_behind, seed) is None
+    assert _crash("tjunction_blindside_1", region_check.keep_lane, seed) is None
 
 
 def test_ramp_drivers_cut_in_only_where_declared():
@@ -232,6 +277,7 @@ def test_ramp_drivers_cut_in_only_where_declared():
 def test_rules_are_named_by_letter():
     assert region_check.rules_named(["A", "C"]) == ("A keep_lane", "C cautious")
     assert region_check.rules_named(["C", "F"]) == ("C cautious", "F cautious_unfollowed")
+    assert region_check.rules_named(["F", "G"])[1] == "G cautious_clear_behind"
     for bad in (["A"], ["A", "A"], ["A", "Z"]):
         with pytest.raises(DLEError, match="--rules"):
             region_check.rules_named(bad)

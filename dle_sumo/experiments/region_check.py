@@ -28,6 +28,9 @@ Policies (functions of ``(obs, info, sumo, region=None) -> action``):
   within ``FOLLOW_NEAR`` m: a driver without context that reads the follower's gap; over the
   tailgate pair, where slowing is hit from behind, it earns 0.45 % less than the best
   rule in each region.
+- ``cautious_clear_behind`` (policy G, by ``--rules``): as F, reading the lanes beside the
+  ego's as well (any car within ``FOLLOW_NEAR`` m behind): the rule without context for
+  tjunction_blindside, whose region-1 followers may change in from the next lane.
 
 Both rules read ``info["speed"]``, ``info["ego_lane"]``, ``info["ego_route_pos"]`` and the
 region's manifest: ``region`` where the caller has it (a generated region's id names no
@@ -308,12 +311,28 @@ def cautious_unfollowed(obs, info: dict, sumo=libsumo, region: Region | None = N
     return cautious(obs, info, sumo, region)
 
 
+def cautious_clear_behind(obs, info: dict, sumo=libsumo, region: Region | None = None) -> int:
+    """Policy G: C, but A while a car is within FOLLOW_NEAR m behind in the ego's lane or a
+    lane beside it: F that also reads the next lanes, where tjunction_blindside's region-1
+    followers change in behind a car that slows (networks/README.md)."""
+    behind = [sumo.vehicle.getFollower(EGO, FOLLOW_NEAR)]
+    behind += [n for mode in (0, 1) for n in sumo.vehicle.getNeighbors(EGO, mode)]  # R, L
+    if any(found and found[0] and 0.0 <= found[1] <= FOLLOW_NEAR for found in behind):
+        return keep_lane(obs, info, sumo, region)
+    return cautious(obs, info, sumo, region)
+
+
 POLICIES = {"A keep_lane": keep_lane, "B anticipate": anticipate}  # the rules compared
 PARK = "park"
 SCRIPTED = {**POLICIES, PARK: park}  # what each region is driven by
 # every rule --rules may name (by its letter); C and F only for the hidden-style pairs,
 # whose comparison is A against C: adding them to POLICIES would change every region's report
-RULES = {**POLICIES, "C cautious": cautious, "F cautious_unfollowed": cautious_unfollowed}
+RULES = {
+    **POLICIES,
+    "C cautious": cautious,
+    "F cautious_unfollowed": cautious_unfollowed,
+    "G cautious_clear_behind": cautious_clear_behind,
+}
 if sorted(name.split()[0] for name in RULES) != sorted(RULE_LETTERS):  # a manifest names them
     raise TypeError(f"RULES {list(RULES)} and the manifests' RULE_LETTERS {RULE_LETTERS} differ")
 DEFAULT_RULES = ("A keep_lane", "B anticipate")  # POLICIES, the comparison of every pair

@@ -19,7 +19,8 @@ through TraCI by one code path (``dle_sumo/sim/behaviours.py``) in the env and i
 ``cut_in`` reads ``within`` as the target's distance behind the driver, along the lane
 beside the driver's. ``tailgate`` reads it as the target's distance to a junction with a
 side road, as pull_out does, and ``behind`` (m, its own field) as the largest gap from
-the driver to the target ahead of it. ``wait_range`` is pull_out's only.
+the driver to the target ahead of it; ``cut_behind`` reads both as tailgate does, the gap
+along the lane beside the target's. ``wait_range`` is pull_out's only.
 """
 
 from __future__ import annotations
@@ -37,9 +38,12 @@ BEHAVIOURS = {
     "the lane beside it ahead of a target there, disregarding the gap",
     "tailgate": "a driver close behind a target nearing a junction with a side road paces "
     "itself on the traffic ahead, disregarding the target, until the target has crossed",
+    "cut_behind": "a driver on the lane beside a target nearing a junction with a side road, "
+    "close behind it and faster, changes into its lane and paces itself as a tailgater does",
 }
 FIELDS = ("kind", "drivers", "targets", "prob", "within", "wait_range", "behind")
-OWN_FIELDS = {"wait_range": "pull_out", "behind": "tailgate"}  # a field -> the kind it is for
+# a field -> the kinds it is for
+OWN_FIELDS = {"wait_range": ("pull_out",), "behind": ("tailgate", "cut_behind")}
 MAX_RANGE = 1_000.0  # m: within, wait_range and behind (a junction's approach, not the net)
 
 
@@ -53,7 +57,8 @@ class Behaviour:
     # (cut_in)
     within: tuple[float, float] = (25.0, 50.0)
     wait_range: float = 15.0  # m: a driver's distance to its stop line (pull_out)
-    behind: float = 40.0  # m: a driver's largest gap to the target ahead of it (tailgate)
+    # m: a driver's largest gap to the target ahead of it (tailgate, cut_behind)
+    behind: float = 40.0
 
 
 def parse_behaviours(raw, path: Path, routes: RouteFile, ego_vtype: str) -> tuple[Behaviour, ...]:
@@ -75,8 +80,9 @@ def _one(data: dict, at: str, path: Path, routes: RouteFile, ego_vtype: str) -> 
     if "prob" not in data:
         raise DLEError(f"{path}: missing field '{at}.prob'")
     for key, owner in OWN_FIELDS.items():
-        if key in data and kind != owner:
-            raise DLEError(f"{path}: field '{at}.{key}' is {owner}'s; a {kind} has none")
+        if key in data and kind not in owner:
+            owners = " and ".join(owner)
+            raise DLEError(f"{path}: field '{at}.{key}' is {owners}'s; a {kind} has none")
     found = Behaviour(
         kind=kind,
         drivers=_vtypes(data, "drivers", at, path, routes, required=True),
@@ -86,7 +92,7 @@ def _one(data: dict, at: str, path: Path, routes: RouteFile, ego_vtype: str) -> 
         wait_range=_number(data, "wait_range", at, path, 0.0, MAX_RANGE, True, 15.0),
         behind=_number(data, "behind", at, path, 0.0, MAX_RANGE, True, 40.0),
     )
-    if kind == "tailgate" and ego_vtype in found.drivers:
+    if kind in ("tailgate", "cut_behind") and ego_vtype in found.drivers:
         # the ego is a follower like any other: the runner would take its speed from the env
         raise DLEError(f"{path}: field '{at}.drivers' names the ego's vType {ego_vtype!r}")
     return found

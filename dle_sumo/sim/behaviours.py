@@ -26,6 +26,12 @@ to slow for a side road, while nothing ahead gives it a reason to (``_close_lead
 It drives so until the target has crossed the junction, is no longer its leader, or
 has such a reason. An ego that keeps up with the traffic there meets nothing; one that
 slows for a side-road car is run into from behind.
+
+``cut_behind``: as ``tailgate``, but the driver is on a lane beside the target's, at most
+``behind`` m behind it and faster by CUT_BEHIND_CLOSING m/s or more; if its draw says so,
+it changes into the target's lane at once (lane-change mode 0) and paces itself as a
+tailgater. Until then it is a car passing in the next lane, as in a region without it:
+its threat shows only as it changes in, too late for an ego that has slowed to get away.
 """
 
 from __future__ import annotations
@@ -48,9 +54,15 @@ CLOSE_AHEAD, CLOSING = 1.0, 5.0
 # s: a tailgater paces itself on a car this near ahead of its target (at the target's
 # speed, at least PACE_MIN m): one the target must keep behind
 PACE_AHEAD, PACE_MIN = 2.5, 10.0
+# m/s: a cut_behind driver must be at least this much faster than its target (a car that
+# keeps up with the traffic is not one to pull in behind)
+CUT_BEHIND_CLOSING = 2.5
 # m/s: a driver slower than this at its stop line waits; one still rolling up to it does
 # not pull out (an ego then meets only drivers it could see standing from afar)
 STANDING = 0.5
+
+
+SIDE_ROAD_JUNCTION = "a junction with a minor approach (a side road that yields)"
 
 
 def ending_lanes(sumo) -> list[tuple[str, str]]:
@@ -115,7 +127,8 @@ class BehaviourRunner:
         where = {
             "cut_in": (self.ending, "a lane that ends (an on-ramp's acceleration lane)"),
             "pull_out": (self.minor, "a minor approach (a side road that yields)"),
-            "tailgate": (self.minor, "a junction with a minor approach (a side road that yields)"),
+            "tailgate": (self.minor, SIDE_ROAD_JUNCTION),
+            "cut_behind": (self.minor, SIDE_ROAD_JUNCTION),
         }
         for i, spec in enumerate(self.specs):
             found, what = where[spec.kind]
@@ -132,7 +145,12 @@ class BehaviourRunner:
         present = set(sumo.vehicle.getIDList()) if acting else set()
         self._release(sumo, present)
         self._release_tailing(sumo, present)
-        kinds = {"pull_out": self._pull_out, "cut_in": self._cut_in, "tailgate": self._tailgate}
+        kinds = {
+            "pull_out": self._pull_out,
+            "cut_in": self._cut_in,
+            "tailgate": self._tailgate,
+            "cut_behind": self._cut_behind,
+        }
         for i, spec in enumerate(self.specs):
             kinds[spec.kind](sumo, i, spec)
 
@@ -164,6 +182,30 @@ class BehaviourRunner:
                 sumo.vehicle.setSpeedMode(driver, TAILGATE_SPEED_MODE)
                 sumo.vehicle.setSpeed(driver, _pace(sumo, driver, target))
                 self.tailing[driver] = (target, lane, junction)
+
+    def _cut_behind(self, sumo, i: int, spec) -> None:
+        """Faster drivers close behind a target on a lane beside it change in behind it and
+        stop heeding it, if their draw says so."""
+        for target, lane, junction in self._nearing_side_roads(sumo, spec):
+            if _close_leader(sumo, target):
+                continue
+            v = sumo.vehicle.getSpeed(target)
+            for mode in (0, 1):  # SUMO's bit 0: the followers on the right, on the left
+                for driver, gap in sumo.vehicle.getNeighbors(target, mode):
+                    if (
+                        driver in self.tailing
+                        or not 0.0 <= gap <= spec.behind
+                        or sumo.vehicle.getSpeed(driver) < v + CUT_BEHIND_CLOSING
+                        or sumo.vehicle.getTypeID(driver) not in spec.drivers
+                        or not self._draws(i, driver, [target], spec.prob)
+                    ):
+                        continue
+                    sumo.vehicle.setLaneChangeMode(driver, CUT_IN_LANE_CHANGE_MODE)
+                    into = sumo.vehicle.getLaneIndex(target)
+                    sumo.vehicle.changeLane(driver, into, CUT_IN_DURATION)
+                    sumo.vehicle.setSpeedMode(driver, TAILGATE_SPEED_MODE)
+                    sumo.vehicle.setSpeed(driver, _pace(sumo, driver, target))
+                    self.tailing[driver] = (target, lane, junction)
 
     def _nearing_side_roads(self, sumo, spec) -> list[tuple[str, str, str]]:
         """(target, its lane, the junction) for each target on a major approach ``within``
@@ -257,6 +299,7 @@ class BehaviourRunner:
             if not on_lane or heeded:
                 sumo.vehicle.setSpeed(driver, -1)
                 sumo.vehicle.setSpeedMode(driver, DEFAULT_SPEED_MODE)
+                sumo.vehicle.setLaneChangeMode(driver, DEFAULT_LANE_CHANGE_MODE)
                 del self.tailing[driver]
             else:
                 sumo.vehicle.setSpeed(driver, _pace(sumo, driver, target))
