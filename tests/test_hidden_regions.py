@@ -154,6 +154,7 @@ def test_a_behaviour_whose_net_has_nothing_to_act_on_is_refused(region_copy, tex
     message = str(e.value)
     assert "\n" not in message and str(manifest) in message
     assert "'behaviour[0].kind'" in message and needs in message
+    assert repr(text.split('"')[1]) in message  # the kind refused
 
 
 def test_a_declared_behaviour_resolves_distributions_to_their_vtypes():
@@ -257,7 +258,7 @@ def test_a_tailgater_runs_into_an_ego_that_slows_for_a_waiting_side_road_car(see
 def test_a_driver_from_the_next_lane_runs_into_an_ego_that_slows(seed):
     """Seeds on which C is hit from behind in tjunction_blindside_1 but not in
     tjunction_tailgate_1 (the same net, routes and tailgaters, no cut_behind): a faster
-    car changed in behind it. F, which reads only its own lane's follower, is hit too; G,
+    car changed in behind it. F, which reads only its own lane's follower, is hit too; H,
     which keeps up while a car is close behind in the next lane as well, is not, nor A."""
     assert _crash("tjunction_blindside_1", region_check.cautious, seed) == "hit_from_behind"
     assert _crash("tjunction_tailgate_1", region_check.cautious, seed) is None
@@ -277,7 +278,7 @@ def test_ramp_drivers_cut_in_only_where_declared():
 def test_rules_are_named_by_letter():
     assert region_check.rules_named(["A", "C"]) == ("A keep_lane", "C cautious")
     assert region_check.rules_named(["C", "F"]) == ("C cautious", "F cautious_unfollowed")
-    assert region_check.rules_named(["F", "G"])[1] == "G cautious_clear_behind"
+    assert region_check.rules_named(["F", "H"])[1] == "H cautious_clear_behind"
     for bad in (["A"], ["A", "A"], ["A", "Z"]):
         with pytest.raises(DLEError, match="--rules"):
             region_check.rules_named(bad)

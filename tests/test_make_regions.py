@@ -299,7 +299,8 @@ def test_the_hidden_family_samples_its_latent_and_pins_the_last_regions(tmp_path
             t.startswith(f"{region.id}_av_") for t in behaviour.targets - {"ego"}
         )
         assert region.hidden_context and region.rules == ("A", "C") and not region.study
-        assert region.latent == {"pull_out": behaviour.prob, "cut_in": 0.0, "tailgate": 0.0}
+        none = {"pull_out": 0.0, "cut_in": 0.0, "tailgate": 0.0, "cut_behind": 0.0}
+        assert region.latent == {**none, "pull_out": behaviour.prob}
         shipped = NETWORKS_DIR / "tjunction_hidden_1"
         assert _flows(region.route_file, region.id) == _flows(shipped / "routes.rou.xml")
         assert (region.folder / "plain.edg.xml").read_text().split("<edges>")[1] == (

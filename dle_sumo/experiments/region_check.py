@@ -28,17 +28,17 @@ Policies (functions of ``(obs, info, sumo, region=None) -> action``):
   within ``FOLLOW_NEAR`` m: a driver without context that reads the follower's gap; over the
   tailgate pair, where slowing is hit from behind, it earns 0.45 % less than the best
   rule in each region.
-- ``cautious_clear_behind`` (policy G, by ``--rules``): as F, reading the lanes beside the
+- ``cautious_clear_behind`` (policy H, by ``--rules``): as F, reading the lanes beside the
   ego's as well (any car within ``FOLLOW_NEAR`` m behind): the rule without context for
   tjunction_blindside, whose region-1 followers may change in from the next lane.
 
-Both rules read ``info["speed"]``, ``info["ego_lane"]``, ``info["ego_route_pos"]`` and the
+The rules read ``info["speed"]``, ``info["ego_lane"]``, ``info["ego_route_pos"]`` and the
 region's manifest: ``region`` where the caller has it (a generated region's id names no
 shipped folder), else loaded by ``info["region"]``. The leader and the gaps in the left
-lane are not in ``info``; they are read from the env's simulation (libsumo, one per
-process, or traci under sumo-gui: ``DLESumoEnv.sumo``, passed as ``sumo``), which an env
-field ``info["leader"] = (id, gap, speed)`` and ``info["left_gaps"] = (lead gap, lead
-speed, follow gap, follow speed)`` would replace.
+lane (and the followers F and H read) are not in ``info``; they are read from the env's
+simulation (libsumo, one per process, or traci under sumo-gui: ``DLESumoEnv.sumo``, passed
+as ``sumo``), which an env field ``info["leader"] = (id, gap, speed)`` and
+``info["left_gaps"] = (lead gap, lead speed, follow gap, follow speed)`` would replace.
 """
 
 from __future__ import annotations
@@ -300,38 +300,45 @@ def cautious(obs, info: dict, sumo=libsumo, region: Region | None = None) -> int
 FOLLOW_NEAR = 20.0  # m: F drives as A while a car follows the ego this close
 
 
+def _followed(sumo, beside: bool) -> bool:
+    """A car within FOLLOW_NEAR m behind the ego in its lane, or with ``beside`` in a lane
+    next to it (SUMO's followers on the right and the left; one alongside, at a negative
+    gap, is beside the ego, not behind it)."""
+    found = sumo.vehicle.getFollower(EGO, FOLLOW_NEAR)
+    if found and found[0] and found[1] <= FOLLOW_NEAR:
+        return True
+    sides = (0, 1) if beside else ()
+    return any(
+        0.0 <= gap <= FOLLOW_NEAR for m in sides for _, gap in sumo.vehicle.getNeighbors(EGO, m)
+    )
+
+
 def cautious_unfollowed(obs, info: dict, sumo=libsumo, region: Region | None = None) -> int:
     """Policy F: C, but A while a car follows within FOLLOW_NEAR m. A rule without context
     that reads what the scene does show, the follower's gap: it slows for a side-road car
     only where no follower can run into it. On tjunction_tailgate it is near-optimal in
     both regions, which a comparison of A with C alone does not reveal (networks/README.md)."""
-    found = sumo.vehicle.getFollower(EGO, FOLLOW_NEAR)
-    if found and found[0] and found[1] <= FOLLOW_NEAR:
-        return keep_lane(obs, info, sumo, region)
-    return cautious(obs, info, sumo, region)
+    rule = keep_lane if _followed(sumo, beside=False) else cautious
+    return rule(obs, info, sumo, region)
 
 
 def cautious_clear_behind(obs, info: dict, sumo=libsumo, region: Region | None = None) -> int:
-    """Policy G: C, but A while a car is within FOLLOW_NEAR m behind in the ego's lane or a
-    lane beside it: F that also reads the next lanes, where tjunction_blindside's region-1
-    followers change in behind a car that slows (networks/README.md)."""
-    behind = [sumo.vehicle.getFollower(EGO, FOLLOW_NEAR)]
-    behind += [n for mode in (0, 1) for n in sumo.vehicle.getNeighbors(EGO, mode)]  # R, L
-    if any(found and found[0] and 0.0 <= found[1] <= FOLLOW_NEAR for found in behind):
-        return keep_lane(obs, info, sumo, region)
-    return cautious(obs, info, sumo, region)
+    """Policy H: F that also reads the lanes beside the ego's, where tjunction_blindside's
+    region-1 drivers change in behind a car that slows (networks/README.md)."""
+    rule = keep_lane if _followed(sumo, beside=True) else cautious
+    return rule(obs, info, sumo, region)
 
 
 POLICIES = {"A keep_lane": keep_lane, "B anticipate": anticipate}  # the rules compared
 PARK = "park"
 SCRIPTED = {**POLICIES, PARK: park}  # what each region is driven by
-# every rule --rules may name (by its letter); C and F only for the hidden-style pairs,
+# every rule --rules may name (by its letter); C, F and H only for the hidden-style pairs,
 # whose comparison is A against C: adding them to POLICIES would change every region's report
 RULES = {
     **POLICIES,
     "C cautious": cautious,
     "F cautious_unfollowed": cautious_unfollowed,
-    "G cautious_clear_behind": cautious_clear_behind,
+    "H cautious_clear_behind": cautious_clear_behind,
 }
 if sorted(name.split()[0] for name in RULES) != sorted(RULE_LETTERS):  # a manifest names them
     raise TypeError(f"RULES {list(RULES)} and the manifests' RULE_LETTERS {RULE_LETTERS} differ")

@@ -447,7 +447,7 @@ def load_region(name_or_path: str | Path) -> Region:
 
 
 # the scripted rules a region may name (experiments/region_check.py's RULES, by letter)
-RULE_LETTERS = ("A", "B", "C", "F", "G")
+RULE_LETTERS = ("A", "B", "C", "F", "H")
 
 
 def _rules(data: dict, path: Path) -> tuple[str, str]:

@@ -179,9 +179,7 @@ class BehaviourRunner:
                 and sumo.vehicle.getTypeID(driver) in spec.drivers
                 and self._draws(i, driver, [target], spec.prob)
             ):
-                sumo.vehicle.setSpeedMode(driver, TAILGATE_SPEED_MODE)
-                sumo.vehicle.setSpeed(driver, _pace(sumo, driver, target))
-                self.tailing[driver] = (target, lane, junction)
+                self._start_tailing(sumo, driver, (target, lane, junction))
 
     def _cut_behind(self, sumo, i: int, spec) -> None:
         """Faster drivers close behind a target on a lane beside it change in behind it and
@@ -203,9 +201,14 @@ class BehaviourRunner:
                     sumo.vehicle.setLaneChangeMode(driver, CUT_IN_LANE_CHANGE_MODE)
                     into = sumo.vehicle.getLaneIndex(target)
                     sumo.vehicle.changeLane(driver, into, CUT_IN_DURATION)
-                    sumo.vehicle.setSpeedMode(driver, TAILGATE_SPEED_MODE)
-                    sumo.vehicle.setSpeed(driver, _pace(sumo, driver, target))
-                    self.tailing[driver] = (target, lane, junction)
+                    self._start_tailing(sumo, driver, (target, lane, junction))
+
+    def _start_tailing(self, sumo, driver: str, of: tuple[str, str, str]) -> None:
+        """The driver stops heeding ``of``'s target (target, its lane, the junction) and
+        paces itself on the traffic until ``_release_tailing`` lets it heed again."""
+        sumo.vehicle.setSpeedMode(driver, TAILGATE_SPEED_MODE)
+        sumo.vehicle.setSpeed(driver, _pace(sumo, driver, of[0]))
+        self.tailing[driver] = of
 
     def _nearing_side_roads(self, sumo, spec) -> list[tuple[str, str, str]]:
         """(target, its lane, the junction) for each target on a major approach ``within``
