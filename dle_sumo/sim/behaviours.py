@@ -188,7 +188,7 @@ class BehaviourRunner:
             if _close_leader(sumo, target):
                 continue
             v = sumo.vehicle.getSpeed(target)
-            for mode in (0, 1):  # SUMO's bit 0: the followers on the right, on the left
+            for mode in (0, 1):  # followers on the left, the right (bit 0 set: right)
                 for driver, gap in sumo.vehicle.getNeighbors(target, mode):
                     if (
                         driver in self.tailing
