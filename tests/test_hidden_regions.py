@@ -168,9 +168,9 @@ def test_a_declared_behaviour_resolves_distributions_to_their_vtypes():
 def _acting(region_name: str, seconds: float = 300.0) -> tuple[dict[str, set[str]], set[str]]:
     """Drivers the runner set acting in one seeded run without the ego (as collect runs),
     by kind (pull_out: going, cut_in: cutting, tailgate and cut_behind: tailing, from the
-    target's lane or the one beside), and the lanes the
-    cutting ones were seen on after. Every other driver keeps SUMO's own speed mode at
-    every period: a released one gets it back."""
+    target's lane or the one beside), and the lanes the cutting ones were seen on after.
+    Every other driver keeps SUMO's own speed mode at every period: a released one gets
+    it back."""
     region = load_region(region_name)
     runner = BehaviourRunner(region)
     libsumo.start(["sumo", *sumo_args(region, 1)])

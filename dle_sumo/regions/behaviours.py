@@ -42,8 +42,10 @@ BEHAVIOURS = {
     "close behind it and faster, changes into its lane and paces itself as a tailgater does",
 }
 FIELDS = ("kind", "drivers", "targets", "prob", "within", "wait_range", "behind")
+# the kinds whose driver follows its target (``behind`` m at most)
+FOLLOWING = ("tailgate", "cut_behind")
 # a field -> the kinds it is for
-OWN_FIELDS = {"wait_range": ("pull_out",), "behind": ("tailgate", "cut_behind")}
+OWN_FIELDS = {"wait_range": ("pull_out",), "behind": FOLLOWING}
 MAX_RANGE = 1_000.0  # m: within, wait_range and behind (a junction's approach, not the net)
 
 
@@ -92,7 +94,7 @@ def _one(data: dict, at: str, path: Path, routes: RouteFile, ego_vtype: str) -> 
         wait_range=_number(data, "wait_range", at, path, 0.0, MAX_RANGE, True, 15.0),
         behind=_number(data, "behind", at, path, 0.0, MAX_RANGE, True, 40.0),
     )
-    if kind in ("tailgate", "cut_behind") and ego_vtype in found.drivers:
+    if kind in FOLLOWING and ego_vtype in found.drivers:
         # the ego is a follower like any other: the runner would take its speed from the env
         raise DLEError(f"{path}: field '{at}.drivers' names the ego's vType {ego_vtype!r}")
     return found

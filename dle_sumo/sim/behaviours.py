@@ -166,9 +166,7 @@ class BehaviourRunner:
     def _tailgate(self, sumo, i: int, spec) -> None:
         """Followers of targets near a junction with a side road stop heeding them, if
         their draw says so."""
-        for target, lane, junction in self._nearing_side_roads(sumo, spec):
-            if _close_leader(sumo, target):
-                continue  # a car ahead of the target: a reason to slow that the driver sees
+        for target, lane, junction in self._unhindered(sumo, spec):
             driver, gap = sumo.vehicle.getFollower(target, spec.behind)
             if not driver or driver in self.tailing or gap > spec.behind:
                 continue
@@ -184,9 +182,7 @@ class BehaviourRunner:
     def _cut_behind(self, sumo, i: int, spec) -> None:
         """Faster drivers close behind a target on a lane beside it change in behind it and
         stop heeding it, if their draw says so."""
-        for target, lane, junction in self._nearing_side_roads(sumo, spec):
-            if _close_leader(sumo, target):
-                continue
+        for target, lane, junction in self._unhindered(sumo, spec):
             v = sumo.vehicle.getSpeed(target)
             for mode in (0, 1):  # followers on the left, the right (bit 0 set: right)
                 for driver, gap in sumo.vehicle.getNeighbors(target, mode):
@@ -209,6 +205,11 @@ class BehaviourRunner:
         sumo.vehicle.setSpeedMode(driver, TAILGATE_SPEED_MODE)
         sumo.vehicle.setSpeed(driver, _pace(sumo, driver, of[0]))
         self.tailing[driver] = of
+
+    def _unhindered(self, sumo, spec) -> list[tuple[str, str, str]]:
+        """``_nearing_side_roads``' targets with no car close ahead (``_close_leader``): a
+        reason to slow that a follower sees, so one it does not tailgate."""
+        return [t for t in self._nearing_side_roads(sumo, spec) if not _close_leader(sumo, t[0])]
 
     def _nearing_side_roads(self, sumo, spec) -> list[tuple[str, str, str]]:
         """(target, its lane, the junction) for each target on a major approach ``within``
