@@ -41,7 +41,8 @@ def test_shipped_regions_still_load():
     assert [r.id for r in shipped_regions()] == [
         "merge_1", "merge_2", "merge_hidden_1", "merge_hidden_2", "tjunction_1",
         "tjunction_2", "tjunction_blindside_1", "tjunction_blindside_2", "tjunction_corridor_1",
-        "tjunction_corridor_2", "tjunction_hidden_1", "tjunction_hidden_2",
+        "tjunction_corridor_2", "tjunction_gauntlet_1", "tjunction_gauntlet_2",
+        "tjunction_hidden_1", "tjunction_hidden_2",
         "tjunction_tailgate_1", "tjunction_tailgate_2", "urban_1",
     ]  # fmt: skip
 
@@ -125,7 +126,8 @@ def test_shipped_netconvert_lines_are_accepted():
     assert [r.id for r in built] == [
         "merge_1", "merge_2", "merge_hidden_1", "merge_hidden_2", "tjunction_1",
         "tjunction_2", "tjunction_blindside_1", "tjunction_blindside_2", "tjunction_corridor_1",
-        "tjunction_corridor_2", "tjunction_hidden_1", "tjunction_hidden_2",
+        "tjunction_corridor_2", "tjunction_gauntlet_1", "tjunction_gauntlet_2",
+        "tjunction_hidden_1", "tjunction_hidden_2",
         "tjunction_tailgate_1", "tjunction_tailgate_2",
     ]  # fmt: skip
     for region in built:

@@ -1,7 +1,8 @@
 """The hidden-style pairs (networks/README.md, "A hidden-style pair"): the same net and
 route file, regions that differ only in their manifests' declared behaviour (pull_out at
 the T-junctions, cut_in at the merge, tailgate against pull_out on tjunction_tailgate,
-tailgate and cut_behind against it on tjunction_blindside),
+tailgate and cut_behind against it on tjunction_blindside and, at six side roads,
+tjunction_gauntlet),
 which the runner applies through TraCI; and the cautious rule C that drives them."""
 
 from __future__ import annotations
@@ -31,6 +32,7 @@ PROBS = {
     "tjunction_tailgate": [1.0, 0.0, 0.0, 1.0],  # tailgate and pull_out, swapped
     # tailgate and cut_behind against pull_out
     "tjunction_blindside": [1.0, 1.0, 0.0, 0.0, 0.0, 1.0],
+    "tjunction_gauntlet": [1.0, 1.0, 0.0, 0.0, 0.0, 1.0],  # blindside's, on the corridor
 }
 PAIRS = tuple(PROBS)
 
@@ -219,8 +221,9 @@ def test_each_region_of_the_tailgate_pair_has_its_own_behaviour_only():
     assert not first["pull_out"] and not second["tailgate"]
 
 
-def test_each_region_of_the_blindside_pair_has_its_own_behaviours_only():
-    first, second = (_acting(f"tjunction_blindside_{n}", 600.0)[0] for n in (1, 2))
+@pytest.mark.parametrize("pair", ["tjunction_blindside", "tjunction_gauntlet"])
+def test_each_region_of_the_blindside_pairs_has_its_own_behaviours_only(pair):
+    first, second = (_acting(f"{pair}_{n}", 600.0)[0] for n in (1, 2))
     assert first["tailgate"] and first["cut_behind"] and second["pull_out"]
     assert all(v.startswith(("main_", "opp")) for v in first["cut_behind"])
     assert not first["pull_out"] and not second["tailgate"] and not second["cut_behind"]
@@ -267,6 +270,18 @@ def test_a_driver_from_the_next_lane_runs_into_an_ego_that_slows(seed):
     )
     assert _crash("tjunction_blindside_1", region_check.cautious_clear_behind, seed) is None
     assert _crash("tjunction_blindside_1", region_check.keep_lane, seed) is None
+
+
+@pytest.mark.parametrize("seed", [0, 2])
+def test_at_six_side_roads_each_region_crashes_the_rule_that_guesses_it_wrong(seed):
+    """Seeds on which the gauntlet's hazards meet the wrong rule in each region: C, slowing
+    at its side roads, is hit from behind in region 1, where A and H are not; A, keeping
+    up, meets a pull-out at a junction in region 2, where C does not."""
+    assert _crash("tjunction_gauntlet_1", region_check.cautious, seed) == "hit_from_behind"
+    assert _crash("tjunction_gauntlet_1", region_check.keep_lane, seed) is None
+    assert _crash("tjunction_gauntlet_1", region_check.cautious_clear_behind, seed) is None
+    assert _crash("tjunction_gauntlet_2", region_check.keep_lane, seed) == "junction"
+    assert _crash("tjunction_gauntlet_2", region_check.cautious, seed) is None
 
 
 def test_ramp_drivers_cut_in_only_where_declared():
