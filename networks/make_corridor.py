@@ -8,7 +8,10 @@ an ego that expects side-road drivers to pull out is slow for most of its route.
 
 Both regions get the same plain XML and the same route file (tjunction_1's drivers, its
 through and side-road traffic, a fifth of the through traffic "av" drivers); their
-manifests differ only in their pull_out behaviour's ``prob``. Run by a user, then:
+manifests differ only in their pull_out behaviour's ``prob``. The gauntlet pair
+(``tjunction_gauntlet_1`` and ``_2``: tjunction_blindside's behaviours on this road) shares
+the same plain XML and route file byte for byte, so they are written there too; its
+manifests are written by hand. Run by a user, then:
 
     dle-sumo build-net tjunction_corridor_1   (and _2)
     dle-sumo collect tjunction_corridor_1     (and _2)
@@ -39,6 +42,7 @@ AFTER = 500.0  # m of main road after the last junction (the route outlasts the 
 SIDE = 240.0  # m: each side road's length
 PREFIX = "tjunction_corridor"  # the driver groups' ids (the two route files share them)
 PROBS = {1: 0.0, 2: 1.0}  # the pull_out behaviour's probability per region
+SHARING = ("tjunction_gauntlet",)  # pairs on this road and traffic (their own manifests)
 # vehicles per hour per side road, left and right turners: tjunction_1's (the hidden
 # pair's two side roads carry twice as many; six would jam the main road)
 SIDE_VPH = (200.0, 100.0)
@@ -149,10 +153,13 @@ wait_range = 15.0
 
 
 if __name__ == "__main__":
+    shared = {**plain_files(), "routes.rou.xml": routes()}
     for n in PROBS:
-        folder = HERE / f"{PREFIX}_{n}"
-        folder.mkdir(exist_ok=True)
-        for name, text in {**plain_files(), "routes.rou.xml": routes()}.items():
-            (folder / name).write_text(text)
-        if not (folder / "region.toml").exists():  # hand-edited once written
-            (folder / "region.toml").write_text(manifest(n))
+        for pair in (PREFIX, *SHARING):
+            folder = HERE / f"{pair}_{n}"
+            folder.mkdir(exist_ok=True)
+            for name, text in shared.items():
+                (folder / name).write_text(text)
+        corridor = HERE / f"{PREFIX}_{n}" / "region.toml"
+        if not corridor.exists():  # hand-edited once written
+            corridor.write_text(manifest(n))
